@@ -1,0 +1,134 @@
+"""Single-layer neural controllers (paper §3): linear units (Adaline) or threshold units.
+
+Unit i computes V_i = g(sum_j w_ij V_j + theta_i) over the sensor inputs and, for a recurrent
+network, the units' own previous outputs. Units drive the motors through a fixed matrix M.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.config import ControllerConfig
+
+F64 = NDArray[np.float64]
+
+
+def heaviside(x: F64) -> F64:
+    """The paper's threshold: 1 where x > 0, else 0."""
+    return (np.asarray(x) > 0.0).astype(float)
+
+
+@dataclass
+class Network:
+    """A single layer of units with a connectivity mask and a fixed motor matrix.
+
+    Attributes:
+        units: "linear" or "threshold".
+        inputs: sensor names feeding the network, in order.
+        weights: (units, inputs [+ units if recurrent]).
+        bias: (units,).
+        mask: which connections exist, same shape as weights.
+        motors: motors x units, fixed (not trained).
+        recurrent: whether previous outputs are extra inputs.
+        name, description: for listings and reports.
+    """
+
+    units: str
+    inputs: list[str]
+    weights: F64
+    bias: F64
+    mask: NDArray[np.bool_] = field(default=None)  # type: ignore[assignment]
+    motors: F64 = field(default=None)  # type: ignore[assignment]
+    recurrent: bool = False
+    name: str | None = None
+    description: str | None = None
+
+    def __post_init__(self) -> None:
+        self.weights = np.array(self.weights, dtype=float, ndmin=2)
+        self.bias = np.array(self.bias, dtype=float).reshape(-1)
+        n_units = self.weights.shape[0]
+        if self.mask is None:
+            self.mask = np.ones_like(self.weights, dtype=bool)
+        self.mask = np.array(self.mask, dtype=bool)
+        if self.motors is None:
+            self.motors = np.eye(2, n_units)
+        self.motors = np.array(self.motors, dtype=float, ndmin=2)
+        expected = len(self.inputs) + (n_units if self.recurrent else 0)
+        if self.weights.shape[1] != expected or self.mask.shape != self.weights.shape:
+            raise ValueError(
+                f"weights must be {n_units} x {expected} (units x inputs), "
+                f"got {self.weights.shape} with mask {self.mask.shape}"
+            )
+        if self.bias.shape != (n_units,) or self.motors.shape[1] != n_units:
+            raise ValueError("bias needs one value per unit and motors one column per unit")
+
+    @property
+    def n_units(self) -> int:
+        """Number of units."""
+        return self.weights.shape[0]
+
+    @property
+    def threshold(self) -> bool:
+        """Whether the units are threshold units."""
+        return self.units == "threshold"
+
+    def outputs(self, inputs: F64, previous: F64 | None = None) -> F64:
+        """Unit outputs V for sensor inputs (..., n_inputs), and previous outputs if recurrent."""
+        x = np.asarray(inputs, dtype=float)
+        if x.shape[-1] != len(self.inputs):
+            raise ValueError(f"expected {len(self.inputs)} inputs, got {x.shape[-1]}")
+        if self.recurrent:
+            prev = np.zeros((*x.shape[:-1], self.n_units)) if previous is None else previous
+            x = np.concatenate([x, np.asarray(prev, dtype=float)], axis=-1)
+        act = x @ self.weights.T + self.bias
+        return heaviside(act) if self.threshold else act
+
+    def motor_values(self, outputs: F64) -> F64:
+        """Motor commands M V for unit outputs (..., units)."""
+        return np.asarray(outputs) @ self.motors.T
+
+    def copy(self) -> Network:
+        """A deep copy (training works on copies)."""
+        return Network(
+            self.units,
+            list(self.inputs),
+            self.weights.copy(),
+            self.bias.copy(),
+            self.mask.copy(),
+            self.motors.copy(),
+            self.recurrent,
+            self.name,
+            self.description,
+        )
+
+    @classmethod
+    def from_config(cls, cfg: ControllerConfig) -> Network:
+        """Build a network from a validated controller config."""
+        return cls(
+            units=cfg.units,
+            inputs=list(cfg.inputs),
+            weights=np.array(cfg.weights, dtype=float),
+            bias=np.zeros(len(cfg.weights)) if cfg.bias is None else np.array(cfg.bias),
+            mask=None if cfg.mask is None else np.array(cfg.mask, dtype=bool),
+            motors=None if cfg.motors is None else np.array(cfg.motors, dtype=float),
+            recurrent=cfg.recurrent,
+            name=cfg.name,
+            description=cfg.description,
+        )
+
+    def to_config(self) -> ControllerConfig:
+        """The controller file contents for this network."""
+        return ControllerConfig(
+            name=self.name,
+            description=self.description,
+            units=self.units,
+            inputs=list(self.inputs),
+            recurrent=self.recurrent,
+            weights=self.weights.tolist(),
+            bias=self.bias.tolist(),
+            mask=None if bool(self.mask.all()) else self.mask.tolist(),
+            motors=self.motors.tolist(),
+        )

@@ -1,0 +1,156 @@
+"""A batch of concrete worlds as padded arrays (structure of arrays), read by the engine.
+
+Walls, line segments and polygon edges all become segments; polygons are also kept whole for
+the inside tests. Axis 0 is always the world in the batch.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
+from huntgather.motion import BOUNCE, STATIC, WAYPOINTS, DiscArrays
+from huntgather.world import World
+
+F64 = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Padded arrays for B worlds.
+
+    Attributes:
+        worlds: the concrete worlds, in batch order.
+        width, height: arena sizes, (B,).
+        discs: disc obstacles.
+        targets: targets (whether a target is still there is engine state, not scene).
+        seg: segments (walls, segment obstacles, polygon edges), (B, G, 4) as ax, ay, bx, by.
+        seg_on: which segments are real, (B, G).
+        poly_x, poly_y: polygon vertices, (B, P, V), counter-clockwise, padded with the first.
+        poly_v: which vertices are real, (B, P, V).
+        poly_on: which polygons are real, (B, P).
+    """
+
+    worlds: tuple[World, ...]
+    width: F64
+    height: F64
+    discs: DiscArrays
+    targets: DiscArrays
+    seg: F64
+    seg_on: NDArray[np.bool_]
+    poly_x: F64
+    poly_y: F64
+    poly_v: NDArray[np.bool_]
+    poly_on: NDArray[np.bool_]
+
+    @cached_property
+    def poly_edges(self) -> tuple[F64, F64]:
+        """Edge vectors of the polygons, from each vertex to the next, each (B, P, V)."""
+        return (
+            np.roll(self.poly_x, -1, axis=-1) - self.poly_x,
+            np.roll(self.poly_y, -1, axis=-1) - self.poly_y,
+        )
+
+    @property
+    def size(self) -> int:
+        """Number of worlds in the batch."""
+        return len(self.worlds)
+
+    @classmethod
+    def from_worlds(cls, worlds: Sequence[World]) -> Scene:
+        """Stack concrete worlds into one padded scene."""
+        if not worlds:
+            raise ValueError("a scene needs at least one world")
+        for w in worlds:
+            if not w.concrete:
+                raise ValueError("populate a world's random objects before building a scene")
+        cfgs = [w.config for w in worlds]
+        discs = [[o for o in c.obstacles if isinstance(o, DiscObstacle)] for c in cfgs]
+        polys = [[o for o in c.obstacles if isinstance(o, PolygonObstacle)] for c in cfgs]
+        segs = [_segments(c, p) for c, p in zip(cfgs, polys, strict=True)]
+        n_seg = max(1, max(len(s) for s in segs))
+        seg = np.zeros((len(cfgs), n_seg, 4))
+        seg[..., 2] = 1.0  # padding: a harmless unit segment, masked off
+        seg_on = np.zeros((len(cfgs), n_seg), dtype=bool)
+        for b, ss in enumerate(segs):
+            if ss:
+                seg[b, : len(ss)] = ss
+                seg_on[b, : len(ss)] = True
+        px, py, pv, pon = _polygon_arrays(polys)
+        return cls(
+            worlds=tuple(worlds),
+            width=np.array([c.arena.width for c in cfgs], dtype=float),
+            height=np.array([c.arena.height for c in cfgs], dtype=float),
+            discs=disc_arrays(discs),
+            targets=disc_arrays([list(c.targets) for c in cfgs]),
+            seg=seg,
+            seg_on=seg_on,
+            poly_x=px,
+            poly_y=py,
+            poly_v=pv,
+            poly_on=pon,
+        )
+
+
+def _segments(cfg, polys: list[PolygonObstacle]) -> list[tuple[float, float, float, float]]:
+    out: list[tuple[float, float, float, float]] = []
+    if cfg.walls:
+        w, h = cfg.arena.width, cfg.arena.height
+        out += [(0.0, 0.0, w, 0.0), (w, 0.0, w, h), (w, h, 0.0, h), (0.0, h, 0.0, 0.0)]
+    out += [(*o.start, *o.end) for o in cfg.obstacles if isinstance(o, SegmentObstacle)]
+    for p in polys:
+        pts = p.points
+        out += [(*pts[i], *pts[(i + 1) % len(pts)]) for i in range(len(pts))]
+    return out
+
+
+def _polygon_arrays(polys: list[list[PolygonObstacle]]):
+    n_poly = max(1, max(len(p) for p in polys))
+    n_vert = max([3] + [len(o.points) for p in polys for o in p])
+    shape = (len(polys), n_poly, n_vert)
+    px, py = np.zeros(shape), np.zeros(shape)
+    pv = np.zeros(shape, dtype=bool)
+    pon = np.zeros(shape[:2], dtype=bool)
+    for b, ps in enumerate(polys):
+        for i, o in enumerate(ps):
+            pts = np.array(o.points, dtype=float)
+            padded = np.vstack([pts, np.repeat(pts[:1], n_vert - len(pts), axis=0)])
+            px[b, i], py[b, i] = padded[:, 0], padded[:, 1]
+            pv[b, i, : len(pts)] = True
+            pon[b, i] = True
+    return px, py, pv, pon
+
+
+def disc_arrays(per_world: Sequence[Sequence]) -> DiscArrays:
+    """Pad lists of disc-like configs (x, y, radius, velocity, waypoints, speed) to arrays."""
+    b = len(per_world)
+    n = max(1, max(len(d) for d in per_world))
+    k = max([1] + [len(o.waypoints) + 1 for d in per_world for o in d if o.waypoints])
+    x0, y0, r = np.zeros((b, n)), np.zeros((b, n)), np.ones((b, n))
+    vx, vy, speed = np.zeros((b, n)), np.zeros((b, n)), np.zeros((b, n))
+    on = np.zeros((b, n), dtype=bool)
+    kind = np.full((b, n), STATIC, dtype=np.int8)
+    wp = np.zeros((b, n, k, 2))
+    cum = np.zeros((b, n, k + 1))
+    for i, discs in enumerate(per_world):
+        for j, o in enumerate(discs):
+            x0[i, j], y0[i, j], r[i, j], on[i, j] = o.x, o.y, o.radius, True
+            if o.velocity is not None:
+                kind[i, j] = BOUNCE
+                vx[i, j], vy[i, j] = o.velocity
+            elif o.waypoints:
+                kind[i, j] = WAYPOINTS
+                loop = [(o.x, o.y), *o.waypoints]
+                loop += [loop[0]] * (k - len(loop))
+                wp[i, j] = loop
+                legs = [math.dist(loop[m], loop[(m + 1) % k]) for m in range(k)]
+                cum[i, j, 1:] = np.cumsum(legs)
+                speed[i, j] = o.speed
+            wp[i, j] = wp[i, j] if kind[i, j] == WAYPOINTS else (o.x, o.y)
+    return DiscArrays(x0, y0, r, on, kind, vx, vy, wp, cum, speed)

@@ -1,0 +1,162 @@
+"""Worlds: a validated world file, and the random objects a run's seed adds to it."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from huntgather.config import (
+    DiscObstacle,
+    PolygonObstacle,
+    RandomConfig,
+    SegmentObstacle,
+    TargetConfig,
+    WorldConfig,
+    load_world_config,
+)
+from huntgather.geometry import point_segment_distance
+
+#: Radius of the robot's body used to keep random objects clear of the start pose.
+START_CLEARANCE_RADIUS = 0.25
+MAX_PLACEMENT_TRIES = 2000
+
+
+class PlacementError(RuntimeError):
+    """Raised when random objects cannot be placed without overlaps."""
+
+
+@dataclass(frozen=True)
+class World:
+    """A world layout: the arena, its obstacles and targets, and the start pose.
+
+    A world whose config asks for random objects is *abstract*; `populate` places them from a
+    generator and returns a concrete world. Everything else reads `config`.
+    """
+
+    config: WorldConfig
+
+    @property
+    def width(self) -> float:
+        """Arena width in metres."""
+        return self.config.arena.width
+
+    @property
+    def height(self) -> float:
+        """Arena height in metres."""
+        return self.config.arena.height
+
+    @property
+    def start(self) -> tuple[float, float, float]:
+        """Start pose (x, y, heading in radians)."""
+        return self.config.start.pose
+
+    @property
+    def concrete(self) -> bool:
+        """Whether no random objects remain to be placed."""
+        r = self.config.random
+        return r is None or (r.obstacles == 0 and r.targets == 0)
+
+    def populate(self, rng: np.random.Generator) -> World:
+        """Place the random objects this world asks for, drawing from rng."""
+        if self.concrete:
+            return self
+        placer = _Placer(self.config, rng)
+        spec = self.config.random
+        assert spec is not None
+        obstacles = [placer.obstacle(spec) for _ in range(spec.obstacles)]
+        targets = [placer.target(spec) for _ in range(spec.targets)]
+        cfg = self.config.model_copy(
+            update={
+                "obstacles": [*self.config.obstacles, *obstacles],
+                "targets": [*self.config.targets, *targets],
+                "random": None,
+            }
+        )
+        return World(cfg)
+
+    def random_target_position(
+        self, rng: np.random.Generator, radius: float, avoid: list[tuple[float, float, float]]
+    ) -> tuple[float, float]:
+        """A free place for a re-placed target, clear of obstacles and the given discs."""
+        placer = _Placer(self.config, rng)
+        placer.taken.extend(avoid)
+        x, y = placer.free_disc(radius, self.config.random or RandomConfig())
+        return x, y
+
+
+def load_world(source: str | os.PathLike[str] | Mapping[str, Any] | World) -> World:
+    """Load and validate a world file (or mapping)."""
+    if isinstance(source, World):
+        return source
+    return World(load_world_config(source))
+
+
+class _Placer:
+    """Rejection sampling of discs that overlap nothing already in the world."""
+
+    def __init__(self, cfg: WorldConfig, rng: np.random.Generator) -> None:
+        self.cfg = cfg
+        self.rng = rng
+        sx, sy, _ = cfg.start.pose
+        self.taken: list[tuple[float, float, float]] = [(sx, sy, START_CLEARANCE_RADIUS)]
+        self.segments: list[tuple[float, float, float, float]] = []
+        for ob in cfg.obstacles:
+            if isinstance(ob, DiscObstacle):
+                self.taken.append((ob.x, ob.y, ob.radius))
+            elif isinstance(ob, SegmentObstacle):
+                self.segments.append((*ob.start, *ob.end))
+            elif isinstance(ob, PolygonObstacle):
+                pts = ob.points
+                cx = sum(p[0] for p in pts) / len(pts)
+                cy = sum(p[1] for p in pts) / len(pts)
+                self.taken.append((cx, cy, max(math.dist((cx, cy), p) for p in pts)))
+        self.taken.extend((t.x, t.y, t.radius) for t in cfg.targets)
+
+    def free_disc(self, radius: float, spec: RandomConfig) -> tuple[float, float]:
+        """A centre for a disc of this radius, clear of everything placed so far."""
+        gap = spec.clearance
+        w, h = self.cfg.arena.width, self.cfg.arena.height
+        margin = radius + gap
+        if 2 * margin >= min(w, h):
+            raise PlacementError(f"a disc of radius {radius} m does not fit in the arena")
+        for _ in range(MAX_PLACEMENT_TRIES):
+            x = float(self.rng.uniform(margin, w - margin))
+            y = float(self.rng.uniform(margin, h - margin))
+            clear_of_discs = all(
+                math.dist((x, y), (tx, ty)) >= tr + radius + gap for tx, ty, tr in self.taken
+            )
+            if clear_of_discs and all(
+                point_segment_distance(x, y, *seg) >= radius + gap for seg in self.segments
+            ):
+                self.taken.append((x, y, radius))
+                return x, y
+        raise PlacementError(
+            f"could not place a disc of radius {radius} m without overlaps after "
+            f"{MAX_PLACEMENT_TRIES} tries; ask for fewer or smaller random objects"
+        )
+
+    def obstacle(self, spec: RandomConfig) -> DiscObstacle | PolygonObstacle:
+        """One random obstacle: a disc, or (if asked for) sometimes a convex polygon."""
+        lo, hi = spec.obstacle_radius
+        radius = float(self.rng.uniform(lo, hi))
+        polygon = spec.polygons and self.rng.random() < 1.0 / 3.0
+        x, y = self.free_disc(radius, spec)
+        if not polygon:
+            return DiscObstacle(shape="disc", x=x, y=y, radius=radius)
+        n = int(self.rng.integers(3, 7))
+        # Points on a circle in angular order always make a convex polygon.
+        base = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+        jitter = self.rng.uniform(-0.3, 0.3, n) * (2.0 * np.pi / n)
+        angles = base + jitter + self.rng.uniform(0.0, 2.0 * np.pi)
+        pts = [(x + radius * math.cos(a), y + radius * math.sin(a)) for a in angles]
+        return PolygonObstacle(shape="polygon", points=pts)
+
+    def target(self, spec: RandomConfig) -> TargetConfig:
+        """One random static target."""
+        x, y = self.free_disc(spec.target_radius, spec)
+        return TargetConfig(x=x, y=y, radius=spec.target_radius)
