@@ -205,3 +205,10 @@ def test_from_mapping_defaults():
     np.testing.assert_array_equal(net.motors, np.eye(2))
     assert net.mask.all() and not net.recurrent
     np.testing.assert_array_equal(net.outputs([0.25, 0.5, 1, 1]), [0.25, 0.5])
+
+
+def test_a_weight_where_the_mask_has_no_connection_is_refused():
+    with pytest.raises(ValueError, match="mask"):
+        Network(
+            "linear", ["a", "b"], [[1, 2], [0.5, 0]], [0, 0], mask=[[True, False], [True, True]]
+        )

@@ -146,6 +146,10 @@ def reference_readings(objects, sensors, pose):
                 cands += _candidates_segment(mx, my, phi, half, *seg)
             for pts in objects["polygons"]:
                 cands += _candidates_polygon(mx, my, phi, half, pts)
+            if objects["walls"] is not None:
+                w, h = objects["walls"]
+                if not (0 <= mx <= w and 0 <= my <= h):
+                    cands.append(0.0)  # beyond a boundary wall is inside it
         else:
             for cx, cy, r in objects["targets"]:
                 cands += _candidates_disc(mx, my, phi, half, cx, cy, r)
@@ -626,3 +630,14 @@ def test_beam_edge_along_a_wall_raises_no_warning():
     # a sensor covering 0..60 degrees: the wall x = 4 is 0.32 m away along its lower edge
     r = sense(world(), one_sensor(direction=30.0, beam=60.0), (3.5, 2.0, 0.0))
     assert r[0] == pytest.approx(0.68, abs=1e-12)
+
+
+def test_a_mount_beyond_a_boundary_wall_reads_one():
+    robot = load_robot()
+    world = load_world({"arena": {"width": 4.0, "height": 4.0}})
+    just_inside = sense(world, robot, (3.8, 2.0, 0.0))
+    beyond = sense(world, robot, (3.83, 2.0, 0.0))
+    assert just_inside[0] > 0.97
+    assert beyond[0] == 1.0 and beyond[1] == 1.0
+    open_field = load_world({"arena": {"width": 4.0, "height": 4.0}, "walls": False})
+    assert sense(open_field, robot, (3.83, 2.0, 0.0))[0] == 0.0

@@ -22,10 +22,12 @@ TARGET_NEAR_COLLISION = 0.5
 
 FAILURES = {
     "unexplored": "wandered without ever sensing a target: a region left unexplored (Fig 3a, c)",
-    "halted-short": "came to rest with a target in view but too far to gather it and an "
-    "obstacle in between (Fig 3b)",
-    "target-collision": "collided with an obstacle while attracted by a target close to it "
-    "(Fig 3d)",
+    "halted-short": "came to rest for 2 s with a target in view, too far to gather it, while "
+    "an obstacle sensor also read (Fig 3b)",
+    "target-collision": "collided with an obstacle while its target sensors saw a target "
+    "within 0.5 m (Fig 3d)",
+    "never-settled": "sensed a target but neither gathered one nor halted short (not in the "
+    "paper: hovering near a target without coming to rest)",
 }
 
 
@@ -110,16 +112,26 @@ def classify(episode: Episode, robot: Robot) -> list[Failure]:
     halt = _premature_halt(episode, robot, sensed)
     if halt is not None:
         found.append(halt)
-    hit = _target_collision(episode, robot)
+    hit = _target_collision(episode, robot, sensed)
     if hit is not None:
         found.append(hit)
+    if gathered == 0 and sensed is not None and sensed.any() and halt is None:
+        found.append(
+            Failure(
+                "never-settled",
+                episode.metrics["seconds"],
+                "sensed a target but never came to rest near it",
+            )
+        )
     return found
 
 
 def _premature_halt(episode: Episode, robot: Robot, sensed: F64 | None) -> Failure | None:
     if sensed is None or not len(episode.readings):
         return None
-    rest = rest_mask(episode, robot)
+    obstacle_cols = np.flatnonzero(robot.kind != TARGET)
+    seen = episode.readings[:, obstacle_cols].max(axis=1) > 0
+    rest = rest_mask(episode, robot) & seen
     need = round(HALT_SECONDS / DT)
     run = 0
     cfg = episode.world.config
@@ -133,12 +145,11 @@ def _premature_halt(episode: Episode, robot: Robot, sensed: F64 | None) -> Failu
         if not gaps:
             continue
         gap, tgt = min(gaps, key=lambda g: g[0])
-        if gap > GATHER_DISTANCE and sight_blocked(cfg, (float(fx), float(fy)), (tgt.x, tgt.y)):
-            return Failure(
-                "halted-short",
-                (k + 1) * DT,
-                f"at rest {gap:.2f} m from a target's edge, an obstacle between",
-            )
+        if gap > GATHER_DISTANCE:
+            between = sight_blocked(cfg, (float(fx), float(fy)), (tgt.x, tgt.y))
+            where = "an obstacle on the line of sight" if between else "an obstacle in view"
+            detail = f"at rest {gap:.2f} m from a target's edge, {where}"
+            return Failure("halted-short", (k + 1) * DT, detail)
     return None
 
 
@@ -149,9 +160,13 @@ def _present_targets(episode: Episode, step: int) -> list:
     return [t for j, t in enumerate(episode.world.config.targets) if j not in gone]
 
 
-def _target_collision(episode: Episode, robot: Robot) -> Failure | None:
+def _target_collision(episode: Episode, robot: Robot, sensed: F64 | None) -> Failure | None:
+    if sensed is None:
+        return None
     for e in episode.events_of("collision"):
         k = min(round(e.time / DT), len(episode.poses) - 1)
+        if not sensed[max(k - 2, 0)]:
+            continue
         cx, cy = robot.body_centre(episode.poses[k])
         near = [
             np.hypot(t.x - cx, t.y - cy) - t.radius - robot.config.body_radius

@@ -62,6 +62,8 @@ class Network:
                 f"weights must be {n_units} x {expected} (units x inputs), "
                 f"got {self.weights.shape} with mask {self.mask.shape}"
             )
+        if np.any(self.weights[~self.mask] != 0.0):
+            raise ValueError("weights must be 0 where the mask has no connection")
         if self.bias.shape != (n_units,) or self.motors.shape[1] != n_units:
             raise ValueError("bias needs one value per unit and motors one column per unit")
 

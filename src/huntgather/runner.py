@@ -79,6 +79,8 @@ def run_batch(
     rngs = _generators(seeds)
     concrete = [w.populate(g) for w, g in zip(worlds, rngs, strict=True)]
     nets = [controllers] * len(worlds) if isinstance(controllers, Network) else list(controllers)
+    if len(nets) != len(worlds):
+        raise ValueError(f"one controller per world is needed: {len(nets)} for {len(worlds)}")
     scene = Scene.from_worlds(concrete)
     sim = Simulator(scene, robot, rngs)
     bank = ControllerBank(nets, robot)

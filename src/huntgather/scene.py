@@ -28,6 +28,7 @@ class Scene:
     Attributes:
         worlds: the concrete worlds, in batch order.
         width, height: arena sizes, (B,).
+        walls: whether each arena has boundary walls, (B,).
         discs: disc obstacles.
         targets: targets (whether a target is still there is engine state, not scene).
         seg: segments (walls, segment obstacles, polygon edges), (B, G, 4) as ax, ay, bx, by.
@@ -40,6 +41,7 @@ class Scene:
     worlds: tuple[World, ...]
     width: F64
     height: F64
+    walls: NDArray[np.bool_]
     discs: DiscArrays
     targets: DiscArrays
     seg: F64
@@ -87,6 +89,7 @@ class Scene:
             worlds=tuple(worlds),
             width=np.array([c.arena.width for c in cfgs], dtype=float),
             height=np.array([c.arena.height for c in cfgs], dtype=float),
+            walls=np.array([c.walls for c in cfgs], dtype=bool),
             discs=disc_arrays(discs),
             targets=disc_arrays([list(c.targets) for c in cfgs]),
             seg=seg,

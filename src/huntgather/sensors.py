@@ -2,7 +2,7 @@
 
 A reading is 1 - d/range for the distance d from the mount point to the closest point of any
 object of the sensor's kind inside the beam, and 0 when nothing is inside. Target sensors are
-not occluded by obstacles; a mount point inside an object reads 1.
+not occluded by obstacles; a mount point inside an object (or beyond a boundary wall) reads 1.
 """
 
 from __future__ import annotations
@@ -48,7 +48,10 @@ def obstacle_distance(scene: Scene, px: F64, py: F64, phi: F64, half: F64, t: fl
         scene.poly_v[:, None],
     )
     inside_any = np.any(inside & scene.poly_on[:, None], axis=-1)
-    return np.where(inside_any, 0.0, best)
+    # Beyond a boundary wall is inside the wall, as far as a sensor is concerned.
+    w, h = scene.width[:, None], scene.height[:, None]
+    outside = scene.walls[:, None] & ((px < 0) | (py < 0) | (px > w) | (py > h))
+    return np.where(inside_any | outside, 0.0, best)
 
 
 def target_distance(

@@ -1,0 +1,159 @@
+"""The command line: run, presets, reproduce, and one-line errors with exit status 2."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import huntgather as hg
+from huntgather.cli import app, main
+from huntgather.experiments import EXPERIMENTS, UnknownExperiment, resolve
+
+WORLD = """\
+name: small
+arena: {width: 3.0, height: 3.0}
+obstacles:
+  - {shape: disc, x: 1.5, y: 2.0, radius: 0.2}
+targets:
+  - {x: 2.4, y: 0.6}
+start: {x: 0.5, y: 0.5, heading_deg: 30}
+random: {obstacles: 2, targets: 1}
+"""
+
+BAD_WORLDS = {
+    "unknown-key": ("arena: {width: 4.0, hieght: 4.0}\n", "hieght"),
+    "negative-radius": (
+        "obstacles:\n  - {shape: disc, x: 1.0, y: 1.0, radius: -0.5}\n",
+        "obstacles[0].radius",
+    ),
+    "target-without-x": ("targets:\n  - {y: 1.0}\n", "targets[0].x"),
+    "not-yaml": ("arena: {width: 4.0\nobstacles: [\n", "YAML"),
+}
+
+
+@pytest.fixture
+def world_file(tmp_path: Path) -> Path:
+    path = tmp_path / "small.yaml"
+    path.write_text(WORLD)
+    return path
+
+
+def _main(argv: list[str], capsys) -> tuple[int, str, str]:
+    """Run the console entry point in-process: exit code, stdout, stderr."""
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    out, err = capsys.readouterr()
+    return int(stop.value.code or 0), out, err
+
+
+def test_run_writes_json_and_png_matching_a_direct_run(tmp_path, world_file) -> None:
+    out = tmp_path / "out"
+    result = CliRunner().invoke(
+        app,
+        [
+            "run",
+            "--world",
+            str(world_file),
+            "--controller",
+            "paper-fig2",
+            "--seconds",
+            "3",
+            "--seed",
+            "7",
+            "--out",
+            str(out),
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    saved = json.loads((out / "episode.json").read_text())
+    direct = hg.run(
+        hg.load_world(world_file), hg.load_robot(), hg.load_controller("paper-fig2"), 3.0, 7
+    )
+    assert saved["metrics"] == json.loads(json.dumps(direct.metrics))
+    assert saved["seed"] == 7
+    png = (out / "episode.png").read_bytes()
+    assert png[:4] == b"\x89PNG" and len(png) > 10_000
+    assert "gathered" in result.output and "coverage" in result.output
+
+
+def test_presets_lists_every_preset(capsys) -> None:
+    code, out, err = _main(["presets"], capsys)
+    assert code == 0 and err == ""
+    lines = out.splitlines()
+    assert len(lines) == len(hg.PRESETS)
+    for line, name in zip(lines, hg.preset_names(), strict=True):
+        assert line.startswith(f"{name} — ")
+
+
+@pytest.mark.parametrize("case", sorted(BAD_WORLDS))
+def test_bad_world_file_is_one_line_and_exit_2(case, tmp_path, capsys) -> None:
+    text, field = BAD_WORLDS[case]
+    path = tmp_path / f"{case}.yaml"
+    path.write_text(text)
+    code, out, err = _main(["run", "--world", str(path), "--out", str(tmp_path / "o")], capsys)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("error: ") and str(path) in lines[0] and field in lines[0]
+    assert "Traceback" not in err + out
+    assert not (tmp_path / "o").exists()
+
+
+def test_missing_world_file(tmp_path, capsys) -> None:
+    path = tmp_path / "nowhere.yaml"
+    code, _, err = _main(["run", "--world", str(path)], capsys)
+    assert code == 2
+    assert err.strip().splitlines() == [f"error: {path}: no such file"]
+
+
+def test_unknown_preset_suggests_the_closest(world_file, capsys) -> None:
+    code, _, err = _main(["run", "--world", str(world_file), "--controller", "agression"], capsys)
+    assert code == 2
+    (line,) = err.strip().splitlines()
+    assert "agression" in line and "did you mean 'aggression'" in line
+
+
+def test_bad_seconds_and_unknown_experiment(world_file, tmp_path, capsys) -> None:
+    code, _, err = _main(["run", "--world", str(world_file), "--seconds", "0"], capsys)
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "--seconds" in err
+    code, _, err = _main(["reproduce", "fig9", "--out", str(tmp_path)], capsys)
+    assert code == 2
+    (line,) = err.strip().splitlines()
+    assert "fig9" in line and "did you mean" in line
+
+
+def test_console_script_gives_no_traceback(tmp_path) -> None:
+    """The real entry point, in a fresh interpreter."""
+    path = tmp_path / "bad.yaml"
+    path.write_text(BAD_WORLDS["negative-radius"][0])
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "from huntgather.cli import main; main()",
+            "run",
+            "--world",
+            str(path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [
+        f"error: {path}: obstacles[0].radius: expected a number > 0, got -0.5"
+    ]
+
+
+def test_resolve_names() -> None:
+    assert list(EXPERIMENTS) == ["fig1", "fig2", "fig3", "fig4"]
+    assert resolve(["all"]) == ["fig1", "fig2", "fig3", "fig4"]
+    assert resolve([]) == resolve(["all"])
+    assert resolve(["fig4", "fig1", "fig4"]) == ["fig1", "fig4"]
+    with pytest.raises(UnknownExperiment, match="did you mean 'fig2'"):
+        resolve(["fgi2"])
