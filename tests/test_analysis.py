@@ -100,3 +100,13 @@ def test_sight_line_blocking_by_each_obstacle_shape():
     assert sight_blocked(cfg, (1.0, 3.0), (3.0, 3.0))
     assert sight_blocked(cfg, (1.0, 0.3), (3.0, 0.3))
     assert not sight_blocked(cfg, (1.0, 2.0), (3.0, 2.0))
+
+
+def test_rest_replayed_from_poses_equals_the_engines_clock():
+    w = world(targets=[{"x": 1.62, "y": 2.0}])
+    net = hg.Network("linear", ["target_left", "target_right"], -1.6 * np.eye(2), [1.0, 1.0])
+    ep = hg.run(w, ROBOT, net, 12, 0)
+    recorded = rest_mask(ep, ROBOT)
+    ep.rest_time = None
+    assert recorded.any()
+    np.testing.assert_array_equal(rest_mask(ep, ROBOT), recorded)

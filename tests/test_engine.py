@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from huntgather import DT, Network, load_robot, load_world, run, run_batch, sense
-from huntgather.engine import GATHER_DISTANCE, REST_TIME, Simulator
+from huntgather.engine import GATHER_DISTANCE, REST_RADIUS, REST_TIME, Simulator
 from huntgather.scene import Scene
 
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
@@ -295,7 +295,9 @@ def test_love_network_comes_to_rest_at_a_target_and_gathers_it():
     x, _, th = ep.poses[k]
     front = x + 0.18 * math.cos(th)
     assert 1.62 - 0.04 - front <= GATHER_DISTANCE
-    assert np.all(np.abs(ep.motors[k - 50 : k]) * 0.3 < 0.01)  # at rest for the last 0.5 s
+    # at rest for the last 0.5 s: it moved less than 0.01 m/s * 0.5 s, at well under 0.02 m/s
+    assert abs(ep.poses[k, 0] - ep.poses[k - 50, 0]) <= 2 * REST_RADIUS
+    assert np.all(np.abs(ep.motors[k - 50 : k]) * 0.3 < 0.02)
     assert ep.metrics["collisions"] == 0
     assert ep.events[-1].kind == "end:all-gathered"
 
@@ -421,7 +423,8 @@ def test_longest_stall_counts_rest_away_from_targets():
     drive(sim, 0.0, 0.0, 200)  # 2 s at rest
     drive(sim, 1.0, 1.0, 50)
     drive(sim, 0.0, 0.0, 100)  # 1 s at rest
-    assert sim.longest_stall[0] == pytest.approx(2.0, abs=1e-9)
+    # the first step away still ends within REST_RADIUS of where it rested, so counts as rest
+    assert sim.longest_stall[0] == pytest.approx(2.0 + DT, abs=1e-9)
     assert sim.gathered[0] == 0
 
 

@@ -32,7 +32,7 @@ def bearing_and_distance(ep: hg.Episode, k: int) -> tuple[float, float]:
 def test_love_comes_to_rest_facing_the_stimulus():
     ep = hg.run(stimulus_world(2.6, 2.5), ROBOT, hg.load_controller("love"), 40, 0)
     bearing, dist = bearing_and_distance(ep, -1)
-    assert np.max(np.abs(wheel_speeds(ep, ROBOT)[-50:])) < 0.01
+    assert np.max(np.abs(wheel_speeds(ep, ROBOT)[-50:])) < 0.02  # it has come to rest
     assert abs(bearing) < np.radians(20)
     assert dist < 0.18 + 0.04 + 0.15
 

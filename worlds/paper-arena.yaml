@@ -11,7 +11,7 @@ obstacles:
   - {shape: segment, from: [2.8, 0.0], to: [2.8, 1.2]}                           # partition
 targets:
   - {x: 3.4, y: 0.6}                  # behind the partition; radius defaults to 0.04
-  - {x: 2.0, y: 3.3}                  # between the sofa and the armchair
+  - {x: 1.8, y: 1.2}                  # in the open, in front of the table
 start: {x: 0.5, y: 0.5, heading_deg: 45}
 gather: rest                          # gathered when the robot stops next to it
 on_gather: remove

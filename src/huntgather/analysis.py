@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
-from huntgather.engine import GATHER_DISTANCE, REST_SPEED
+from huntgather.engine import GATHER_DISTANCE, REST_SPEED, REST_TIME, rest_update
 from huntgather.episode import Episode
 from huntgather.geometry import point_segment_distance
 from huntgather.robot import DT, TARGET, Robot
@@ -49,8 +49,21 @@ def wheel_speeds(episode: Episode, robot: Robot) -> F64:
 
 
 def rest_mask(episode: Episode, robot: Robot) -> NDArray[np.bool_]:
-    """Whether the robot is at rest (both wheels below REST_SPEED) over each step."""
-    return np.max(np.abs(wheel_speeds(episode, robot)), axis=1) < REST_SPEED
+    """Whether the robot has been at rest for REST_TIME at each step, by the engine's clock.
+
+    Uses the clock the engine recorded; for an episode without one (built by hand), replays
+    the engine's rule over the poses.
+    """
+    if episode.rest_time is not None and len(episode.rest_time) == len(episode.poses) - 1:
+        return episode.rest_time >= REST_TIME - 1e-9
+    slow = np.max(np.abs(wheel_speeds(episode, robot)), axis=1) < REST_SPEED
+    front = np.stack(robot.front(episode.poses), axis=1)
+    anchor, rest = front[:1], np.zeros(1)
+    out = np.zeros(len(slow), dtype=bool)
+    for k in range(len(slow)):
+        anchor, rest = rest_update(slow[k : k + 1], front[k + 1 : k + 2], anchor, rest, DT)
+        out[k] = rest[0] >= REST_TIME - 1e-9
+    return out
 
 
 def sight_blocked(world_cfg, a: tuple[float, float], b: tuple[float, float]) -> bool:
@@ -132,7 +145,7 @@ def _premature_halt(episode: Episode, robot: Robot, sensed: F64 | None) -> Failu
     obstacle_cols = np.flatnonzero(robot.kind != TARGET)
     seen = episode.readings[:, obstacle_cols].max(axis=1) > 0
     rest = rest_mask(episode, robot) & seen
-    need = round(HALT_SECONDS / DT)
+    need = round((HALT_SECONDS - REST_TIME) / DT)
     run = 0
     cfg = episode.world.config
     for k in range(len(rest)):

@@ -24,10 +24,34 @@ F64 = NDArray[np.float64]
 REST_SPEED = 0.01
 #: ... for this long (s), with the front of the body this close (m) to a target's edge.
 REST_TIME = 0.5
+#: A robot whose front stays this close (m) to where it settled is at rest too, even if its
+#: wheels twitch back and forth (a linear unit dithering at a beam's edge does).
+REST_RADIUS = REST_SPEED * REST_TIME
 GATHER_DISTANCE = 0.15
 #: Side of the square cells used for coverage (m).
 COVERAGE_CELL = 0.1
 _EPS = 1e-9
+
+
+def rest_update(
+    slow: NDArray[np.bool_], front: F64, anchor: F64, rest_time: F64, dt: float
+) -> tuple[F64, F64]:
+    """One step of the at-rest clock: the new anchor point and the time at rest so far.
+
+    A robot is resting over a step if both wheels are slower than REST_SPEED, or if its front
+    is still within REST_RADIUS of the anchor, the point where it last was slow or settled.
+
+    Args:
+        slow: whether both wheels are below REST_SPEED, (B,).
+        front: the front of the body now, (B, 2).
+        anchor: the anchor so far, (B, 2).
+        rest_time: time at rest so far, (B,).
+        dt: the step.
+    """
+    moved = np.hypot(front[:, 0] - anchor[:, 0], front[:, 1] - anchor[:, 1]) > REST_RADIUS
+    reset = ~slow & moved
+    anchor = np.where((slow | reset)[:, None], front, anchor)
+    return anchor, np.where(reset, 0.0, rest_time + dt)
 
 
 @dataclass(frozen=True)
@@ -77,7 +101,7 @@ class Simulator:
         self.collisions = np.zeros(b, dtype=int)
         self.contact_time = np.zeros(b)
         self.rest_time = np.zeros(b)
-        self.stall_time = np.zeros(b)
+        self.rest_anchor = np.stack(robot.front(self.pose), axis=1)
         self.longest_stall = np.zeros(b)
         self.gathered = np.zeros(b, dtype=int)
         self.first_gather = np.full(b, np.nan)
@@ -161,19 +185,21 @@ class Simulator:
         return np.where(self.present, gap, np.inf)
 
     def _gathering(self, live: NDArray[np.bool_]) -> None:
-        at_rest = np.max(np.abs(self.wheels), axis=1) < REST_SPEED
-        self.rest_time = np.where(at_rest & live, self.rest_time + self.dt, 0.0)
+        slow = np.max(np.abs(self.wheels), axis=1) < REST_SPEED
+        front = np.stack(self.robot.front(self.pose), axis=1)
+        self.rest_anchor, rest = rest_update(slow, front, self.rest_anchor, self.rest_time, self.dt)
+        self.rest_time = np.where(live, rest, 0.0)
         gaps = self._target_gaps()
         near = np.min(gaps, axis=1) <= GATHER_DISTANCE
-        stalled = at_rest & live & ~near
-        self.stall_time = np.where(stalled, self.stall_time + self.dt, 0.0)
-        self.longest_stall = np.maximum(self.longest_stall, self.stall_time)
+        resting = self.rest_time >= REST_TIME - _EPS
+        stall = np.where(resting & live & ~near, self.rest_time, 0.0)
+        self.longest_stall = np.maximum(self.longest_stall, stall)
         if self._touch.any():
             cx, cy = self.robot.body_centre(self.pose)
             tx, ty = self.targets.positions(self.time, self.scene.width, self.scene.height)
             body_gap = np.hypot(tx - cx[:, None], ty - cy[:, None]) - self.targets.r
             touch_gap = np.where(self.present, body_gap - self.robot.config.body_radius, np.inf)
-        rested = (self.rest_time >= REST_TIME - _EPS) & near & ~self._touch
+        rested = resting & near & ~self._touch
         for b in np.flatnonzero(live & (rested | self._touch)):
             if self._touch[b]:
                 hits = np.flatnonzero(touch_gap[b] <= 0.0)

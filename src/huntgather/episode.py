@@ -31,6 +31,7 @@ class Episode:
         readings: sensor readings the controller saw at every step, (N - 1, S).
         outputs: unit outputs at every step, (N - 1, U).
         motors: motor commands at every step, (N - 1, 2).
+        rest_time: how long the robot had been at rest after every step (engine's clock), (N - 1,).
         events: collisions, gathered targets and the end, in time order.
         metrics: plain numbers that serialise to JSON.
         seed: the seed the run was made from.
@@ -47,6 +48,7 @@ class Episode:
     metrics: dict[str, Any]
     seed: int | None = None
     controller: str | None = None
+    rest_time: NDArray[np.float64] | None = None
     extra: dict[str, Any] = field(default_factory=dict)
 
     def events_of(self, kind: str) -> list[Event]:
@@ -90,15 +92,15 @@ def metrics_dict(
     """The SPEC metrics as plain JSON-ready numbers."""
     minutes = seconds / 60.0 if seconds > 0 else math.nan
     return {
-        "seconds": round(seconds, 9),
+        "seconds": round(float(seconds), 9),
         "gathered": int(gathered),
         "targets": int(targets),
-        "first_gather_time": None if math.isnan(first_gather) else round(first_gather, 9),
+        "first_gather_time": None if math.isnan(first_gather) else round(float(first_gather), 9),
         "collisions": int(collisions),
-        "contact_time": round(contact_time, 9),
+        "contact_time": round(float(contact_time), 9),
         "distance": float(distance),
         "coverage": float(coverage),
-        "longest_stall": round(longest_stall, 9),
+        "longest_stall": round(float(longest_stall), 9),
         "gathered_per_minute": float(gathered / minutes) if minutes == minutes else 0.0,
         "collisions_per_minute": float(collisions / minutes) if minutes == minutes else 0.0,
     }

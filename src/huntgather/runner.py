@@ -90,6 +90,7 @@ def run_batch(
     readings = np.empty((steps, b, s)) if record else None
     outputs = np.empty((steps, b, u)) if record else None
     motors_log = np.empty((steps, b, 2)) if record else None
+    resting = np.empty((steps, b)) if record else None
     if record:
         poses[0] = sim.pose
     rate = robot.config.controller_rate_hz
@@ -103,6 +104,7 @@ def run_batch(
         last = k + 1
         if record:
             poses[k + 1], readings[k], outputs[k], motors_log[k] = sim.pose, x, out, motors
+            resting[k] = sim.rest_time
         if sim.done.all():
             break
     coverage = sim.coverage
@@ -130,6 +132,7 @@ def run_batch(
                 readings=readings[:end, i].copy() if record else empty,
                 outputs=outputs[:end, i].copy() if record else empty,
                 motors=motors_log[:end, i].copy() if record else empty,
+                rest_time=resting[:end, i].copy() if record else np.empty(0),
                 events=sim.events[i],
                 metrics=metrics,
                 seed=int(seeds[i]),

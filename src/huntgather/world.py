@@ -26,7 +26,7 @@ START_CLEARANCE_RADIUS = 0.25
 MAX_PLACEMENT_TRIES = 2000
 
 
-class PlacementError(RuntimeError):
+class PlacementError(ValueError):
     """Raised when random objects cannot be placed without overlaps."""
 
 

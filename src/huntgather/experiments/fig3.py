@@ -151,6 +151,20 @@ def run(
                 "example_seeds": hits[:5],
             }
         rows.append(f"| {kind} | {text} | " + " | ".join(cells) + " |")
+    cells = []
+    for family, pairs in results.items():
+        k = sum(
+            1
+            for _, found in pairs
+            if any(f.kind == "halted-short" and "line of sight" in f.detail for f in found)
+        )
+        lo, hi = wilson(k, len(pairs))
+        cells.append(f"{k}/{len(pairs)} = {k / len(pairs):.1%} ({lo:.1%} – {hi:.1%})")
+        metrics[family]["halted-short-line-of-sight"] = {"count": k, "ci95": [lo, hi]}
+    rows.append(
+        "| … of which blocked | halted short with an obstacle on the straight line from the "
+        "robot's front to the target, as in the paper's Fig 3b | " + " | ".join(cells) + " |"
+    )
     summary = []
     for family, pairs in results.items():
         eps = [ep for ep, _ in pairs]
