@@ -8,6 +8,7 @@ __version__ = "0.1.0"
 
 from huntgather.config import ConfigError
 from huntgather.episode import Episode
+from huntgather.learning import Perceptron, WidrowHoff, train
 from huntgather.network import Network
 from huntgather.presets import PRESETS, load_controller, preset_names
 from huntgather.robot import DT, Robot, load_robot
@@ -20,7 +21,9 @@ __all__ = [
     "ConfigError",
     "Episode",
     "Network",
+    "Perceptron",
     "Robot",
+    "WidrowHoff",
     "World",
     "__version__",
     "load_controller",
@@ -30,4 +33,5 @@ __all__ = [
     "run",
     "run_batch",
     "sense",
+    "train",
 ]

@@ -97,7 +97,10 @@ class RobotConfig(ConfigModel):
 
     The pose is the axle midpoint; the body is a disc of ``body_radius`` whose centre
     lies ``body_offset`` ahead of the axle. ``controller_rate_hz`` None means the
-    controller runs every simulation step (10 ms).
+    controller runs every simulation step (10 ms); ``learning_rate_hz`` likewise for the
+    learning loop while a teacher drives. ``commands`` maps each teacher command (forward,
+    left, right, stop, reverse, ...) to the target value of every unit; None gives the
+    defaults for one or two units per motor (huntgather.commands).
     """
 
     name: Annotated[str, Field(strict=True)] | None = None
@@ -110,6 +113,18 @@ class RobotConfig(ConfigModel):
         default_factory=_default_sensors
     )
     controller_rate_hz: PositiveNumber | None = None
+    learning_rate_hz: PositiveNumber | None = None
+    commands: dict[str, Annotated[list[Number], Field(min_length=1)]] | None = None
+
+    @model_validator(mode="after")
+    def _commands_agree(self) -> RobotConfig:
+        if self.commands:
+            widths = {len(v) for v in self.commands.values()}
+            if len(widths) > 1:
+                raise FieldProblem(
+                    ("commands",), "expected the same number of unit targets for every command"
+                )
+        return self
 
     @model_validator(mode="after")
     def _unique_names(self) -> RobotConfig:
