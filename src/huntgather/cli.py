@@ -1,4 +1,5 @@
-"""The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures.
+"""The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
+teach a network by driving it, and replay a teaching recording.
 
 Bad input (a config file with a problem, a missing file, an unknown preset or experiment, a bad
 argument) ends with one red line on stderr, ``error: <message>``, and exit status 2; never a
@@ -7,11 +8,17 @@ traceback. Typer's own usage errors exit 2 as well.
 
 from __future__ import annotations
 
+import difflib
+import json
+import math
 import sys
 import time
+from collections.abc import Sequence
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Annotated
 
+import numpy as np
 import typer
 from rich.console import Console
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
@@ -20,10 +27,12 @@ from rich.text import Text
 
 from huntgather import __version__
 from huntgather.config import ConfigError
+from huntgather.learning import RULES
+from huntgather.network import Network
 from huntgather.presets import PRESETS, load_controller, preset_names
-from huntgather.robot import load_robot
+from huntgather.robot import Robot, load_robot
 from huntgather.runner import run as run_episode
-from huntgather.world import PlacementError, load_world
+from huntgather.world import PlacementError, World, load_world
 
 #: Exceptions that mean "the input was wrong", reported as one line and exit status 2.
 USER_ERRORS = (ConfigError, ValueError, OSError, PlacementError)
@@ -141,6 +150,335 @@ def reproduce_command(
     console.print(
         f"report: {report} (and {report.with_name('results.json')}); {elapsed:.1f} s elapsed"
     )
+
+
+TEACHERS = ("demonstrator", "route")
+#: The paper's settings for each rule (§3.2): initial weights, learning rate.
+RULE_DEFAULTS = {
+    "widrow-hoff": ("random", 0.01),
+    "perceptron": ("zero", 0.5),
+    "perceptron-literal": ("zero", 0.5),
+}
+DEFAULT_INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
+#: The default route runs this far inside the walls.
+ROUTE_INSET = 0.6
+
+
+def _choice(option: str, value: str, known: Sequence[str]) -> str:
+    """value if it is one of known, else a ValueError with a did-you-mean."""
+    if value in known:
+        return value
+    close = difflib.get_close_matches(value, list(known), n=1)
+    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    raise ValueError(
+        f"{option}: unknown {option.lstrip('-')} {value!r}{hint}; known: {', '.join(known)}"
+    )
+
+
+def _check_eta(eta: float) -> float:
+    if not (math.isfinite(eta) and eta > 0):
+        raise ValueError(f"--eta must be a finite number > 0, got {eta:g}")
+    return eta
+
+
+def _parse_route(text: str) -> list[tuple[float, float]]:
+    """ "x1,y1;x2,y2;..." as waypoints."""
+    points = []
+    for part in text.split(";"):
+        if not part.strip():
+            continue
+        coords = part.split(",")
+        try:
+            if len(coords) != 2:
+                raise ValueError
+            x, y = (float(c) for c in coords)
+            if not (math.isfinite(x) and math.isfinite(y)):
+                raise ValueError
+        except ValueError:
+            raise ValueError(
+                f"--route: expected waypoints 'x1,y1;x2,y2;...' in metres, "
+                f"could not read {part.strip()!r}"
+            ) from None
+        points.append((x, y))
+    if not points:
+        raise ValueError("--route: expected waypoints 'x1,y1;x2,y2;...', got no points")
+    return points
+
+
+def _default_route(world: World) -> list[tuple[float, float]]:
+    """A loop ROUTE_INSET inside the walls, from the corner nearest the start, anticlockwise."""
+    w, h, d = world.width, world.height, ROUTE_INSET
+    if w <= 2 * d or h <= 2 * d:
+        raise ValueError(
+            f"the arena ({w:g} m x {h:g} m) is too small for the default route "
+            f"{d:g} m inside the walls; give one with --route"
+        )
+    corners = [(d, d), (w - d, d), (w - d, h - d), (d, h - d)]
+    sx, sy, _ = world.config.start.pose
+    first = min(range(4), key=lambda k: math.hypot(corners[k][0] - sx, corners[k][1] - sy))
+    return corners[first:] + corners[:first]
+
+
+def _metric_text(value: object) -> str:
+    if value is None:
+        return "—"
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+@app.command("teach")
+def teach_command(
+    world: Annotated[Path, typer.Option("--world", help="World file (YAML).")],
+    robot: Annotated[
+        Path | None, typer.Option("--robot", help="Robot file (YAML); default: the paper's.")
+    ] = None,
+    teacher: Annotated[
+        str, typer.Option("--teacher", help="demonstrator (drives like a careful person) or route.")
+    ] = "demonstrator",
+    route: Annotated[
+        str | None,
+        typer.Option(
+            "--route",
+            help="Waypoints 'x1,y1;x2,y2;...' (m) for --teacher route, driven over and over; "
+            f"default: a loop {ROUTE_INSET} m inside the walls.",
+        ),
+    ] = None,
+    rule: Annotated[
+        str, typer.Option("--rule", help="widrow-hoff (linear units) or perceptron (threshold).")
+    ] = "widrow-hoff",
+    eta: Annotated[
+        float | None,
+        typer.Option("--eta", help="Learning rate; default: the paper's (0.01 / 0.5)."),
+    ] = None,
+    samples: Annotated[int, typer.Option("--samples", help="Learning updates to make.")] = 2000,
+    init: Annotated[
+        str | None,
+        typer.Option(
+            "--init",
+            help="Initial weights: zero, random or network; default: the paper's for the rule "
+            "(network with --controller).",
+        ),
+    ] = None,
+    controller: Annotated[
+        str | None,
+        typer.Option("--controller", help="Preset or controller file to start from / shape."),
+    ] = None,
+    learn_hz: Annotated[
+        float | None,
+        typer.Option("--learn-hz", help="Learning samples per second; default: every step."),
+    ] = None,
+    seed: Annotated[int, typer.Option("--seed", help="Seed for the world, weights, teacher.")] = 0,
+    record: Annotated[
+        Path | None,
+        typer.Option("--record", help="Recording to write; default DIR/teaching-<UTC time>.jsonl."),
+    ] = None,
+    try_seconds: Annotated[
+        float,
+        typer.Option("--try-seconds", help="Seconds the trained network then drives itself."),
+    ] = 60.0,
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/teach"),
+) -> None:
+    """Teach a network by driving it; write DIR/controller.yaml, teaching.png, session.json."""
+    from huntgather.config import dump_controller_config
+    from huntgather.plots.teaching import plot_teaching
+    from huntgather.plots.trajectory import save
+    from huntgather.teachers import Demonstrator, RouteFollower
+    from huntgather.teaching import INITS, session_seconds, teach
+
+    rule = _choice("--rule", rule, list(RULES))
+    teacher = _choice("--teacher", teacher, TEACHERS)
+    if init is not None:
+        init = _choice("--init", init, INITS)
+    default_init, default_eta = RULE_DEFAULTS[rule]
+    eta = _check_eta(default_eta if eta is None else eta)
+    if samples < 1:
+        raise ValueError(f"--samples must be at least 1, got {samples}")
+    if not (math.isfinite(try_seconds) and try_seconds > 0):
+        raise ValueError(f"--try-seconds must be a finite number > 0, got {try_seconds:g}")
+    if learn_hz is not None and not (math.isfinite(learn_hz) and learn_hz > 0):
+        raise ValueError(f"--learn-hz must be a finite number > 0, got {learn_hz:g}")
+    if route is not None and teacher != "route":
+        raise ValueError("--route is only for --teacher route")
+    waypoints = _parse_route(route) if route is not None else None
+    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    record = out / f"teaching-{stamp}.jsonl" if record is None else record
+    if record.exists():
+        raise ValueError(f"--record {record}: already exists; refusing to overwrite a recording")
+
+    w, r = load_world(world), load_robot(robot)
+    if learn_hz is not None:
+        r = Robot(r.config.model_copy(update={"learning_rate_hz": learn_hz}))
+    if controller is not None:
+        net = load_controller(controller)
+        init = init or "network"
+    else:
+        if init == "network":
+            raise ValueError("--init network needs a starting network: give --controller")
+        units = RULES[rule][0]
+        net = Network(units, list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
+        init = init or default_init
+    missing = [n for n in net.inputs if n not in r.names]
+    if missing:
+        raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")
+    net.name = f"taught-{rule}"
+    net.description = f"taught by {teacher}, {rule}, eta {eta:g}, seed {seed}"
+    if teacher == "route":
+        points = waypoints or _default_route(w)
+        for x, y in points:
+            if not (0 <= x <= w.width and 0 <= y <= w.height):
+                raise ValueError(
+                    f"--route: waypoint ({x:g}, {y:g}) lies outside the arena "
+                    f"({w.width:g} m x {w.height:g} m)"
+                )
+        # Driven over and over, so that the samples, not the route, end the session.
+        guide = RouteFollower(points, loops=1_000_000)
+    else:
+        guide = Demonstrator(r)
+
+    out.mkdir(parents=True, exist_ok=True)
+    record.parent.mkdir(parents=True, exist_ok=True)
+    session = teach(w, r, net, guide, rule, eta, samples, seed=seed, init=init, record=record)
+    trained = session.network
+    # The trained network drives itself in the same world (same random objects) from the start.
+    alone = World(session.world.config.model_copy(update={"on_gather": w.config.on_gather}))
+    episode = run_episode(alone, r, trained, try_seconds, seed)
+
+    controller_path = out / "controller.yaml"
+    dump_controller_config(trained.to_config(), controller_path)
+    name = w.config.name or Path(world).stem
+    title = f"{rule} taught by {teacher} in {name}, seed {seed}"
+    png_path = save(plot_teaching(session, r, episode, title=title), out / "teaching.png")
+    taught = {
+        "samples": len(session),
+        "seconds": round(session_seconds(session), 6),
+        "gathered": sum(e.kind == "gather" for e in session.events),
+        "collisions": sum(e.kind == "collision" for e in session.events),
+    }
+    summary = {
+        "world": str(world),
+        "robot": None if robot is None else str(robot),
+        "teacher": teacher,
+        "route": None if teacher != "route" else [list(p) for p in guide.waypoints],
+        "rule": rule,
+        "eta": eta,
+        "init": init,
+        "seed": seed,
+        "learning_rate_hz": r.config.learning_rate_hz,
+        "samples_requested": samples,
+        "taught": taught,
+        "trained": {"seconds": try_seconds, "metrics": episode.metrics},
+        "weights": trained.weights.tolist(),
+        "bias": trained.bias.tolist(),
+        "files": {
+            "controller": str(controller_path),
+            "figure": str(png_path),
+            "recording": str(record),
+        },
+    }
+    json_path = out / "session.json"
+    json_path.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+
+    table = Table(title=title)
+    table.add_column("")
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    for key, value in taught.items():
+        table.add_row("taught", key, _metric_text(value))
+    for key, value in episode.metrics.items():
+        table.add_row("alone", key, _metric_text(value))
+    console = _console()
+    console.print(table)
+    console.print(_weights_table(trained))
+    console.print(f"wrote {controller_path}, {png_path}, {json_path} and {record}")
+
+
+def _weights_table(net: Network, title: str = "trained weights") -> Table:
+    """One row per input (and the bias), one column per unit."""
+    from huntgather.plots.teaching import unit_names
+    from huntgather.teaching import input_names
+
+    table = Table(title=title)
+    table.add_column("input")
+    for label in unit_names(net.motors, net.n_units):
+        table.add_column(label.replace("unit ", "V"), justify="right")
+    for j, name in enumerate(input_names(net)):
+        table.add_row(name, *(f"{v:.6g}" for v in net.weights[:, j]))
+    table.add_row("bias θ", *(f"{v:.6g}" for v in net.bias))
+    return table
+
+
+@app.command("replay")
+def replay_command(
+    recording: Annotated[Path, typer.Argument(help="A teaching recording (.jsonl).")],
+    rule: Annotated[
+        str | None, typer.Option("--rule", help="Rule to re-learn with; default: the recorded.")
+    ] = None,
+    eta: Annotated[
+        float | None, typer.Option("--eta", help="Learning rate; default: the recorded one.")
+    ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", help="Write DIR/controller.yaml and DIR/learning.png here."),
+    ] = None,
+) -> None:
+    """Re-learn a recorded session; with the recorded rule and eta, check the weights match.
+
+    Exit status 1 if the recorded rule and eta do not reproduce the recorded weights exactly.
+    """
+    from huntgather.config import dump_controller_config
+    from huntgather.plots.teaching import plot_learning
+    from huntgather.plots.trajectory import save
+    from huntgather.recording import load_recording
+    from huntgather.replay import replay
+    from huntgather.teaching import input_names
+
+    if rule is not None:
+        rule = _choice("--rule", rule, list(RULES))
+    if eta is not None:
+        _check_eta(eta)
+    rec = load_recording(recording)
+    recorded_rule, recorded_eta = rec.header["rule"], float(rec.header["eta"])
+    result = replay(rec, rule, eta)
+    rule = recorded_rule if rule is None else rule
+    eta = recorded_eta if eta is None else eta
+    net = result.network
+    console = _console()
+    note = "" if rec.complete else " (its last line was cut off and dropped)"
+    console.print(f"{recording}: {len(rec)} samples{note}; replayed with {rule}, eta {eta:g}")
+    console.print(_weights_table(net, "replayed weights"))
+    mismatch = False
+    if rule == recorded_rule and eta == recorded_eta:
+        w_rec, b_rec = rec.weights_at(len(rec))
+        same = np.array_equal(net.weights, w_rec) and np.array_equal(net.bias, b_rec)
+        if same:
+            console.print("the replayed weights equal the recorded final weights exactly")
+        else:
+            gap = max(
+                float(np.max(np.abs(net.weights - w_rec), initial=0.0)),
+                float(np.max(np.abs(net.bias - b_rec), initial=0.0)),
+            )
+            console.print(
+                f"[red]the replayed weights differ from the recorded ones "
+                f"(largest difference {gap:.3g})[/red]"
+            )
+            mismatch = True
+    else:
+        console.print(f"(recorded with {recorded_rule}, eta {recorded_eta:g}: no exactness check)")
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        controller_path = out / "controller.yaml"
+        dump_controller_config(net.to_config(), controller_path)
+        fig = plot_learning(
+            result.errors,
+            result.weights,
+            result.bias,
+            input_names(net),
+            title=f"{recording.name} replayed with {rule}, η = {eta:g}",
+            motors=net.motors,
+        )
+        png_path = save(fig, out / "learning.png")
+        console.print(f"wrote {controller_path} and {png_path}")
+    if mismatch:
+        raise typer.Exit(1)
 
 
 def _fail(message: str) -> None:
