@@ -151,8 +151,8 @@ def test_console_script_gives_no_traceback(tmp_path) -> None:
 
 
 def test_resolve_names() -> None:
-    assert list(EXPERIMENTS) == ["fig1", "fig2", "fig3", "fig4"]
-    assert resolve(["all"]) == ["fig1", "fig2", "fig3", "fig4"]
+    assert list(EXPERIMENTS) == ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "study"]
+    assert resolve(["all"]) == list(EXPERIMENTS)
     assert resolve([]) == resolve(["all"])
     assert resolve(["fig4", "fig1", "fig4"]) == ["fig1", "fig4"]
     with pytest.raises(UnknownExperiment, match="did you mean 'fig2'"):

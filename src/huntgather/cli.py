@@ -11,9 +11,11 @@ from __future__ import annotations
 import difflib
 import json
 import math
+import os
 import sys
 import time
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Annotated
@@ -103,9 +105,12 @@ def presets_command() -> None:
 @app.command("reproduce")
 def reproduce_command(
     names: Annotated[
-        list[str] | None, typer.Argument(help="Experiments: fig1 fig2 fig3 fig4, or all.")
+        list[str] | None, typer.Argument(help="Experiments: fig1 ... fig6, study, or all.")
     ] = None,
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out"),
+    jobs: Annotated[
+        int, typer.Option("--jobs", min=1, help="Experiments run at once, each in a process.")
+    ] = min(2, os.cpu_count() or 1),
 ) -> None:
     """Reproduce the paper's figures and write DIR/report.md and DIR/results.json."""
     from huntgather.experiments import EXPERIMENTS, resolve
@@ -115,7 +120,8 @@ def reproduce_command(
     out.mkdir(parents=True, exist_ok=True)
     console = _console()
     started = time.perf_counter()
-    sections, timings = [], {}
+    results: dict[str, object] = {}
+    timings: dict[str, float] = {}
     columns = (
         SpinnerColumn(),
         TextColumn("[bold]{task.fields[key]}"),
@@ -123,18 +129,33 @@ def reproduce_command(
         TimeElapsedColumn(),
     )
     with Progress(*columns, console=console) as progress:
-        tasks = {k: progress.add_task("waiting", total=1, key=k) for k in keys}
-        for key in keys:
-            task = tasks[key]
-            progress.start_task(task)
-            t0 = time.perf_counter()
+        tasks = {k: progress.add_task("waiting", total=1, key=k, start=False) for k in keys}
+        if jobs == 1 or len(keys) == 1:
+            for key in keys:
+                progress.start_task(tasks[key])
 
-            def status(message: str, task: int = task) -> None:
-                progress.update(task, description=message)
+                def status(message: str, task: int = tasks[key]) -> None:
+                    progress.update(task, description=message)
 
-            sections.append(EXPERIMENTS[key].run(out, status))
-            timings[key] = round(time.perf_counter() - t0, 2)
-            progress.update(task, completed=1, description=f"done in {timings[key]:.1f} s")
+                results[key], timings[key] = _timed(key, out, status)
+                progress.update(
+                    tasks[key], completed=1, description=f"done in {timings[key]:.1f} s"
+                )
+        else:
+            # The slowest experiments start first, so that the workers finish together.
+            order = sorted(keys, key=lambda k: -getattr(EXPERIMENTS[k], "COST", 5.0))
+            with ProcessPoolExecutor(max_workers=jobs) as pool:
+                futures = {pool.submit(_timed, key, out): key for key in order}
+                for key in order:
+                    progress.start_task(tasks[key])
+                    progress.update(tasks[key], description="running")
+                for future in as_completed(futures):
+                    key = futures[future]
+                    results[key], timings[key] = future.result()
+                    progress.update(
+                        tasks[key], completed=1, description=f"done in {timings[key]:.1f} s"
+                    )
+    sections = [results[key] for key in keys]
     elapsed = time.perf_counter() - started
     command = " ".join(["huntgather reproduce", *(names or ["all"]), "--out", str(out)])
     report = write_report(
@@ -150,6 +171,15 @@ def reproduce_command(
     console.print(
         f"report: {report} (and {report.with_name('results.json')}); {elapsed:.1f} s elapsed"
     )
+
+
+def _timed(key: str, out: Path, status=None):
+    """Run one experiment; its section and how long it took (used in worker processes too)."""
+    from huntgather.experiments import EXPERIMENTS
+
+    t0 = time.perf_counter()
+    section = EXPERIMENTS[key].run(out, status)
+    return section, round(time.perf_counter() - t0, 2)
 
 
 TEACHERS = ("demonstrator", "route")

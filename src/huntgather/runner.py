@@ -21,14 +21,13 @@ F64 = NDArray[np.float64]
 class ControllerBank:
     """Networks for a batch, stacked so that one matrix product serves every robot.
 
-    All networks in a bank share unit type, recurrence and shape (their weights may differ).
+    All networks in a bank share recurrence and shape; weights and unit type may differ.
     """
 
     def __init__(self, networks: Sequence[Network], robot: Robot) -> None:
         first = networks[0]
         for net in networks:
-            if (net.units, net.recurrent, net.weights.shape, net.motors.shape) != (
-                first.units,
+            if (net.recurrent, net.weights.shape, net.motors.shape) != (
                 first.recurrent,
                 first.weights.shape,
                 first.motors.shape,
@@ -44,7 +43,8 @@ class ControllerBank:
         self.weights = np.stack([n.weights for n in networks])
         self.bias = np.stack([n.bias for n in networks])
         self.motors = np.stack([n.motors for n in networks])
-        self.threshold, self.recurrent = first.threshold, first.recurrent
+        self.threshold = np.array([n.threshold for n in networks])[:, None]
+        self.recurrent = first.recurrent
         self.previous = np.zeros(self.bias.shape)
 
     def act(self, readings: F64) -> tuple[F64, F64]:
@@ -53,7 +53,7 @@ class ControllerBank:
         if self.recurrent:
             x = np.concatenate([x, self.previous], axis=1)
         act = np.einsum("bui,bi->bu", self.weights, x) + self.bias
-        out = (act > 0.0).astype(float) if self.threshold else act
+        out = np.where(self.threshold, (act > 0.0).astype(float), act)
         self.previous = out
         return out, np.einsum("bmu,bu->bm", self.motors, out)
 

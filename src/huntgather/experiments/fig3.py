@@ -25,6 +25,8 @@ from huntgather.runner import run_batch
 from huntgather.world import World, load_world
 
 KEY = "fig3"
+#: Rough seconds it takes here, so that the slowest experiments are started first.
+COST = 17
 TARGET_RADIUS = 0.04
 TITLE = "Fig 3 — pathological cases of the linear robot, found and counted"
 PAPER = (

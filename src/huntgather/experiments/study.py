@@ -1,0 +1,228 @@
+"""A study the paper could not make: performance against training length, for both rules.
+
+One long demonstration per rule and teaching seed in the furnished room; the weights are frozen
+at several sample counts, and every snapshot drives in the same random worlds. A rule with
+stability keeps what it learned as training goes on (performance settles); one with only
+plasticity swings with whatever it saw last (performance jumps between stop points). The same
+runs answer whether a taught controller does as well as the hand-wired `paper-fig2`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from huntgather.experiments.base import Progress, Section, quiet, table
+from huntgather.experiments.fig5 import ROOM
+from huntgather.experiments.taught import curve_figure, evaluate, random_worlds
+from huntgather.network import Network
+from huntgather.presets import INPUTS, load_controller
+from huntgather.robot import load_robot
+from huntgather.teachers import Demonstrator
+from huntgather.teaching import teach
+from huntgather.world import load_world
+
+KEY = "study"
+#: Rough seconds it takes here, so that the slowest experiments are started first.
+COST = 95
+TITLE = "Study — training length, where training stops, and taught against hand-wired"
+PAPER = (
+    "[Widrow-Hoff:] In the act of learning about the new region the changes made for the "
+    "previous region are corrupted. This feature of machine learning is sometimes described as "
+    "the stability-plasticity dilemma. [...] [CORGI, Perceptron:] The experiment also showed "
+    "that aspects of the robot behaviour could be improved with additional training, without "
+    "degrading the performance of other aspects of behaviour. This demonstrates that the "
+    "Perceptron Learning Algorithm has both stability and plasticity when applied to the robot "
+    "behaviour control problem."
+)
+RULES = {
+    "widrow-hoff": {"units": "linear", "eta": 0.01, "init": "random"},
+    "perceptron": {"units": "threshold", "eta": 0.5, "init": "zero"},
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Demonstrations, stop points and the evaluation worlds."""
+
+    samples: int = 3000
+    learn_hz: float = 25.0
+    teaching_seeds: tuple[int, ...] = (0, 1)
+    stops: tuple[int, ...] = (250, 500, 1000, 1500, 2000, 3000)
+    worlds: int = 50
+    world_seconds: float = 45.0
+    first_world_seed: int = 8000
+    #: The taught-against-hand-wired comparison: the snapshot at `compare_at` samples.
+    compare_at: int = 3000
+    compare_worlds: int = 100
+    compare_seconds: float = 60.0
+    compare_first_seed: int = 9000
+    obstacles: int = 6
+    targets: int = 3
+
+
+def run(
+    out_dir: Path, progress: Progress | None = None, settings: Settings = Settings()
+) -> Section:
+    """Teach, snapshot, evaluate every snapshot, and compare with the hand-wired presets."""
+    say, s = quiet(progress), settings
+    robot, teaching_robot = load_robot(), load_robot({"learning_rate_hz": s.learn_hz})
+    room, worlds = load_world(ROOM), random_worlds(s.obstacles, s.targets)
+    snapshots: dict[tuple[str, int], list[Network]] = {}
+    for rule, cfg in RULES.items():
+        for seed in s.teaching_seeds:
+            say(f"{rule}: demonstration {seed} ({s.samples} samples)")
+            blank = Network(cfg["units"], INPUTS, np.zeros((2, 4)), [0.0, 0.0], name=rule)
+            session = teach(
+                room,
+                teaching_robot,
+                blank,
+                Demonstrator(teaching_robot),
+                rule,
+                cfg["eta"],
+                s.samples,
+                seed=seed,
+                init=cfg["init"],
+            )
+            snapshots[rule, seed] = [session.network_at(k) for k in s.stops]
+    say(f"{sum(map(len, snapshots.values()))} snapshots in {s.worlds} random worlds")
+    seeds = list(range(s.first_world_seed, s.first_world_seed + s.worlds))
+    flat = [net for nets in snapshots.values() for net in nets]
+    scores = evaluate(flat, worlds, robot, s.world_seconds, seeds)
+    per: dict[tuple[str, int], list[dict]] = {}
+    for i, key in enumerate(snapshots):
+        per[key] = scores[i * len(s.stops) : (i + 1) * len(s.stops)]
+    say(f"taught against hand-wired in {s.compare_worlds} unseen worlds")
+    k = s.stops.index(s.compare_at)
+    contenders = {
+        f"taught {rule} (demonstration {seed})": snapshots[rule, seed][k]
+        for rule, seed in snapshots
+    }
+    contenders |= {p: load_controller(p) for p in ("paper-fig2", "paper-fig4b")}
+    cseeds = list(range(s.compare_first_seed, s.compare_first_seed + s.compare_worlds))
+    compared = dict(
+        zip(
+            contenders,
+            evaluate(list(contenders.values()), worlds, robot, s.compare_seconds, cseeds),
+            strict=True,
+        )
+    )
+    _figures(s, per, out_dir)
+    return Section(KEY, TITLE, PAPER, *_report(s, per, compared, seeds, cseeds))
+
+
+def _figures(s: Settings, per: dict, out_dir: Path) -> None:
+    for metric, name in (
+        ("collisions_per_minute", "collisions"),
+        ("gathered_per_minute", "gathered"),
+    ):
+        series = {
+            f"{rule}, demonstration {seed}": [sc[metric] for sc in scores]
+            for (rule, seed), scores in per.items()
+        }
+        curve_figure(
+            list(s.stops),
+            series,
+            metric.replace("_", " "),
+            out_dir / f"study_{name}.png",
+            f"{metric.replace('_', ' ')} against training length (mean of {s.worlds} worlds)",
+        )
+
+
+def _swing(values: list[float], stops: tuple[int, ...], after: int = 1000) -> float:
+    """Mean absolute change between successive stop points from `after` samples on."""
+    late = [v for v, k in zip(values, stops, strict=True) if k >= after]
+    return float(np.mean(np.abs(np.diff(late)))) if len(late) > 1 else 0.0
+
+
+def _report(s: Settings, per: dict, compared: dict, seeds: list[int], cseeds: list[int]):
+    rows, metrics = [], {"stops": list(s.stops), "curves": {}, "compare": compared}
+    for (rule, seed), scores in per.items():
+        coll = [sc["collisions_per_minute"] for sc in scores]
+        gath = [sc["gathered_per_minute"] for sc in scores]
+        rows.append(
+            [
+                f"{rule}, demonstration {seed}",
+                " → ".join(f"{c:.2f}" for c in coll),
+                " → ".join(f"{g:.2f}" for g in gath),
+                f"{_swing(coll, s.stops):.2f}",
+                f"{_swing(gath, s.stops):.2f}",
+            ]
+        )
+        metrics["curves"][f"{rule}/{seed}"] = {
+            "collisions_per_minute": coll,
+            "gathered_per_minute": gath,
+        }
+    swings = {
+        rule: np.mean(
+            [
+                _swing([sc["collisions_per_minute"] for sc in per[r, sd]], s.stops)
+                for r, sd in per
+                if r == rule
+            ]
+        )
+        for rule in RULES
+    }
+    metrics["collision_swing"] = {k: float(v) for k, v in swings.items()}
+    best = compared["paper-fig2"]
+    crow = [
+        [
+            name,
+            f"{sc['gathered_per_minute']:.2f}",
+            f"{sc['collisions_per_minute']:.2f}",
+            f"{sc['coverage']:.1%}",
+            "yes"
+            if (
+                sc["gathered_per_minute"] >= best["gathered_per_minute"]
+                and sc["collisions_per_minute"] <= best["collisions_per_minute"]
+            )
+            else "no",
+        ]
+        for name, sc in compared.items()
+    ]
+    body = "\n".join(
+        [
+            f"For each rule, {len(s.teaching_seeds)} demonstrations of {s.samples} samples "
+            f"({s.learn_hz:g} Hz) by the demonstrator in the furnished room; Widrow-Hoff at η = "
+            f"{RULES['widrow-hoff']['eta']} from small random weights on linear units, "
+            f"Perceptron at η = {RULES['perceptron']['eta']} from zero on threshold units, all "
+            f"four sensors. Snapshots at {', '.join(map(str, s.stops))} samples each drove "
+            f"{s.world_seconds:.0f} s in the same {s.worlds} random worlds ({s.obstacles} "
+            f"obstacles, {s.targets} targets, seeds {seeds[0]}–{seeds[-1]}).",
+            "",
+            table(
+                [
+                    "rule",
+                    "collisions/min at each stop point",
+                    "gathered/min at each stop point",
+                    "swing in collisions/min",
+                    "swing in gathered/min",
+                ],
+                rows,
+            ),
+            "",
+            "'Swing' is the mean absolute change between successive stop points from 1000 "
+            "samples on: how much the behaviour still depends on where training stops once "
+            "something has been learned. Mean collision swing: Widrow-Hoff "
+            f"{swings['widrow-hoff']:.2f}, Perceptron {swings['perceptron']:.2f} a minute.",
+            "",
+            f"**Taught against hand-wired**, the {s.compare_at}-sample snapshots and two presets "
+            f"in {len(cseeds)} unseen random worlds (seeds {cseeds[0]}–{cseeds[-1]}, "
+            f"{s.compare_seconds:.0f} s each); 'as good as paper-fig2' needs at least its gather "
+            "rate and at most its collision rate:",
+            "",
+            table(
+                [
+                    "controller",
+                    "gathered/min",
+                    "collisions/min",
+                    "coverage",
+                    "as good as paper-fig2",
+                ],
+                crow,
+            ),
+        ]
+    )
+    return body, [f"study_{n}.png" for n in ("collisions", "gathered")], metrics
