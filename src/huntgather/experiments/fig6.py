@@ -88,9 +88,10 @@ def turn_at(episode: Episode, where: np.ndarray, reach: float) -> tuple[str, flo
     return ("left" if change > 0 else "right"), k * DT
 
 
-def agreement(net: Network, session: TeachingSession) -> float:
-    """Share of the demonstration's samples whose every unit the network gets right."""
-    return float(np.mean(np.all(net.outputs(session.x) == session.zeta, axis=1)))
+def agreement(net: Network, session: TeachingSession, rows: slice = slice(None)) -> float:
+    """Share of the demonstration's samples (or some of them) whose every unit it gets right."""
+    x, z = session.x[rows], session.zeta[rows]
+    return float(np.mean(np.all(net.outputs(x) == z, axis=1))) if len(x) else float("nan")
 
 
 def run(
@@ -163,6 +164,8 @@ def run(
 
 def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, robot: Robot):
     nets = [session.network, again.network]
+    lead = round(s.lead_s * s.learn_hz)
+    window = slice(max(0, corner - lead), corner + round(s.retrain_s * s.learn_hz) - lead)
     rows = []
     for label, net, (turn, when), ep, sc in zip(
         ["trained (one pass)", "retrained at the first corner"],
@@ -178,6 +181,7 @@ def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, 
                 f"{turn}" + ("" if when is None else f" (at {when:.1f} s)"),
                 ep.metrics["gathered"],
                 ep.metrics["collisions"],
+                f"{agreement(net, session, window):.1%}",
                 f"{agreement(net, session):.1%}",
                 f"{sc['gathered_per_minute']:.2f}",
                 f"{sc['collisions_per_minute']:.2f}",
@@ -204,7 +208,8 @@ def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, 
                     "turn at the first corner (taught: " + taught_turn + ")",
                     "gathered (room)",
                     "collisions (room)",
-                    "agrees with the demonstration",
+                    "agrees at the first corner",
+                    "agrees with the whole demonstration",
                     "gathered/min (random)",
                     "collisions/min (random)",
                     "coverage (random)",
@@ -213,9 +218,10 @@ def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, 
             ),
             "",
             f"Retraining changed the weights by {changed:.2f} in total (sum of |Δw|). "
-            "'Agrees with the demonstration' is the share of the original pass's samples on which "
-            "the network's outputs equal the teacher's targets: it measures whether retraining one "
-            "corner kept what was learned elsewhere.",
+            "'Agrees' is the share of the original pass's samples on which the network's outputs "
+            "equal the teacher's targets, over the samples around the first corner (the stretch "
+            "the retraining pass repeated) and over the whole pass: the first says whether the "
+            "corner was mended, the second whether what was learned elsewhere was kept.",
         ]
     )
     metrics = {
@@ -228,6 +234,8 @@ def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, 
         "turn_after": turns[1][0],
         "agreement_before": agreement(nets[0], session),
         "agreement_after": agreement(nets[1], session),
+        "corner_agreement_before": agreement(nets[0], session, window),
+        "corner_agreement_after": agreement(nets[1], session, window),
         "random_before": scores[0],
         "random_after": scores[1],
         "weights_before": nets[0].weights.tolist(),
