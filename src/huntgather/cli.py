@@ -49,6 +49,12 @@ app = typer.Typer(
 )
 
 
+WorldOption = Annotated[Path, typer.Option("--world", help="World file (YAML).")]
+RobotOption = Annotated[
+    Path | None, typer.Option("--robot", help="Robot file (YAML); default: the paper's.")
+]
+
+
 def _console() -> Console:
     """A console on the current stdout that never wraps lines."""
     return Console(soft_wrap=True)
@@ -56,10 +62,8 @@ def _console() -> Console:
 
 @app.command("run")
 def run_command(
-    world: Annotated[Path, typer.Option("--world", help="World file (YAML).")],
-    robot: Annotated[
-        Path | None, typer.Option("--robot", help="Robot file (YAML); default: the paper's.")
-    ] = None,
+    world: WorldOption,
+    robot: RobotOption = None,
     controller: Annotated[
         str, typer.Option("--controller", help="Preset name or controller file (YAML).")
     ] = "paper-fig2",
@@ -257,10 +261,8 @@ def _metric_text(value: object) -> str:
 
 @app.command("teach")
 def teach_command(
-    world: Annotated[Path, typer.Option("--world", help="World file (YAML).")],
-    robot: Annotated[
-        Path | None, typer.Option("--robot", help="Robot file (YAML); default: the paper's.")
-    ] = None,
+    world: WorldOption,
+    robot: RobotOption = None,
     teacher: Annotated[
         str, typer.Option("--teacher", help="demonstrator (drives like a careful person) or route.")
     ] = "demonstrator",

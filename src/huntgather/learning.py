@@ -198,17 +198,10 @@ class _OnlineLearner:
             raise ValueError(
                 f"template weights are {template.weights.shape}, learned weights {self.coef_.shape}"
             )
-        return Network(
-            template.units,
-            list(template.inputs),
-            self.coef_.copy(),
-            self.intercept_.copy(),
-            template.mask.copy(),
-            template.motors.copy(),
-            template.recurrent,
-            name if name is not None else f"{template.name or 'network'}-trained",
-            template.description,
-        )
+        net = template.copy()
+        net.weights, net.bias = self.coef_.copy(), self.intercept_.copy()
+        net.name = name if name is not None else f"{template.name or 'network'}-trained"
+        return net
 
 
 class WidrowHoff(_OnlineLearner):

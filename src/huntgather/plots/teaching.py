@@ -122,7 +122,7 @@ def draw_demonstration(
     Returns:
         The mappable of the error colours, or None.
     """
-    from huntgather.plots.trajectory import _draw_body, draw_world
+    from huntgather.plots.trajectory import _draw_body, draw_world, legend_below
 
     if colour_by not in ("error", "command", None):
         raise ValueError(f"colour_by must be 'error', 'command' or None, got {colour_by!r}")
@@ -181,16 +181,7 @@ def draw_demonstration(
                 [], [], color=colour, marker=marker, ms=8, lw=0, label=f"{label} ({len(events)})"
             )
         )
-    ax.legend(
-        handles=handles,
-        loc="upper center",
-        bbox_to_anchor=(0.5, -0.11),
-        ncol=3,
-        fontsize=6.5,
-        frameon=False,
-        handlelength=1.6,
-        columnspacing=1.0,
-    )
+    legend_below(ax, handles)
     return mappable
 
 

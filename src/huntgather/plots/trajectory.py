@@ -185,6 +185,11 @@ def draw_episode(
         _fit_limits(ax, episode, robot)
     if label:
         ax.set_title(label, fontsize=9)
+    legend_below(ax, handles)
+
+
+def legend_below(ax: Axes, handles: list) -> None:
+    """A compact legend under the axes, the same on every trajectory panel."""
     ax.legend(
         handles=handles,
         loc="upper center",
