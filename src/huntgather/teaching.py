@@ -111,6 +111,143 @@ def with_start(world: World, pose: tuple[float, float, float]) -> World:
     return World(world.config.model_copy(update={"start": start}))
 
 
+class Lesson:
+    """A teaching session that advances one 10 ms step at a time, for any driver of the keys.
+
+    `teach` drives it with a scripted teacher; the live window drives it with a person's keys.
+    Each `step` moves the robot by the given command (or, with command None, by the network's
+    own output: watching, not teaching) and, on learning steps, updates the weights online.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        robot: Robot,
+        network: Network,
+        rule: str,
+        eta: float,
+        seed: int = 0,
+        init: str = "zero",
+        record: str | os.PathLike[str] | None = None,
+        notes: dict | None = None,
+    ) -> None:
+        if not np.isfinite(eta) or eta <= 0:
+            raise ValueError(f"eta must be a finite number > 0, got {eta}")
+        self.rng = np.random.default_rng(seed)
+        # Gathered targets come back elsewhere, so the teacher always has something to show.
+        cfg = world.populate(self.rng).config.model_copy(update={"on_gather": "replace"})
+        self.world, self.robot, self.rule, self.eta, self.seed = World(cfg), robot, rule, eta, seed
+        self.template = network
+        self.learner = learner_for(network, rule, eta, init, self.rng)
+        self.table = command_table(robot, network.n_units)
+        self.index = np.array([robot.names.index(n) for n in network.inputs])
+        self.sim = Simulator(Scene.from_worlds([self.world]), robot, [self.rng])
+        self.initial = self.learner.to_network(network, name=network.name)
+        self.log: dict[str, list] = {k: [] for k in ("t", "pose", "x", "cmd", "zeta", "v")}
+        self.weights, self.bias = [self.initial.weights.copy()], [self.initial.bias.copy()]
+        self.path = [self.sim.pose[0].copy()]
+        self.previous = np.zeros(network.n_units)
+        self.outputs = np.zeros(network.n_units)
+        self.writer = None
+        if record is not None:
+            header = make_header(
+                rule=rule,
+                eta=eta,
+                inputs=input_names(network),
+                units=network.units,
+                initial_weights=self.initial.weights,
+                initial_bias=self.initial.bias,
+                mask=network.mask,
+                world=self.world.config.model_dump(mode="json", by_alias=True),
+                robot=robot.config.model_dump(mode="json"),
+                seed=seed,
+                notes={**(notes or {}), "motors": network.motors.tolist()},
+            )
+            self.writer = RecordingWriter(record, header)
+
+    def __len__(self) -> int:
+        return len(self.log["t"])
+
+    @property
+    def network(self) -> Network:
+        """The network as it is now."""
+        return self.learner.to_network(self.template, name=self.template.name)
+
+    def step(self, command: str | None, tag: str | None = None) -> bool:
+        """Advance 10 ms: teach with a command, or let the network drive (None).
+
+        Returns whether a learning sample was taken.
+        """
+        sim = self.sim
+        x = sim.sense()[0, self.index]
+        inputs = np.concatenate([x, self.previous]) if self.template.recurrent else x
+        learned = False
+        if command is None:
+            act = self.learner.coef_ @ inputs + self.learner.intercept_
+            out = (act > 0).astype(float) if self.template.threshold else act
+        else:
+            out = targets_for(self.table, command)
+            if due(sim.step_index, self.robot.config.learning_rate_hz):
+                self._learn(inputs, command, out, tag)
+                learned = True
+        self.previous = self.outputs = out
+        sim.step((self.template.motors @ out)[None])
+        self.path.append(sim.pose[0].copy())
+        return learned
+
+    def _learn(self, inputs: F64, command: str, zeta: F64, tag: str | None) -> None:
+        self.learner.partial_fit(inputs[None], zeta[None])
+        v = zeta - self.learner.errors_[-1]
+        w, b = self.learner.coef_.copy(), self.learner.intercept_.copy()
+        t, pose = self.sim.time, self.sim.pose[0].copy()
+        for key, value in zip(self.log, (t, pose, inputs, command, zeta, v), strict=True):
+            self.log[key].append(value)
+        self.weights.append(w)
+        self.bias.append(b)
+        if self.writer is not None:
+            self.writer.write(
+                {
+                    "i": len(self) - 1,
+                    "t": t,
+                    "pose": pose,
+                    "x": inputs,
+                    "command": command,
+                    "zeta": zeta,
+                    "v": v,
+                    "w": w,
+                    "b": b,
+                    **({"tag": tag} if tag else {}),
+                }
+            )
+
+    def close(self) -> None:
+        """Finish the recording, if any."""
+        if self.writer is not None:
+            self.writer.close()
+
+    def session(self) -> TeachingSession:
+        """Everything shown and learned so far."""
+        cols, units = self.template.weights.shape[1], self.template.n_units
+        return TeachingSession(
+            world=self.world,
+            initial=self.initial,
+            network=self.network,
+            rule=self.rule,
+            eta=self.eta,
+            seed=self.seed,
+            path=np.array(self.path),
+            t=np.array(self.log["t"]),
+            pose=np.array(self.log["pose"]).reshape(-1, 3),
+            x=np.array(self.log["x"]).reshape(-1, cols),
+            commands=list(self.log["cmd"]),
+            zeta=np.array(self.log["zeta"]).reshape(-1, units),
+            v=np.array(self.log["v"]).reshape(-1, units),
+            weights=np.array(self.weights),
+            bias=np.array(self.bias),
+            events=list(self.sim.events[0]),
+        )
+
+
 def teach(
     world: World,
     robot: Robot,
@@ -141,109 +278,29 @@ def teach(
         max_seconds: stop after this much simulated time even if samples remain.
         tag: a label written with every sample (e.g. "retrain").
     """
-    if not np.isfinite(eta) or eta <= 0:
-        raise ValueError(f"eta must be a finite number > 0, got {eta}")
     if samples < 0:
         raise ValueError(f"samples must be >= 0, got {samples}")
-    rng = np.random.default_rng(seed)
-    # Gathered targets come back elsewhere, so the teacher always has something to show.
-    concrete = World(world.populate(rng).config.model_copy(update={"on_gather": "replace"}))
-    learner = learner_for(network, rule, eta, init, rng)
-    table = command_table(robot, network.n_units)
-    index = np.array([robot.names.index(n) for n in network.inputs])
-    sim = Simulator(Scene.from_worlds([concrete]), robot, [rng])
-    teacher.reset(rng)
-    initial = learner.to_network(network, name=network.name)
-    writer = None
-    if record is not None:
-        header = make_header(
-            rule=rule,
-            eta=eta,
-            inputs=input_names(network),
-            units=network.units,
-            initial_weights=initial.weights,
-            initial_bias=initial.bias,
-            mask=network.mask,
-            world=concrete.config.model_dump(mode="json", by_alias=True),
-            robot=robot.config.model_dump(mode="json"),
-            seed=seed,
-            notes={
-                "teacher": type(teacher).__name__,
-                "samples": samples,
-                "motors": network.motors.tolist(),
-            },
-        )
-        writer = RecordingWriter(record, header)
-    log: dict[str, list] = {k: [] for k in ("t", "pose", "x", "cmd", "zeta", "v", "w", "b")}
-    weights, bias = [initial.weights.copy()], [initial.bias.copy()]
-    path = [sim.pose[0].copy()]
-    previous = np.zeros(network.n_units)
+    lesson = Lesson(
+        world,
+        robot,
+        network,
+        rule,
+        eta,
+        seed,
+        init,
+        record,
+        notes={"teacher": type(teacher).__name__, "samples": samples},
+    )
+    teacher.reset(lesson.rng)
     limit = np.inf if max_seconds is None else max_seconds
     try:
-        while len(log["t"]) < samples and not teacher.done and not sim.done[0]:
-            if sim.time >= limit - 1e-9:
+        while len(lesson) < samples and not teacher.done and not lesson.sim.done[0]:
+            if lesson.sim.time >= limit - 1e-9:
                 break
-            x = sim.sense()[0, index]
-            cmd = teacher.command(sim)
-            zeta = targets_for(table, cmd)
-            if due(sim.step_index, robot.config.learning_rate_hz):
-                inputs = np.concatenate([x, previous]) if network.recurrent else x
-                learner.partial_fit(inputs[None], zeta[None])
-                v = zeta - learner.errors_[-1]
-                sample = {
-                    "t": sim.time,
-                    "pose": sim.pose[0].copy(),
-                    "x": inputs,
-                    "cmd": cmd,
-                    "zeta": zeta,
-                    "v": v,
-                    "w": learner.coef_.copy(),
-                    "b": learner.intercept_.copy(),
-                }
-                for key, value in sample.items():
-                    log[key].append(value)
-                weights.append(sample["w"])
-                bias.append(sample["b"])
-                if writer is not None:
-                    writer.write(
-                        {
-                            "i": len(log["t"]) - 1,
-                            "t": sample["t"],
-                            "pose": sample["pose"],
-                            "x": inputs,
-                            "command": cmd,
-                            "zeta": zeta,
-                            "v": v,
-                            "w": sample["w"],
-                            "b": sample["b"],
-                            **({"tag": tag} if tag else {}),
-                        }
-                    )
-            previous = zeta
-            sim.step((network.motors @ zeta)[None])
-            path.append(sim.pose[0].copy())
+            lesson.step(teacher.command(lesson.sim), tag)
     finally:
-        if writer is not None:
-            writer.close()
-    n_cols = network.weights.shape[1]
-    return TeachingSession(
-        world=concrete,
-        initial=initial,
-        network=learner.to_network(network, name=network.name),
-        rule=rule,
-        eta=eta,
-        seed=seed,
-        path=np.array(path),
-        t=np.array(log["t"]),
-        pose=np.array(log["pose"]).reshape(-1, 3),
-        x=np.array(log["x"]).reshape(-1, n_cols),
-        commands=log["cmd"],
-        zeta=np.array(log["zeta"]).reshape(-1, network.n_units),
-        v=np.array(log["v"]).reshape(-1, network.n_units),
-        weights=np.array(weights),
-        bias=np.array(bias),
-        events=list(sim.events[0]),
-    )
+        lesson.close()
+    return lesson.session()
 
 
 def session_seconds(session: TeachingSession) -> float:
