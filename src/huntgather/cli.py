@@ -1,5 +1,5 @@
 """The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
-teach a network by driving it, and replay a teaching recording.
+teach a network by driving it (scripted, or live in a window), and replay a teaching recording.
 
 Bad input (a config file with a problem, a missing file, an unknown preset or experiment, a bad
 argument) ends with one red line on stderr, ``error: <message>``, and exit status 2; never a
@@ -511,6 +511,117 @@ def replay_command(
         console.print(f"wrote {controller_path} and {png_path}")
     if mismatch:
         raise typer.Exit(1)
+
+
+#: The world `drive` opens without --world: a 4 m room with a little furniture and two balls.
+DRIVE_WORLD = {
+    "name": "drive-room",
+    "arena": {"width": 4.0, "height": 4.0},
+    "obstacles": [
+        {"shape": "polygon", "points": [[1.5, 1.7], [2.3, 1.7], [2.3, 2.3], [1.5, 2.3]]},
+        {"shape": "disc", "x": 3.3, "y": 3.2, "radius": 0.25},
+        {"shape": "disc", "x": 0.8, "y": 3.0, "radius": 0.15},
+        {"shape": "segment", "from": [2.8, 0.0], "to": [2.8, 1.2]},
+    ],
+    "targets": [{"x": 3.4, "y": 0.6}, {"x": 1.8, "y": 1.2}],
+    "start": {"x": 0.5, "y": 0.5, "heading_deg": 45},
+}
+DRIVE_MODES = ("teach", "watch")
+
+
+@app.command("drive")
+def drive_command(
+    world: Annotated[
+        Path | None,
+        typer.Option("--world", help="World file (YAML); default: a small furnished room."),
+    ] = None,
+    robot: RobotOption = None,
+    controller: Annotated[
+        str | None,
+        typer.Option(
+            "--controller",
+            help="Preset or controller file to continue teaching; default: a zero network.",
+        ),
+    ] = None,
+    rule: Annotated[
+        str, typer.Option("--rule", help="widrow-hoff (linear units) or perceptron (threshold).")
+    ] = "widrow-hoff",
+    eta: Annotated[
+        float | None,
+        typer.Option("--eta", help="Learning rate; default: the paper's (0.01 / 0.5)."),
+    ] = None,
+    record: Annotated[
+        Path | None,
+        typer.Option("--record", help="Recording to write; default ./teaching-<UTC time>.jsonl."),
+    ] = None,
+    no_record: Annotated[
+        bool, typer.Option("--no-record", help="Do not write a recording.")
+    ] = False,
+    bindings: Annotated[
+        Path | None,
+        typer.Option("--bindings", help="Key and joystick bindings (YAML) over the defaults."),
+    ] = None,
+    max_seconds: Annotated[
+        float | None,
+        typer.Option("--max-seconds", help="Stop after this many simulated seconds."),
+    ] = None,
+    mode: Annotated[
+        str, typer.Option("--mode", help="Start in teach (you drive) or watch (it drives).")
+    ] = "teach",
+) -> None:
+    """Open the live window: drive the robot with keys or a joystick while the network learns."""
+    from huntgather.live.controls import default_bindings, load_bindings
+    from huntgather.live.session import LiveSession, default_recording_path
+    from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
+
+    rule = _choice("--rule", rule, list(RULES))
+    mode = _choice("--mode", mode, DRIVE_MODES)
+    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
+    if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
+        raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
+    if no_record and record is not None:
+        raise ValueError("give --record FILE or --no-record, not both")
+    if not no_record:
+        record = default_recording_path(Path.cwd()) if record is None else record
+        if record.exists():
+            raise ValueError(
+                f"--record {record}: already exists; refusing to overwrite a recording"
+            )
+    keys = default_bindings() if bindings is None else load_bindings(bindings)
+    w = load_world(DRIVE_WORLD if world is None else world)
+    r = load_robot(robot)
+    if controller is not None:
+        net = load_controller(controller)
+    else:
+        net = Network(RULES[rule][0], list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
+    missing = [n for n in net.inputs if n not in r.names]
+    if missing:
+        raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")
+    net.name = net.name or f"taught-{rule}"
+
+    from huntgather.live.render import Renderer
+
+    try:
+        open_window(Renderer.DEFAULT_SIZE)
+    except NoDisplay as exc:
+        _fail(str(exc))
+    try:
+        if record is not None:
+            record.parent.mkdir(parents=True, exist_ok=True)
+        session = LiveSession(w, r, net, rule, eta, init="network", record=record, mode=mode)
+    except BaseException:
+        pygame_quit()
+        raise
+    stats = run_window(session, keys, max_seconds=max_seconds)
+    console = _console()
+    console.print(
+        f"{stats['sim_seconds']:.1f} s simulated in {stats['wall_seconds']:.1f} s "
+        f"({stats['fps']:.0f} frames/s, realtime x{stats['realtime_factor']:.2f}); "
+        f"{session.samples} samples, gathered {session.gathered}, "
+        f"collisions {session.collisions}"
+    )
+    if session.recording is not None:
+        console.print(f"recording: {session.recording}")
 
 
 def _fail(message: str) -> None:

@@ -1,0 +1,295 @@
+"""The state behind the live teaching window: what it shows and what its controls change.
+
+No drawing happens here (and no pygame): the window reads these attributes every frame and
+calls :meth:`LiveSession.advance` with the command of the keys held and the real time passed.
+
+Modes:
+    teach: the person's command drives the robot and teaches the network online. With no
+        drive key held the robot is held still and nothing is learned: idle time teaches
+        nothing (a person who presses nothing is not showing "stand still"; press stop,
+        Space by default, to teach that).
+    watch: the network drives and nothing is learned; while take-over is held with a drive
+        key, the person's command drives and teaches instead (HG-DAgger), recorded with the
+        tag "takeover".
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import deque
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.commands import targets_for
+from huntgather.config import dump_controller_config
+from huntgather.network import Network
+from huntgather.presets import load_controller as _load_network
+from huntgather.robot import DT, Robot
+from huntgather.teaching import Lesson
+from huntgather.world import World
+
+__all__ = [
+    "ERROR_WINDOW",
+    "MAX_CATCH_UP",
+    "MODES",
+    "SPEEDS",
+    "LiveSession",
+    "default_recording_path",
+]
+
+F64 = NDArray[np.float64]
+MODES = ("teach", "watch")
+SPEEDS = (0.25, 1.0, 4.0)
+#: Samples kept in the error trace.
+ERROR_WINDOW = 600
+#: Most simulated seconds one call of `advance` runs, so a stalled window does not run away.
+MAX_CATCH_UP = 0.25
+TAKEOVER_TAG = "takeover"
+
+
+def default_recording_path(directory: str | os.PathLike[str] = ".") -> Path:
+    """A timestamped recording file name: ``teaching-YYYYMMDDTHHMMSSZ.jsonl`` (UTC)."""
+    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    return Path(directory) / f"teaching-{stamp}.jsonl"
+
+
+def _numbered(path: Path, n: int) -> Path:
+    """``run.jsonl`` with n = 2 -> ``run-2.jsonl``."""
+    return path.with_name(f"{path.stem}-{n}{path.suffix}")
+
+
+class LiveSession:
+    """A live teaching session: a :class:`Lesson` plus mode, pause, speed and take-over."""
+
+    def __init__(
+        self,
+        world: World,
+        robot: Robot,
+        network: Network,
+        rule: str,
+        eta: float,
+        seed: int = 0,
+        init: str = "network",
+        record: str | os.PathLike[str] | None = None,
+        mode: str = "teach",
+    ) -> None:
+        if mode not in MODES:
+            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
+        self._record_base = None if record is None else Path(record)
+        self._record_count = 1
+        self.lesson = Lesson(
+            world, robot, network, rule, eta, seed, init, self._record_base, notes=_NOTES
+        )
+        self._recording = self._record_base
+        self.mode = mode
+        self.paused = False
+        self.speed = 1.0
+        self.takeover = False
+        self.command: str | None = None
+        self.errors: deque[float] = deque(maxlen=ERROR_WINDOW)
+        self._carry = 0.0
+        self._path = np.zeros((0, 3))
+
+    # ------------------------------------------------------------------ what is shown
+    @property
+    def world(self) -> World:
+        """The concrete world taught in (random objects placed from the seed)."""
+        return self.lesson.world
+
+    @property
+    def sim(self):
+        """The simulator (engine.Simulator) of the current lesson."""
+        return self.lesson.sim
+
+    @property
+    def network(self) -> Network:
+        """The network as it is now."""
+        return self.lesson.network
+
+    @property
+    def readings(self) -> F64:
+        """Robot 0's current sensor readings, (sensors,)."""
+        return self.lesson.sim.readings[0]
+
+    @property
+    def outputs(self) -> F64:
+        """The unit outputs of the last step, (units,)."""
+        return np.asarray(self.lesson.outputs, dtype=float)
+
+    @property
+    def targets(self) -> F64 | None:
+        """The targets zeta of the command applied last step; None when no command was."""
+        return None if self.command is None else targets_for(self.lesson.table, self.command)
+
+    @property
+    def samples(self) -> int:
+        """Learning samples taken so far."""
+        return len(self.lesson)
+
+    @property
+    def gathered(self) -> int:
+        return int(self.lesson.sim.gathered[0])
+
+    @property
+    def collisions(self) -> int:
+        return int(self.lesson.sim.collisions[0])
+
+    @property
+    def time(self) -> float:
+        """Simulated seconds since the (last) start."""
+        return self.lesson.sim.time
+
+    @property
+    def path(self) -> F64:
+        """The axle pose at every step so far, (steps + 1, 3) (extended incrementally)."""
+        poses = self.lesson.path
+        if len(self._path) < len(poses):
+            self._path = np.concatenate([self._path, np.array(poses[len(self._path) :])])
+        return self._path
+
+    @property
+    def recording(self) -> Path | None:
+        """The recording file being written, or None."""
+        return self._recording
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, command: str | None, takeover: bool = False) -> bool:
+        """One 10 ms step with the command of the keys held; returns whether it learned."""
+        self.takeover = bool(takeover)
+        if self.paused:
+            return False
+        lesson = self.lesson
+        n = len(lesson)
+        if self.mode == "teach":
+            if command is None:
+                self._hold_still()
+            else:
+                lesson.step(command)
+        elif self.takeover and command is not None:
+            lesson.step(command, TAKEOVER_TAG)
+        else:
+            command = None
+            lesson.step(None)
+        self.command = command
+        learned = len(lesson) > n
+        if learned:
+            zeta, v = lesson.log["zeta"][-1], lesson.log["v"][-1]
+            self.errors.append(float(np.abs(zeta - v).sum()))
+        return learned
+
+    def _hold_still(self) -> None:
+        """A step with the motors off and no sample: idle time teaches nothing."""
+        lesson = self.lesson
+        stop = np.zeros(lesson.template.n_units)
+        lesson.sim.sense()
+        lesson.previous = lesson.outputs = stop
+        lesson.sim.step(np.zeros((1, 2)))
+        lesson.path.append(lesson.sim.pose[0].copy())
+
+    def advance(self, real_seconds: float, command: str | None, takeover: bool = False) -> int:
+        """Run the steps that real_seconds at the current speed make; returns steps run.
+
+        The fraction of a step left over is carried to the next call; at most
+        MAX_CATCH_UP simulated seconds run per call. Paused: nothing runs.
+        """
+        self.takeover = bool(takeover)
+        if self.paused:
+            return 0
+        if not math.isfinite(real_seconds) or real_seconds < 0:
+            raise ValueError(f"real_seconds must be a finite number >= 0, got {real_seconds}")
+        due = self._carry + real_seconds * self.speed / DT
+        limit = round(MAX_CATCH_UP / DT)
+        steps = int(due + 1e-9)
+        if steps >= limit:
+            steps, self._carry = limit, 0.0
+        else:
+            self._carry = max(due - steps, 0.0)
+        for _ in range(steps):
+            self.step(command, takeover)
+        return steps
+
+    # ------------------------------------------------------------------ controls
+    def set_mode(self, mode: str) -> None:
+        if mode not in MODES:
+            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        self.mode = mode
+
+    def toggle_mode(self) -> str:
+        """Switch teach <-> watch; returns the new mode."""
+        self.set_mode("watch" if self.mode == "teach" else "teach")
+        return self.mode
+
+    def toggle_pause(self) -> bool:
+        """Pause or resume; returns whether paused now."""
+        self.paused = not self.paused
+        self._carry = 0.0
+        return self.paused
+
+    def set_speed(self, speed: float) -> None:
+        """Simulation speed: 0.25, 1 or 4 times real time."""
+        if speed not in SPEEDS:
+            raise ValueError(f"speed must be one of 0.25, 1, 4, got {speed!r}")
+        self.speed = float(speed)
+
+    def _restart(self, network: Network) -> None:
+        """A new lesson from the same world and seed, starting from the network's weights."""
+        record = None
+        if self._record_base is not None:
+            n = self._record_count + 1
+            while _numbered(self._record_base, n).exists():
+                n += 1
+            record = _numbered(self._record_base, n)
+        lesson = Lesson(
+            self._world,
+            self.robot,
+            network,
+            self.rule,
+            self.eta,
+            self.seed,
+            "network",
+            record,
+            notes=_NOTES,
+        )  # built before the old one is closed: a bad network leaves the session as it was
+        if record is not None:
+            self._record_count = n
+        self.lesson.close()
+        self.lesson, self._recording = lesson, record
+        self.command = None
+        self.errors.clear()
+        self._carry = 0.0
+        self._path = np.zeros((0, 3))
+
+    def reset(self) -> None:
+        """Start again from the world's start, keeping the weights learned so far.
+
+        When recording, the new run goes to a new file: ``<name>-2.jsonl``, ``-3``, ...
+        """
+        self._restart(self.network)
+
+    def save_controller(self, path: str | os.PathLike[str]) -> Path:
+        """Write the current network as a controller YAML file; returns its path."""
+        target = Path(path)
+        dump_controller_config(self.network.to_config(), target)
+        return target
+
+    def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
+        """Replace the network by a preset or controller file and restart the lesson from it.
+
+        Raises:
+            ConfigError: the file or preset name is unusable.
+            ValueError: the rule cannot train this network (e.g. widrow-hoff on threshold
+                units); the session is then left as it was.
+        """
+        self._restart(_load_network(source))
+
+    def close(self) -> None:
+        """Finish the recording, if any."""
+        self.lesson.close()
+
+
+_NOTES = {"driver": "live"}

@@ -1,0 +1,243 @@
+"""The live window: a thin pygame loop around a LiveSession.
+
+Each frame reads the events (mode keys, joystick buttons, joysticks coming and going), the held
+keys and the joystick's axes, turns them into a command through the bindings, advances the
+session by the real time that passed, and draws. Everything else lives in `controls` (keys to
+commands), `session` (the simulation and learning) and `render` (the drawing).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any, Protocol
+
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+import pygame
+
+from huntgather.live.controls import command_from_axes, command_from_keys, help_lines
+from huntgather.live.render import Renderer
+
+HEADLESS_DRIVERS = ("dummy", "offscreen")
+SPEEDS = {"speed-0.25": 0.25, "speed-1": 1.0, "speed-4": 4.0}
+#: How long a status message (e.g. "saved ...") stays on screen, wall seconds.
+MESSAGE_SECONDS = 4.0
+
+
+class NoDisplay(RuntimeError):
+    """There is no display to open a window on."""
+
+
+class Joystick(Protocol):
+    """What the loop reads from a joystick (pygame's, or a test's stand-in)."""
+
+    def get_name(self) -> str: ...
+    def get_numaxes(self) -> int: ...
+    def get_axis(self, i: int) -> float: ...
+    def get_numbuttons(self) -> int: ...
+    def get_button(self, i: int) -> bool: ...
+
+
+def open_window(size: tuple[int, int], title: str = "huntgather drive") -> pygame.Surface:
+    """Open (or reuse) the window; NoDisplay with one clear line when there is no display."""
+    driver = os.environ.get("SDL_VIDEODRIVER", "").strip().lower()
+    has_display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    if sys.platform.startswith("linux") and driver not in HEADLESS_DRIVERS and not has_display:
+        raise NoDisplay(
+            "no display: DISPLAY and WAYLAND_DISPLAY are not set "
+            "(set SDL_VIDEODRIVER=dummy to run headless)"
+        )
+    try:
+        pygame.display.init()
+        surface = pygame.display.get_surface()
+        if surface is None or surface.get_size() != tuple(size):
+            surface = pygame.display.set_mode(size)
+        pygame.display.set_caption(title)
+    except pygame.error as exc:
+        pygame.display.quit()
+        raise NoDisplay(f"no display: {exc}") from None
+    return surface
+
+
+def pygame_quit() -> None:
+    """Close the window and shut pygame down (safe to call more than once)."""
+    pygame.quit()
+
+
+def _saved_path(session) -> Path:
+    """controller-<UTC time>.yaml beside the recording, or in the working directory."""
+    recording = getattr(session, "recording", None)
+    where = Path(recording).parent if recording else Path.cwd()
+    return where / f"controller-{datetime.now(UTC).strftime('%Y%m%dT%H%M%SZ')}.yaml"
+
+
+def _key_reader(bindings) -> Callable[[], set[str]]:
+    """Held keys, as pygame.key.name spells them, among the keys the bindings use."""
+    codes: dict[str, int] = {}
+    for name in {*bindings.drive, *bindings.mode}:
+        try:
+            codes[name] = pygame.key.key_code(name)
+        except (ValueError, pygame.error):
+            continue  # not a single key (e.g. a chord): only usable as a key press
+
+    def pressed() -> set[str]:
+        state = pygame.key.get_pressed()
+        return {name for name, code in codes.items() if state[code]}
+
+    return pressed
+
+
+def _first_joystick() -> Joystick | None:
+    try:
+        pygame.joystick.init()
+        if pygame.joystick.get_count():
+            return pygame.joystick.Joystick(0)
+    except pygame.error:
+        pass
+    return None
+
+
+def _action(event: pygame.event.Event, bindings) -> str | None:
+    """The window action an event asks for, if any."""
+    if event.type == pygame.QUIT:
+        return "quit"
+    if event.type == pygame.KEYDOWN:
+        name = pygame.key.name(event.key)
+        if getattr(event, "mod", 0) & pygame.KMOD_CTRL and f"ctrl+{name}" in bindings.mode:
+            return bindings.mode[f"ctrl+{name}"]
+        return bindings.mode.get(name)
+    if event.type == pygame.JOYBUTTONDOWN:
+        return bindings.joystick.buttons.get(event.button)
+    return None
+
+
+def _apply(action: str, session, renderer: Renderer) -> None:
+    """Carry out a pressed action (quit and the held take-over are the loop's)."""
+    if action in ("teach", "watch"):
+        session.set_mode(action)
+    elif action == "toggle-mode":
+        session.toggle_mode()
+    elif action == "pause":
+        session.toggle_pause()
+    elif action == "reset":
+        session.reset()
+    elif action in SPEEDS:
+        session.set_speed(SPEEDS[action])
+    elif action == "help":
+        renderer.show_help = not renderer.show_help
+    elif action == "save":
+        renderer.message = f"saved {session.save_controller(_saved_path(session))}"
+
+
+def _stick_input(stick: Joystick, bindings, buttons: list[int]) -> tuple[str | None, bool]:
+    """The joystick's command (axes through the dead zone) and whether take-over is held."""
+    js = bindings.joystick
+    n_axes, n_buttons = stick.get_numaxes(), stick.get_numbuttons()
+    x = stick.get_axis(js.turn_axis) if js.turn_axis < n_axes else 0.0
+    y = stick.get_axis(js.forward_axis) if js.forward_axis < n_axes else 0.0
+    held = any(stick.get_button(b) for b in buttons if b < n_buttons)
+    return command_from_axes(x, y, bindings), held
+
+
+def run_window(
+    session,
+    bindings,
+    max_seconds: float | None = None,
+    fps: int = 60,
+    clock: Any = None,
+    on_frame: Callable[[int, Any, pygame.Surface], Any] | None = None,
+    pressed: Callable[[], Iterable[str]] | None = None,
+    joystick: Joystick | bool | None = True,
+    renderer: Renderer | None = None,
+) -> dict[str, float]:
+    """Run the window until quit (or max_seconds of simulated time); returns frame statistics.
+
+    The session is closed and pygame shut down however the loop ends.
+
+    Args:
+        session: a LiveSession.
+        bindings: controls.Bindings.
+        max_seconds: stop after this much simulated time; None: only on quit.
+        fps: frame rate cap.
+        clock: anything with pygame.time.Clock's `tick(fps) -> milliseconds` (tests pass a fake
+            one for exact steps); default a pygame clock.
+        on_frame: called after each frame as on_frame(frame_number, session, surface); a return
+            value of False stops the loop.
+        pressed: returns the names of the keys held now; default: pygame.key.get_pressed.
+        joystick: a joystick (or stand-in) to read; True: the first one pygame finds, and any
+            plugged in later; None: none.
+        renderer: the Renderer to draw with; default one for the session's world and robot.
+
+    Returns:
+        {frames, sim_seconds, wall_seconds, fps, realtime_factor}.
+    """
+    frames, sim_seconds, started = 0, 0.0, time.perf_counter()
+    try:
+        renderer = renderer or Renderer(session.world, session.robot)
+        screen = open_window(renderer.size)  # no pygame.init(): the mixer is not wanted
+        renderer.help = help_lines(bindings)
+        help_keys = [k for k, a in bindings.mode.items() if a == "help"]
+        renderer.hint = f"{help_keys[0]}: help" if help_keys else ""
+        held_keys = pressed or _key_reader(bindings)
+        hot_plug = joystick is True
+        stick = _first_joystick() if hot_plug else joystick or None
+        takeover_keys = {k for k, a in bindings.mode.items() if a == "takeover"}
+        takeover_buttons = [b for b, a in bindings.joystick.buttons.items() if a == "takeover"]
+        clock = clock or pygame.time.Clock()
+        clock.tick(fps)
+        message, message_until = "", 0.0
+        while True:
+            actions = []
+            for event in pygame.event.get():
+                if hot_plug and event.type == pygame.JOYDEVICEADDED and stick is None:
+                    stick = pygame.joystick.Joystick(event.device_index)
+                elif hot_plug and event.type == pygame.JOYDEVICEREMOVED and stick is not None:
+                    stick = _first_joystick()
+                actions.append(_action(event, bindings))
+            if "quit" in actions:
+                break
+            for action in filter(None, actions):
+                _apply(action, session, renderer)
+            if renderer.message != message:  # a new status line: show it for a while
+                message, message_until = renderer.message, time.perf_counter() + MESSAGE_SECONDS
+            elif message and time.perf_counter() > message_until:
+                renderer.message = message = ""
+
+            keys = set(held_keys())
+            command, takeover = command_from_keys(keys, bindings), bool(keys & takeover_keys)
+            if stick is not None:
+                stick_command, stick_takeover = _stick_input(stick, bindings, takeover_buttons)
+                command = command or stick_command  # the keyboard wins over the joystick
+                takeover = takeover or stick_takeover
+            renderer.joystick = stick.get_name() if stick is not None else None
+
+            real_dt = clock.tick(fps) / 1000.0
+            if max_seconds is not None:
+                real_dt = min(real_dt, (max_seconds - sim_seconds) / session.speed)
+            sim_seconds += session.advance(max(real_dt, 0.0), command, takeover) * session.sim.dt
+
+            screen.blit(renderer.frame(session), (0, 0))
+            pygame.display.flip()
+            frames += 1
+            if on_frame is not None and on_frame(frames, session, screen) is False:
+                break
+            if max_seconds is not None and sim_seconds >= max_seconds - 1e-9:
+                break
+    finally:
+        wall = time.perf_counter() - started
+        try:
+            session.close()
+        finally:
+            pygame.quit()
+    return {
+        "frames": frames,
+        "sim_seconds": round(sim_seconds, 6),
+        "wall_seconds": round(wall, 6),
+        "fps": frames / wall if wall > 0 else 0.0,
+        "realtime_factor": sim_seconds / wall if wall > 0 else 0.0,
+    }
