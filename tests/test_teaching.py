@@ -229,3 +229,26 @@ def test_command_tables_for_one_and_two_units_per_motor():
 def test_bad_teaching_arguments_are_refused(rule, eta, match):
     with pytest.raises(ValueError, match=match):
         teach(arena(), ROBOT, blank("linear"), RouteFollower(SQUARE), rule, eta, 10)
+
+
+def test_a_demonstrator_steering_by_the_beams_turns_to_the_side_that_reads_more():
+    world = hg.load_world(
+        {
+            "arena": {"width": 6.0, "height": 4.0},
+            "walls": False,
+            "targets": [{"x": 1.8, "y": 2.3}],
+            "start": {"x": 1.0, "y": 2.0, "heading_deg": 0},
+        }
+    )
+    s = teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        Demonstrator(ROBOT, steer_by_beams=True),
+        "widrow-hoff",
+        0.01,
+        200,
+    )
+    left_only = (s.x[:, 2] > s.x[:, 3] + 0.05) & (s.x[:, 3] == 0)
+    assert left_only.any()
+    assert all(c == "left" for c in np.array(s.commands)[left_only])

@@ -16,8 +16,8 @@ import numpy as np
 
 from huntgather.config import RobotConfig, SensorConfig
 from huntgather.engine import Simulator
-from huntgather.robot import DT, Robot
-from huntgather.sensors import sensor_distances
+from huntgather.robot import DT, TARGET, Robot
+from huntgather.sensors import readings_from_distances, sensor_distances
 
 #: Probe beams a demonstrator "sees" with: 15° wide, every 15° from -90° to +90°, range 1 m.
 PROBE_ANGLES = np.arange(-90, 91, 15)
@@ -65,6 +65,9 @@ class Demonstrator:
         slow_gap: closer than this, close in by tapping forward and stop (m); 0: never.
         aim: turn towards a target only when it is further off the heading than this (rad);
             the sensors' beams overlap over +-15 deg, so nearer the middle both see it alike.
+        steer_by_beams: steer towards a target by what the robot's own two target beams read
+            (turn to the side that reads more), as a person watching the sensor display would;
+            the keys then follow the readings exactly, which a single layer can learn.
         prefer: "left", "right" or None: the side chosen when both are about as clear, and by
             how much it is favoured (`bias`: 0.3 counts the preferred side 30 % clearer).
         explore_every: mean seconds between exploratory turns in open space (0: never; open
@@ -77,6 +80,7 @@ class Demonstrator:
     stop_gap: float = 0.1
     slow_gap: float = 0.0
     aim: float = np.radians(20)
+    steer_by_beams: bool = False
     prefer: str | None = None
     bias: float = 0.3
     explore_every: float = 0.0
@@ -112,7 +116,10 @@ class Demonstrator:
             bearing, gap = target
             if gap <= self.stop_gap:
                 return "stop"
-            if abs(bearing) > self.aim:
+            side = self._target_side(sim) if self.steer_by_beams else None
+            if side is not None:
+                return side
+            if not self.steer_by_beams and abs(bearing) > self.aim:
                 return "left" if bearing > 0 else "right"
             if gap < self.slow_gap and self.slow_gap > self.stop_gap:
                 # Close in gently, tapping forward and stop: forward for a share of each
@@ -148,6 +155,23 @@ class Demonstrator:
         elif self.prefer == "right":
             right *= favour
         return "left" if left >= right else "right"
+
+    def _target_side(self, sim: Simulator) -> str | None:
+        """'left' or 'right' if one target beam reads clearly more than the other, else None."""
+        dist = sensor_distances(
+            sim.scene, self.robot, sim.pose[:1], sim.time, sim.targets, sim.present
+        )
+        read = readings_from_distances(self.robot, dist)[0]
+        kind = self.robot.kind
+        beams = np.flatnonzero(kind == TARGET)
+        if beams.size != 2:
+            return None
+        left, right = read[beams[0]], read[beams[1]]
+        if left > right + 0.05:
+            return "left"
+        if right > left + 0.05:
+            return "right"
+        return None
 
     def _target_in_view(self, sim: Simulator) -> tuple[float, float] | None:
         """Bearing (from the heading) and gap to the nearest target the sensors could see."""
