@@ -643,3 +643,60 @@ def main(argv: list[str] | None = None) -> None:
 
 if __name__ == "__main__":
     main()
+
+
+@app.command("robot")
+def robot_command(
+    port: Annotated[
+        str | None,
+        typer.Option("--port", help="Serial port of the robot board, e.g. /dev/ttyUSB0."),
+    ] = None,
+    udp: Annotated[
+        str | None, typer.Option("--udp", help="HOST:PORT of a robot board on UDP.")
+    ] = None,
+    controller: Annotated[
+        str, typer.Option("--controller", help="Preset name or controller file (YAML).")
+    ] = "paper-fig2",
+    robot: RobotOption = None,
+    seconds: Annotated[float, typer.Option("--seconds", help="Seconds to drive.")] = 60.0,
+    rate_hz: Annotated[float, typer.Option("--rate-hz", help="Control ticks per second.")] = 8.0,
+    baud: Annotated[int, typer.Option("--baud", help="Serial baud rate.")] = 115200,
+    local_port: Annotated[
+        int, typer.Option("--local-port", help="Local UDP port to listen on; 0: any.")
+    ] = 0,
+) -> None:
+    """Drive a real robot with a network over the line protocol (docs/protocol.md)."""
+    from huntgather.bridge import SerialLink, UdpLink, drive_loop, parse_udp_address
+
+    if (port is None) == (udp is None):
+        raise ValueError("give exactly one of --port DEV and --udp HOST:PORT")
+    if not seconds > 0:
+        raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
+    if not (math.isfinite(rate_hz) and rate_hz > 0):
+        raise ValueError(f"--rate-hz: expected a number > 0, got {rate_hz:g}")
+    r, net = load_robot(robot), load_controller(controller)
+    unknown = [n for n in net.inputs if n not in r.names]
+    if unknown:
+        raise ValueError(f"controller input {unknown[0]!r} is not a sensor of this robot")
+    if udp is not None:
+        host, udp_port = parse_udp_address(udp)
+        link = UdpLink(host, udp_port, local_port=local_port, names=r.names)
+        where = f"udp {host}:{udp_port}"
+    else:
+        link = SerialLink(port, baud=baud, names=r.names)
+        where = f"serial {port}"
+    try:
+        counters = drive_loop(link, net, seconds, rate_hz=rate_hz)
+    finally:
+        link.close()
+    stats = link.stats()
+    console = _console()
+    console.print(
+        f"{net.name or controller} on {where}: {counters['ticks']} ticks, "
+        f"{counters['frames']} frames used, {counters['commands']} motor commands, "
+        f"{counters['stale']} ticks without a new frame"
+    )
+    rejected = ", ".join(f"{k} {v}" for k, v in stats["rejected"].items()) or "none"
+    console.print(f"frames accepted {stats['accepted']}, rejected: {rejected}")
+    for event in stats["events"]:
+        console.print(event)

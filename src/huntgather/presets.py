@@ -26,6 +26,21 @@ UNKNOWN_PRESET = "unknown preset or controller file {name!r}"
 FIG2_WEIGHTS = [[0.0, -1.0, -1.05, 0.0], [-1.2, 0.0, 0.0, -1.05]]
 #: Fig 4b: stronger inhibitory target connections plus crossed excitatory ones.
 FIG4B_WEIGHTS = [[0.0, -1.0, -3.0, 1.9], [-1.2, 0.0, 1.9, -3.0]]
+#: The real robot's vision outputs (robots/corgi.yaml), the inputs of the Fig 7 networks.
+CORGI_INPUTS = ["obstacle_left", "obstacle_right", "ball_left", "ball_right"]
+#: Fig 7: units [left forward, left reverse, right forward, right reverse] drive two motors.
+CORGI_MOTORS = [[1.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0]]
+#: A hand-wired Fig 7 network: forward units on (bias 0.5) unless an obstacle on the other
+#: side (-2) or a ball on their own side (-1) turns them off; a reverse unit (bias -0.5)
+#: comes on with an obstacle on the other side (+1). One obstacle output spins the robot
+#: away (inner wheel reversed), both back it up; a ball on one side turns it that way, on
+#: both halts it.
+CORGI_HANDWIRED = [
+    [0.0, -2.0, -1.0, 0.0],
+    [0.0, 1.0, 0.0, 0.0],
+    [-2.0, 0.0, 0.0, -1.0],
+    [1.0, 0.0, 0.0, 0.0],
+]
 
 
 def _net(name: str, description: str, units: str, weights, bias, **kw: Any) -> Network:
@@ -122,6 +137,28 @@ def _presets() -> dict[str, Network]:
             [1.0, 1.0, 3.9],
             recurrent=True,
             motors=[[1.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
+        ),
+        _net(
+            "corgi-fig7",
+            "Fig 7, the real robot CORGI: four threshold units (forward and reverse for each "
+            "motor) on the four vision outputs, zero weights, ready to be taught with the "
+            "Perceptron rule; motors [[1, -1, 0, 0], [0, 0, 1, -1]] are fixed",
+            "threshold",
+            np.zeros((4, 4)),
+            np.zeros(4),
+            inputs=CORGI_INPUTS,
+            motors=CORGI_MOTORS,
+        ),
+        _net(
+            "corgi-handwired",
+            "Fig 7 hand-wired (§4 'initial investigations'): an obstacle on one side spins "
+            "CORGI away with the inner wheel reversed, on both it backs up; a ball on one side "
+            "turns it that way, on both it halts",
+            "threshold",
+            CORGI_HANDWIRED,
+            [0.5, -0.5, 0.5, -0.5],
+            inputs=CORGI_INPUTS,
+            motors=CORGI_MOTORS,
         ),
     ]
     return {n.name: n for n in nets}

@@ -8,10 +8,12 @@ from __future__ import annotations
 import difflib
 from types import ModuleType
 
-from huntgather.experiments import fig1, fig2, fig3, fig4, fig5, fig6, study
+from huntgather.experiments import corgi, fig1, fig2, fig3, fig4, fig5, fig6, study
 from huntgather.experiments.base import Progress, Section
 
-EXPERIMENTS: dict[str, ModuleType] = {m.KEY: m for m in (fig1, fig2, fig3, fig4, fig5, fig6, study)}
+EXPERIMENTS: dict[str, ModuleType] = {
+    m.KEY: m for m in (fig1, fig2, fig3, fig4, fig5, fig6, study, corgi)
+}
 """Every experiment, by key, in the paper's order."""
 
 

@@ -1,0 +1,336 @@
+"""Links to a real robot board: a serial port (pyserial) or UDP, both `RobotIO`.
+
+A background thread reads lines, parses them (`FrameTracker`) and keeps the latest valid
+sensor frame; bad lines are counted, never raised into the control loop. `write_motors` sends
+``M`` lines with increasing sequence numbers. A `Watchdog` stops the motors (``STOP``) when no
+valid frame has arrived for its timeout, and motor commands are held back until frames resume.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import select
+import socket
+import threading
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from huntgather.bridge.io import wall_sleep_until
+from huntgather.bridge.protocol import (
+    SEQ_MODULUS,
+    FrameTracker,
+    SensorFrame,
+    encode_heartbeat,
+    encode_motors,
+    encode_stop,
+    split_lines,
+)
+
+log = logging.getLogger("huntgather.bridge")
+
+#: How often the reader thread wakes to check the watchdog, seconds.
+POLL = 0.01
+
+
+@dataclass
+class Watchdog:
+    """Trips when no valid frame has been fed for `timeout` seconds.
+
+    Attributes:
+        timeout: seconds of quiet allowed.
+        last_feed: clock time of the last valid frame (or of the start).
+        tripped: whether the motors are stopped because the link is quiet.
+    """
+
+    timeout: float = 0.3
+    last_feed: float = 0.0
+    tripped: bool = False
+
+    def feed(self, now: float) -> bool:
+        """A valid frame arrived; True if this ends a quiet spell."""
+        self.last_feed = now
+        resumed, self.tripped = self.tripped, False
+        return resumed
+
+    def check(self, now: float) -> float | None:
+        """The quiet time if the watchdog trips now, else None (it trips once per quiet spell)."""
+        quiet = now - self.last_feed
+        if not self.tripped and quiet >= self.timeout:
+            self.tripped = True
+            return quiet
+        return None
+
+
+class LineLink:
+    """The shared machinery of a line-protocol link; subclasses move the bytes.
+
+    Attributes:
+        names: sensor names of the readings (None if unknown).
+        tracker: frame acceptance and rejection counts.
+        watchdog: the quiet-link rule.
+        events: what the watchdog did, as text ("watchdog: link quiet for 0.31 s, motors
+            stopped", "watchdog: frames resumed").
+        sent: counts of lines sent by kind (M, STOP, H) and motor commands held back.
+    """
+
+    def __init__(
+        self,
+        names: Sequence[str] | None = None,
+        timeout: float = 0.3,
+        heartbeat: float | None = None,
+    ) -> None:
+        if not timeout > 0:
+            raise ValueError(f"watchdog timeout must be > 0, got {timeout:g}")
+        self.names = None if names is None else list(names)
+        self.tracker = FrameTracker(n_readings=None if names is None else len(self.names))
+        self.watchdog = Watchdog(timeout, self.clock())
+        self.heartbeat = heartbeat
+        self.events: list[str] = []
+        self.sent = {"M": 0, "STOP": 0, "H": 0, "held_back": 0}
+        self.read_errors = 0
+        self._frame: SensorFrame | None = None
+        self._seq = 0
+        self._hb_seq = 0
+        self._last_hb = float("-inf")
+        self._lock = threading.Lock()
+        self._send_lock = threading.Lock()
+        self._stop = threading.Event()
+        self._closed = False
+        self._thread = threading.Thread(target=self._run, name=type(self).__name__, daemon=True)
+
+    def _start(self) -> None:
+        self.watchdog.last_feed = self.clock()
+        self._thread.start()
+
+    # ------------------------------------------------------------ transport
+    def _send(self, data: bytes) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _receive(self, timeout: float) -> bytes | None:  # pragma: no cover - abstract
+        """Bytes that arrived within timeout (b"" or None if none)."""
+        raise NotImplementedError
+
+    def _release(self) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _lines(self, data: bytes) -> Sequence[bytes]:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    # --------------------------------------------------------------- thread
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            try:
+                data = self._receive(POLL)
+            except Exception as exc:  # a broken port must not kill the watchdog
+                self.read_errors += 1
+                log.debug("read error: %s", exc)
+                data = None
+                time.sleep(POLL)
+            now = self.clock()
+            for line in self._lines(data) if data else ():
+                self._take(line, now)
+            self._tick(now)
+
+    def _take(self, line: bytes, now: float) -> None:
+        with self._lock:
+            frame = self.tracker.offer_line(line)
+            if frame is None:
+                return
+            self._frame = frame
+            resumed = self.watchdog.feed(now)
+        if resumed:
+            self._event("watchdog: frames resumed")
+
+    def _tick(self, now: float) -> None:
+        with self._lock:
+            quiet = self.watchdog.check(now)
+            if quiet is not None:
+                # The robot may have restarted while quiet: accept its new numbering.
+                self.tracker.reset()
+        if quiet is not None:
+            self._send_counted(encode_stop(), "STOP")
+            self._event(f"watchdog: link quiet for {quiet:.2f} s, motors stopped")
+        if self.heartbeat is not None and now - self._last_hb >= self.heartbeat:
+            self._last_hb = now
+            self._send_counted(encode_heartbeat(self._hb_seq), "H")
+            self._hb_seq = (self._hb_seq + 1) % SEQ_MODULUS
+
+    def _event(self, text: str) -> None:
+        self.events.append(text)
+        log.warning(text)
+
+    def _send_counted(self, data: bytes, kind: str) -> None:
+        try:
+            with self._send_lock:
+                self._send(data)
+            self.sent[kind] += 1
+        except Exception as exc:
+            self.read_errors += 1
+            log.debug("write error: %s", exc)
+
+    # -------------------------------------------------------------- RobotIO
+    def read_frame(self) -> SensorFrame | None:
+        """The latest valid sensor frame (None before the first)."""
+        with self._lock:
+            return self._frame
+
+    def write_motors(self, left: float, right: float) -> None:
+        """Send an M line; held back (not sent) while the watchdog has the motors stopped."""
+        if self._closed:
+            raise ValueError("the link is closed")
+        line = encode_motors(self._seq, left, right)
+        with self._lock:
+            stopped = self.watchdog.tripped
+        if stopped:
+            self.sent["held_back"] += 1
+            return
+        self._seq = (self._seq + 1) % SEQ_MODULUS
+        self._send_counted(line, "M")
+
+    def clock(self) -> float:
+        """The host's monotonic clock, seconds."""
+        return time.monotonic()
+
+    def wait_until(self, t: float) -> None:
+        """Sleep until clock() >= t."""
+        wall_sleep_until(self.clock, t)
+
+    @property
+    def stopped(self) -> bool:
+        """Whether the watchdog has the motors stopped."""
+        return self.watchdog.tripped
+
+    def stats(self) -> dict[str, object]:
+        """Frames accepted, rejections by reason, lines sent, watchdog events."""
+        return {
+            "accepted": self.tracker.accepted,
+            "rejected": {k: v for k, v in self.tracker.rejected.items() if v},
+            "ignored": self.tracker.ignored,
+            "sent": dict(self.sent),
+            "events": list(self.events),
+        }
+
+    def close(self) -> None:
+        """Stop the reader thread, send STOP and release the port (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=2.0)
+        self._send_counted(encode_stop(), "STOP")
+        with contextlib.suppress(Exception):
+            self._release()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class SerialLink(LineLink):
+    """A board on a serial port (or any pyserial URL, e.g. a pseudo-terminal's path)."""
+
+    def __init__(
+        self,
+        port: str,
+        baud: int = 115200,
+        names: Sequence[str] | None = None,
+        timeout: float = 0.3,
+        heartbeat: float | None = None,
+    ) -> None:
+        try:
+            import serial
+        except ImportError:  # pragma: no cover - depends on the install
+            raise ValueError(
+                "the serial link needs pyserial: pip install 'huntgather[robot]'"
+            ) from None
+        try:
+            self.port = serial.serial_for_url(port, baudrate=baud, timeout=POLL, write_timeout=1.0)
+        except (serial.SerialException, ValueError) as exc:
+            raise OSError(f"cannot open serial port {port}: {exc}") from None
+        self._buffer = bytearray()
+        super().__init__(names, timeout, heartbeat)
+        self._start()
+
+    def _send(self, data: bytes) -> None:
+        self.port.write(data)
+        self.port.flush()
+
+    def _receive(self, timeout: float) -> bytes | None:
+        waiting = self.port.in_waiting
+        return self.port.read(waiting or 1)
+
+    def _lines(self, data: bytes) -> Sequence[bytes]:
+        self._buffer.extend(data)
+        return split_lines(self._buffer)
+
+    def _release(self) -> None:
+        self.port.close()
+
+
+def parse_udp_address(text: str) -> tuple[str, int]:
+    """HOST:PORT into (host, port); ValueError if malformed."""
+    host, sep, port = text.rpartition(":")
+    host = host.strip("[]")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise ValueError(f"--udp: expected HOST:PORT with a port in 1..65535, got {text!r}")
+    return host, int(port)
+
+
+class UdpLink(LineLink):
+    """A board on UDP: frames arrive as datagrams of one or more lines; commands go to
+    (host, port). A heartbeat goes out every 0.2 s so that the board learns where to send."""
+
+    def __init__(
+        self,
+        host: str,
+        port: int,
+        local_port: int = 0,
+        names: Sequence[str] | None = None,
+        timeout: float = 0.3,
+        heartbeat: float | None = 0.2,
+    ) -> None:
+        try:
+            info = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)
+        except OSError as exc:
+            raise OSError(f"cannot resolve {host}:{port}: {exc}") from None
+        self.address = info[0][4]
+        local = "127.0.0.1" if self.address[0].startswith("127.") else ""
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            self.sock.bind((local, int(local_port)))
+        except OSError as exc:
+            self.sock.close()
+            raise OSError(f"cannot bind UDP port {local_port}: {exc}") from None
+        self.sock.setblocking(False)
+        self.local_address = self.sock.getsockname()
+        super().__init__(names, timeout, heartbeat)
+        self._start()
+
+    def _send(self, data: bytes) -> None:
+        self.sock.sendto(data, self.address)
+
+    def _receive(self, timeout: float) -> bytes | None:
+        ready, _, _ = select.select([self.sock], [], [], timeout)
+        if not ready:
+            return None
+        chunks = []
+        while True:
+            try:
+                data, _ = self.sock.recvfrom(4096)
+            except (BlockingIOError, InterruptedError):
+                break
+            except ConnectionRefusedError:  # an ICMP error from an earlier send
+                continue
+            chunks.append(data if data.endswith(b"\n") else data + b"\n")
+        return b"".join(chunks)
+
+    def _lines(self, data: bytes) -> Sequence[bytes]:
+        return [line for line in data.split(b"\n")[:-1]]
+
+    def _release(self) -> None:
+        self.sock.close()
