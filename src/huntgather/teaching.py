@@ -111,43 +111,36 @@ def with_start(world: World, pose: tuple[float, float, float]) -> World:
     return World(world.config.model_copy(update={"start": start}))
 
 
-class Lesson:
-    """A teaching session that advances one 10 ms step at a time, for any driver of the keys.
+class Learning:
+    """The learning half of a teaching session: the learner, the samples, the recording.
 
-    `teach` drives it with a scripted teacher; the live window drives it with a person's keys.
-    Each `step` moves the robot by the given command (or, with command None, by the network's
-    own output: watching, not teaching) and, on learning steps, updates the weights online.
+    Whatever moves the robot (the simulator in a `Lesson`, a real robot through the bridge)
+    hands each sample to `learn`, which updates the weights online, keeps the sample and the
+    weights after it, and appends it to the recording.
     """
 
     def __init__(
         self,
-        world: World,
         robot: Robot,
         network: Network,
         rule: str,
         eta: float,
-        seed: int = 0,
-        init: str = "zero",
+        init: str,
+        rng: np.random.Generator,
         record: str | os.PathLike[str] | None = None,
+        world_json: dict | None = None,
+        seed: int | None = None,
         notes: dict | None = None,
     ) -> None:
         if not np.isfinite(eta) or eta <= 0:
             raise ValueError(f"eta must be a finite number > 0, got {eta}")
-        self.rng = np.random.default_rng(seed)
-        # Gathered targets come back elsewhere, so the teacher always has something to show.
-        cfg = world.populate(self.rng).config.model_copy(update={"on_gather": "replace"})
-        self.world, self.robot, self.rule, self.eta, self.seed = World(cfg), robot, rule, eta, seed
-        self.template = network
-        self.learner = learner_for(network, rule, eta, init, self.rng)
+        self.robot, self.rule, self.eta, self.template = robot, rule, eta, network
+        self.learner = learner_for(network, rule, eta, init, rng)
         self.table = command_table(robot, network.n_units)
         self.index = np.array([robot.names.index(n) for n in network.inputs])
-        self.sim = Simulator(Scene.from_worlds([self.world]), robot, [self.rng])
         self.initial = self.learner.to_network(network, name=network.name)
         self.log: dict[str, list] = {k: [] for k in ("t", "pose", "x", "cmd", "zeta", "v")}
         self.weights, self.bias = [self.initial.weights.copy()], [self.initial.bias.copy()]
-        self.path = [self.sim.pose[0].copy()]
-        self.previous = np.zeros(network.n_units)
-        self.outputs = np.zeros(network.n_units)
         self.writer = None
         if record is not None:
             header = make_header(
@@ -158,7 +151,7 @@ class Lesson:
                 initial_weights=self.initial.weights,
                 initial_bias=self.initial.bias,
                 mask=network.mask,
-                world=self.world.config.model_dump(mode="json", by_alias=True),
+                world=world_json,
                 robot=robot.config.model_dump(mode="json"),
                 seed=seed,
                 notes={**(notes or {}), "motors": network.motors.tolist()},
@@ -173,33 +166,18 @@ class Lesson:
         """The network as it is now."""
         return self.learner.to_network(self.template, name=self.template.name)
 
-    def step(self, command: str | None, tag: str | None = None) -> bool:
-        """Advance 10 ms: teach with a command, or let the network drive (None).
+    def unit_outputs(self, inputs: F64) -> F64:
+        """What the units output now for these inputs (no learning)."""
+        act = self.learner.coef_ @ inputs + self.learner.intercept_
+        return (act > 0).astype(float) if self.template.threshold else act
 
-        Returns whether a learning sample was taken.
-        """
-        sim = self.sim
-        x = sim.sense()[0, self.index]
-        inputs = np.concatenate([x, self.previous]) if self.template.recurrent else x
-        learned = False
-        if command is None:
-            act = self.learner.coef_ @ inputs + self.learner.intercept_
-            out = (act > 0).astype(float) if self.template.threshold else act
-        else:
-            out = targets_for(self.table, command)
-            if due(sim.step_index, self.robot.config.learning_rate_hz):
-                self._learn(inputs, command, out, tag)
-                learned = True
-        self.previous = self.outputs = out
-        sim.step((self.template.motors @ out)[None])
-        self.path.append(sim.pose[0].copy())
-        return learned
-
-    def _learn(self, inputs: F64, command: str, zeta: F64, tag: str | None) -> None:
+    def learn(
+        self, t: float, pose: F64, inputs: F64, command: str, zeta: F64, tag: str | None = None
+    ) -> None:
+        """Apply the rule to one sample, keep it, and record it."""
         self.learner.partial_fit(inputs[None], zeta[None])
         v = zeta - self.learner.errors_[-1]
         w, b = self.learner.coef_.copy(), self.learner.intercept_.copy()
-        t, pose = self.sim.time, self.sim.pose[0].copy()
         for key, value in zip(self.log, (t, pose, inputs, command, zeta, v), strict=True):
             self.log[key].append(value)
         self.weights.append(w)
@@ -224,6 +202,69 @@ class Lesson:
         """Finish the recording, if any."""
         if self.writer is not None:
             self.writer.close()
+
+
+class Lesson(Learning):
+    """A teaching session in the simulator that advances one 10 ms step at a time.
+
+    `teach` drives it with a scripted teacher; the live window drives it with a person's keys.
+    Each `step` moves the robot by the given command (or, with command None, by the network's
+    own output: watching, not teaching) and, on learning steps, updates the weights online.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        robot: Robot,
+        network: Network,
+        rule: str,
+        eta: float,
+        seed: int = 0,
+        init: str = "zero",
+        record: str | os.PathLike[str] | None = None,
+        notes: dict | None = None,
+    ) -> None:
+        self.rng = np.random.default_rng(seed)
+        # Gathered targets come back elsewhere, so the teacher always has something to show.
+        cfg = world.populate(self.rng).config.model_copy(update={"on_gather": "replace"})
+        self.world, self.seed = World(cfg), seed
+        super().__init__(
+            robot,
+            network,
+            rule,
+            eta,
+            init,
+            self.rng,
+            record,
+            world_json=self.world.config.model_dump(mode="json", by_alias=True),
+            seed=seed,
+            notes=notes,
+        )
+        self.sim = Simulator(Scene.from_worlds([self.world]), robot, [self.rng])
+        self.path = [self.sim.pose[0].copy()]
+        self.previous = np.zeros(network.n_units)
+        self.outputs = np.zeros(network.n_units)
+
+    def step(self, command: str | None, tag: str | None = None) -> bool:
+        """Advance 10 ms: teach with a command, or let the network drive (None).
+
+        Returns whether a learning sample was taken.
+        """
+        sim = self.sim
+        x = sim.sense()[0, self.index]
+        inputs = np.concatenate([x, self.previous]) if self.template.recurrent else x
+        learned = False
+        if command is None:
+            out = self.unit_outputs(inputs)
+        else:
+            out = targets_for(self.table, command)
+            if due(sim.step_index, self.robot.config.learning_rate_hz):
+                self.learn(sim.time, sim.pose[0].copy(), inputs, command, out, tag)
+                learned = True
+        self.previous = self.outputs = out
+        sim.step((self.template.motors @ out)[None])
+        self.path.append(sim.pose[0].copy())
+        return learned
 
     def session(self) -> TeachingSession:
         """Everything shown and learned so far."""

@@ -21,6 +21,7 @@ from huntgather.bridge.protocol import (
     encode_stop,
     parse_line,
 )
+from huntgather.bridge.teach import teach_loop
 
 __all__ = [
     "FrameTracker",
@@ -42,5 +43,6 @@ __all__ = [
     "encode_stop",
     "parse_line",
     "parse_udp_address",
+    "teach_loop",
     "write_units",
 ]
