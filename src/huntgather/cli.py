@@ -641,10 +641,6 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(130)
 
 
-if __name__ == "__main__":
-    main()
-
-
 @app.command("robot")
 def robot_command(
     port: Annotated[
@@ -664,8 +660,47 @@ def robot_command(
     local_port: Annotated[
         int, typer.Option("--local-port", help="Local UDP port to listen on; 0: any.")
     ] = 0,
+    teach: Annotated[
+        bool,
+        typer.Option(
+            "--teach", help="Open the live window and teach the robot with keys or a joystick."
+        ),
+    ] = False,
+    rule: Annotated[
+        str,
+        typer.Option(
+            "--rule", help="With --teach: widrow-hoff (linear) or perceptron (threshold)."
+        ),
+    ] = "widrow-hoff",
+    eta: Annotated[
+        float | None,
+        typer.Option("--eta", help="With --teach: learning rate; default: the paper's."),
+    ] = None,
+    bindings: Annotated[
+        Path | None,
+        typer.Option("--bindings", help="With --teach: key and joystick bindings (YAML)."),
+    ] = None,
+    record: Annotated[
+        Path | None,
+        typer.Option(
+            "--record", help="With --teach: recording to write; default ./teaching-<UTC>.jsonl."
+        ),
+    ] = None,
+    no_record: Annotated[
+        bool, typer.Option("--no-record", help="With --teach: do not write a recording.")
+    ] = False,
+    mode: Annotated[
+        str,
+        typer.Option(
+            "--mode", help="With --teach: start in teach (you drive) or watch (it drives)."
+        ),
+    ] = "teach",
 ) -> None:
-    """Drive a real robot with a network over the line protocol (docs/protocol.md)."""
+    """Drive a real robot with a network over the line protocol (docs/protocol.md).
+
+    With --teach, open the live window over the link and teach the robot as `drive` teaches the
+    simulated one (the controller's weights are the start; --seconds does not apply).
+    """
     from huntgather.bridge import SerialLink, UdpLink, drive_loop, parse_udp_address
 
     if (port is None) == (udp is None):
@@ -678,6 +713,23 @@ def robot_command(
     unknown = [n for n in net.inputs if n not in r.names]
     if unknown:
         raise ValueError(f"controller input {unknown[0]!r} is not a sensor of this robot")
+    if teach:
+        _teach_robot(
+            r,
+            net,
+            port,
+            udp,
+            baud,
+            local_port,
+            rate_hz,
+            rule,
+            eta,
+            bindings,
+            record,
+            no_record,
+            mode,
+        )
+        return
     if udp is not None:
         host, udp_port = parse_udp_address(udp)
         link = UdpLink(host, udp_port, local_port=local_port, names=r.names)
@@ -700,3 +752,86 @@ def robot_command(
     console.print(f"frames accepted {stats['accepted']}, rejected: {rejected}")
     for event in stats["events"]:
         console.print(event)
+
+
+def _open_link(names, port: str | None, udp: str | None, baud: int, local_port: int):
+    """The link to the robot board and where it is, e.g. ("serial /dev/ttyUSB0")."""
+    from huntgather.bridge import SerialLink, UdpLink, parse_udp_address
+
+    if udp is not None:
+        host, udp_port = parse_udp_address(udp)
+        return UdpLink(host, udp_port, local_port=local_port, names=names), f"udp {udp}"
+    return SerialLink(port, baud=baud, names=names), f"serial {port}"
+
+
+def _teach_robot(
+    r: Robot,
+    net: Network,
+    port: str | None,
+    udp: str | None,
+    baud: int,
+    local_port: int,
+    rate_hz: float,
+    rule: str,
+    eta: float | None,
+    bindings: Path | None,
+    record: Path | None,
+    no_record: bool,
+    mode: str,
+) -> None:
+    """`robot --teach`: the live window over the link, with a RobotSession."""
+    from huntgather.live.controls import default_bindings, load_bindings
+    from huntgather.live.render import Renderer
+    from huntgather.live.robot_session import RobotSession
+    from huntgather.live.session import default_recording_path
+    from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
+
+    rule = _choice("--rule", rule, list(RULES))
+    mode = _choice("--mode", mode, DRIVE_MODES)
+    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
+    if no_record and record is not None:
+        raise ValueError("give --record FILE or --no-record, not both")
+    if not no_record:
+        record = default_recording_path(Path.cwd()) if record is None else record
+        if record.exists():
+            raise ValueError(
+                f"--record {record}: already exists; refusing to overwrite a recording"
+            )
+    keys = default_bindings() if bindings is None else load_bindings(bindings)
+    if RULES[rule][0] != net.units:
+        raise ValueError(
+            f"--rule {rule} trains {RULES[rule][0]} units; the controller has {net.units}"
+        )
+    try:
+        open_window(Renderer.DEFAULT_SIZE, title="huntgather robot")
+    except NoDisplay as exc:
+        _fail(str(exc))
+    try:
+        link, where = _open_link(r.names, port, udp, baud, local_port)
+    except BaseException:
+        pygame_quit()
+        raise
+    try:
+        try:
+            if record is not None:
+                record.parent.mkdir(parents=True, exist_ok=True)
+            session = RobotSession(
+                link, r, net, rule, eta, rate_hz=rate_hz, record=record, mode=mode
+            )
+        except BaseException:
+            pygame_quit()
+            raise
+        stats = run_window(session, keys, renderer=Renderer(None, r))
+    finally:
+        link.close()
+    console = _console()
+    console.print(
+        f"taught on {where}: {stats['sim_seconds']:.1f} s of control ticks in "
+        f"{stats['wall_seconds']:.1f} s ({stats['fps']:.0f} frames/s); {session.samples} samples"
+    )
+    if session.recording is not None:
+        console.print(f"recording: {session.recording}")
+
+
+if __name__ == "__main__":
+    main()

@@ -26,6 +26,42 @@ CommandSource = Callable[[np.ndarray, float], str | None]
 _EPS = 1e-9
 
 
+def teach_tick(
+    io: RobotIO,
+    learning: Learning,
+    x: np.ndarray,
+    previous: np.ndarray,
+    command: str | None,
+    t: float,
+    tag: str = "robot",
+) -> np.ndarray:
+    """One control tick on a new frame: drive by the command and learn, or let the network drive.
+
+    Args:
+        io: the robot; its motors get ``network.motors @ out``.
+        learning: the learning (its network's shape, command table and samples).
+        x: the frame's readings in the network's input order.
+        previous: the unit outputs of the last tick (the recurrent inputs).
+        command: the command to teach, or None: the network drives and nothing is learned.
+        t: the sample's time, seconds.
+        tag: the sample's tag in the recording.
+
+    Returns:
+        The unit outputs driven this tick (the targets of the command, or the network's).
+    """
+    network = learning.template
+    inputs = np.concatenate([x, previous]) if network.recurrent else x
+    if command is None:
+        out = learning.unit_outputs(inputs)
+    else:
+        out = targets_for(learning.table, command)
+        pose = np.asarray(io.pose, dtype=float) if hasattr(io, "pose") else np.zeros(3)
+        learning.learn(t, pose, inputs, command, out, tag=tag)
+    left, right = network.motors @ out
+    io.write_motors(float(left), float(right))
+    return out
+
+
 def teach_loop(
     io: RobotIO,
     robot: Robot,
@@ -84,19 +120,9 @@ def teach_loop(
                 continue
             last = frame
             x = np.asarray(frame.readings, dtype=float)[learning.index]
-            inputs = np.concatenate([x, previous]) if network.recurrent else x
             command = commands(x, io.clock() - start)
-            if command is None:
-                out = learning.unit_outputs(inputs)
-                counters["watched"] += 1
-            else:
-                out = targets_for(learning.table, command)
-                pose = np.asarray(io.pose, dtype=float) if has_pose else np.zeros(3)
-                learning.learn(io.clock() - start, pose, inputs, command, out, tag="robot")
-                counters["samples"] += 1
-            previous = out
-            left, right = network.motors @ out
-            io.write_motors(float(left), float(right))
+            previous = teach_tick(io, learning, x, previous, command, io.clock() - start)
+            counters["watched" if command is None else "samples"] += 1
         io.wait_until(start + seconds)
     finally:
         learning.close()

@@ -95,7 +95,9 @@ class Renderer:
 
     DEFAULT_SIZE = (1100, 700)
 
-    def __init__(self, world: World, robot: Robot, size: tuple[int, int] = DEFAULT_SIZE) -> None:
+    def __init__(
+        self, world: World | None, robot: Robot, size: tuple[int, int] = DEFAULT_SIZE
+    ) -> None:
         pygame.font.init()
         self.world, self.robot, self.size = world, robot, (int(size[0]), int(size[1]))
         self.surface = pygame.Surface(self.size)
@@ -108,7 +110,10 @@ class Renderer:
         self.message = ""
         self.hint = "h: help"
         self._text_cache: dict[tuple, pygame.Surface] = {}
-        self._layout(world)
+        if world is None:
+            self._layout_robot()
+        else:
+            self._layout(world)
 
     # --- geometry -----------------------------------------------------------------------------
 
@@ -123,6 +128,21 @@ class Renderer:
             MARGIN + 0.5 * (avail_h - h * self.scale) + h * self.scale,
         )
         self._background = self._draw_background(world)
+
+    def _layout_robot(self) -> None:
+        """No map (a real robot): the robot at the arena's centre, its longest beam in view."""
+        self._world_cfg = None
+        robot = self.robot
+        reach = float(np.max(robot.range + np.hypot(robot.mount[:, 0], robot.mount[:, 1])))
+        reach = max(reach, float(robot.config.body_radius), 1e-3)
+        avail_w = min(ARENA_WIDTH, self.size[0]) - 2 * MARGIN
+        avail_h = self.size[1] - 2 * MARGIN
+        self.scale = 0.9 * min(avail_w, avail_h) / (2 * reach)
+        self.origin = (MARGIN + 0.5 * avail_w, MARGIN + 0.5 * avail_h)
+        bg = pygame.Surface(self.size)
+        bg.fill(BACKGROUND)
+        pygame.draw.rect(bg, PANEL, (ARENA_WIDTH, 0, self.size[0] - ARENA_WIDTH, self.size[1]))
+        self._background = bg
 
     def world_to_px(self, x: float, y: float) -> tuple[int, int]:
         """The pixel showing world point (x, y) in metres (y up on screen)."""
@@ -375,20 +395,36 @@ class Renderer:
     # --- a frame ------------------------------------------------------------------------------
 
     def frame(self, session) -> pygame.Surface:
-        """Draw the session as it is now; returns this renderer's surface."""
-        world = getattr(session.sim.scene, "worlds", (self.world,))[0]
-        if world.config is not self._world_cfg:
-            self._layout(world)
+        """Draw the session as it is now; returns this renderer's surface.
+
+        A session without a world (a real robot: no map) is drawn robot-centred: the robot in
+        the middle heading up, its beams shaded by the readings.
+        """
         surf = self.surface
-        surf.blit(self._background, (0, 0))
-        sim = session.sim
-        pose = np.asarray(sim.pose[0], dtype=float)
-        surf.set_clip(pygame.Rect(0, 0, min(ARENA_WIDTH, self.size[0]), self.size[1]))
-        self._draw_path(np.asarray(session.path, dtype=float).reshape(-1, 3))
-        self._draw_moving_discs(session)
-        self._draw_beams(pose, np.asarray(session.readings, dtype=float).reshape(-1))
-        self._draw_robot(pose)
-        surf.set_clip(None)
+        readings = np.asarray(session.readings, dtype=float).reshape(-1)
+        if getattr(session, "world", None) is None or session.sim is None:
+            if self._world_cfg is not None:
+                self._layout_robot()
+            surf.blit(self._background, (0, 0))
+            pose = np.array([0.0, 0.0, math.pi / 2])
+            surf.set_clip(pygame.Rect(0, 0, min(ARENA_WIDTH, self.size[0]), self.size[1]))
+            self._draw_beams(pose, readings)
+            self._draw_robot(pose)
+            self._text("real robot — no map", (MARGIN, MARGIN), MUTED)
+            surf.set_clip(None)
+        else:
+            world = getattr(session.sim.scene, "worlds", (self.world,))[0]
+            if world.config is not self._world_cfg:
+                self._layout(world)
+            surf.blit(self._background, (0, 0))
+            sim = session.sim
+            pose = np.asarray(sim.pose[0], dtype=float)
+            surf.set_clip(pygame.Rect(0, 0, min(ARENA_WIDTH, self.size[0]), self.size[1]))
+            self._draw_path(np.asarray(session.path, dtype=float).reshape(-1, 3))
+            self._draw_moving_discs(session)
+            self._draw_beams(pose, readings)
+            self._draw_robot(pose)
+            surf.set_clip(None)
 
         x, width = ARENA_WIDTH + 18, self.size[0] - ARENA_WIDTH - 36
         y = self._draw_status(session, x, 14)

@@ -160,7 +160,7 @@ def run_window(
     The session is closed and pygame shut down however the loop ends.
 
     Args:
-        session: a LiveSession.
+        session: a LiveSession (or a RobotSession: a robot through the bridge, no map).
         bindings: controls.Bindings.
         max_seconds: stop after this much simulated time; None: only on quit.
         fps: frame rate cap.
@@ -219,7 +219,8 @@ def run_window(
             real_dt = clock.tick(fps) / 1000.0
             if max_seconds is not None:
                 real_dt = min(real_dt, (max_seconds - sim_seconds) / session.speed)
-            sim_seconds += session.advance(max(real_dt, 0.0), command, takeover) * session.sim.dt
+            step = getattr(session, "dt", None) or session.sim.dt
+            sim_seconds += session.advance(max(real_dt, 0.0), command, takeover) * step
 
             screen.blit(renderer.frame(session), (0, 0))
             pygame.display.flip()

@@ -1,0 +1,286 @@
+"""The live window's session over a RobotIO: teach (or watch) a real robot, or `SimulatedIO`.
+
+`RobotSession` offers what the window and the renderer read from a `LiveSession`, but moves a
+robot through the bridge: every control tick (``rate_hz`` a second, on the robot's clock) is
+exactly a tick of `huntgather.bridge.teach.teach_loop` (`teach_tick`), with the command taken
+from the keys held. There is no map: `world` and `sim` are None, and the renderer draws a
+robot-centred view of the readings instead.
+
+Modes, as in the simulator's live session:
+    teach: the command drives and teaches; with no command the motors are stopped and nothing
+        is learned.
+    watch: the network drives and nothing is learned; while take-over is held with a command,
+        the command drives and teaches, recorded with the tag "takeover".
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.bridge.io import RobotIO
+from huntgather.bridge.protocol import SensorFrame
+from huntgather.bridge.teach import teach_tick
+from huntgather.commands import targets_for
+from huntgather.config import dump_controller_config
+from huntgather.network import Network
+from huntgather.presets import load_controller as _load_network
+from huntgather.robot import Robot
+from huntgather.teaching import Learning
+
+from .session import ERROR_WINDOW, MAX_CATCH_UP, MODES, TAKEOVER_TAG, _numbered
+
+__all__ = ["RobotSession"]
+
+F64 = NDArray[np.float64]
+_EPS = 1e-9
+
+
+class RobotSession:
+    """A live teaching session on a robot through a RobotIO, built on `teaching.Learning`.
+
+    The io is not closed by `close`: whoever opened it owns it.
+    """
+
+    def __init__(
+        self,
+        io: RobotIO,
+        robot: Robot,
+        network: Network,
+        rule: str,
+        eta: float,
+        rate_hz: float = 8.0,
+        init: str = "network",
+        record: str | os.PathLike[str] | None = None,
+        mode: str = "teach",
+        seed: int = 0,
+    ) -> None:
+        if mode not in MODES:
+            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        if not (math.isfinite(rate_hz) and rate_hz > 0):
+            raise ValueError(f"rate_hz must be a finite number > 0, got {rate_hz}")
+        self.io, self.robot, self.rule, self.eta, self.seed = io, robot, rule, eta, seed
+        self.rate_hz, self.dt = float(rate_hz), 1.0 / float(rate_hz)
+        self._has_pose = hasattr(io, "pose")
+        self._record_base = None if record is None else Path(record)
+        self._record_count = 1
+        self.learning = self._learning(network, init, self._record_base)
+        self._recording = self._record_base
+        self.mode = mode
+        self.paused = False
+        self.speed = 1.0
+        self.takeover = False
+        self.command: str | None = None
+        self.errors: deque[float] = deque(maxlen=ERROR_WINDOW)
+        self.world = None
+        self.sim = None
+        self.gathered = 0
+        self.collisions = 0
+        self._readings = np.zeros(robot.n_sensors)
+        self._closed = False
+        self._start_clock()
+
+    def _learning(self, network: Network, init: str, record: Path | None) -> Learning:
+        notes = {
+            "driver": "live-robot",
+            "pose": "simulated" if self._has_pose else "unknown (zeros)",
+            "rate_hz": self.rate_hz,
+        }
+        return Learning(
+            self.robot,
+            network,
+            self.rule,
+            self.eta,
+            init,
+            np.random.default_rng(self.seed),
+            record,
+            seed=self.seed,
+            notes=notes,
+        )
+
+    def _start_clock(self) -> None:
+        """Ticks from now: tick n falls at t0 + n * dt."""
+        self._t0 = self.io.clock()
+        self._n = 0
+        self._end = self._t0
+        self._last: SensorFrame | None = None
+        self._previous = np.zeros(self.learning.template.n_units)
+        self._outputs = np.zeros(self.learning.template.n_units)
+        self._path_from = len(self.io.poses) - 1 if self._has_pose else 0
+
+    # ------------------------------------------------------------------ what is shown
+    @property
+    def network(self) -> Network:
+        """The network as it is now."""
+        return self.learning.network
+
+    @property
+    def readings(self) -> F64:
+        """The latest frame's readings in the robot's sensor order (zeros before the first)."""
+        return self._readings
+
+    @property
+    def outputs(self) -> F64:
+        """The unit outputs driven at the last tick."""
+        return self._outputs
+
+    @property
+    def targets(self) -> F64 | None:
+        """The targets zeta of the command applied last tick; None when no command was."""
+        return None if self.command is None else targets_for(self.learning.table, self.command)
+
+    @property
+    def samples(self) -> int:
+        return len(self.learning)
+
+    @property
+    def time(self) -> float:
+        """Seconds on the robot's clock since the (last) start."""
+        return self.io.clock() - self._t0
+
+    @property
+    def path(self) -> F64:
+        """The simulated robot's poses since the (last) start; empty (0, 3) for a real robot."""
+        if not self._has_pose:
+            return np.zeros((0, 3))
+        return np.array(self.io.poses[self._path_from :], dtype=float).reshape(-1, 3)
+
+    @property
+    def recording(self) -> Path | None:
+        return self._recording
+
+    # ------------------------------------------------------------------ ticking
+    def _stop(self) -> None:
+        self.io.write_motors(0.0, 0.0)
+
+    def tick(self, command: str | None, takeover: bool = False) -> bool:
+        """One control tick now, as `teach_loop`'s; returns whether it learned."""
+        self.takeover = bool(takeover)
+        if self.mode == "watch" and not (self.takeover and command is not None):
+            command, tag = None, None
+        else:
+            tag = TAKEOVER_TAG if self.mode == "watch" else "robot"
+        frame = self.io.read_frame()
+        fresh = frame is not None and frame is not self._last
+        if fresh:
+            self._last = frame
+            self._readings = np.asarray(frame.readings, dtype=float)
+        self.command = command
+        if self.mode == "teach" and command is None:
+            self._stop()  # idle time teaches nothing: the robot is held still
+            self._previous = self._outputs = np.zeros(self.learning.template.n_units)
+            return False
+        if not fresh:
+            return False  # nothing new to act on: a real link's watchdog stops the motors
+        x = self._readings[self.learning.index]
+        n = len(self.learning)
+        out = teach_tick(self.io, self.learning, x, self._previous, command, self.time, tag)
+        self._previous = self._outputs = out
+        learned = len(self.learning) > n
+        if learned:
+            zeta, v = self.learning.log["zeta"][-1], self.learning.log["v"][-1]
+            self.errors.append(float(np.abs(zeta - v).sum()))
+        return learned
+
+    def advance(self, real_seconds: float, command: str | None, takeover: bool = False) -> int:
+        """Run the control ticks that fall due in the next real_seconds; returns ticks run.
+
+        The simulator (`SimulatedIO`) steps to each tick; a real link sleeps until it, so a
+        call lasts at most about real_seconds. At most MAX_CATCH_UP seconds run per call, and a
+        session left far behind the robot's clock skips the ticks it missed.
+        """
+        self.takeover = bool(takeover)
+        if self.paused:
+            return 0
+        if not math.isfinite(real_seconds) or real_seconds < 0:
+            raise ValueError(f"real_seconds must be a finite number >= 0, got {real_seconds}")
+        now = self.io.clock()
+        self._end = max(self._end + min(real_seconds, MAX_CATCH_UP), now - MAX_CATCH_UP)
+        first = math.ceil((self._end - MAX_CATCH_UP - self._t0) / self.dt - _EPS)
+        self._n = max(self._n, first)
+        ticks = 0
+        while self._t0 + self._n * self.dt <= self._end + _EPS:
+            self.io.wait_until(self._t0 + self._n * self.dt)
+            self._n += 1
+            self.tick(command, takeover)
+            ticks += 1
+        return ticks
+
+    # ------------------------------------------------------------------ controls
+    def set_mode(self, mode: str) -> None:
+        if mode not in MODES:
+            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        self.mode = mode
+
+    def toggle_mode(self) -> str:
+        """Switch teach <-> watch; returns the new mode."""
+        self.set_mode("watch" if self.mode == "teach" else "teach")
+        return self.mode
+
+    def toggle_pause(self) -> bool:
+        """Pause (the motors stop) or resume; returns whether paused now."""
+        self.paused = not self.paused
+        if self.paused:
+            self._stop()
+            self.command = None
+        else:  # ticks go on from now: none are run for the time spent paused
+            now = self.io.clock()
+            self._n = max(self._n, math.ceil((now - self._t0) / self.dt - _EPS))
+            self._end = now
+        return self.paused
+
+    def set_speed(self, speed: float) -> None:
+        if speed != 1.0:
+            raise ValueError("a real robot runs in real time")
+        self.speed = 1.0
+
+    def _restart(self, network: Network) -> None:
+        """A new learning from the network's weights; the robot stays where it is."""
+        record = None
+        if self._record_base is not None:
+            n = self._record_count + 1
+            while _numbered(self._record_base, n).exists():
+                n += 1
+            record = _numbered(self._record_base, n)
+        learning = self._learning(network, "network", record)  # a bad network changes nothing
+        if record is not None:
+            self._record_count = n
+        self.learning.close()
+        self.learning, self._recording = learning, record
+        self.command = None
+        self.errors.clear()
+        self._stop()
+        self._start_clock()
+
+    def reset(self) -> None:
+        """Start again (time, samples, a new recording), keeping the weights learned so far."""
+        self._restart(self.network)
+
+    def save_controller(self, path: str | os.PathLike[str]) -> Path:
+        """Write the current network as a controller YAML file; returns its path."""
+        target = Path(path)
+        dump_controller_config(self.network.to_config(), target)
+        return target
+
+    def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
+        """Replace the network by a preset or controller file and start again from it."""
+        network = _load_network(source)
+        unknown = [n for n in network.inputs if n not in self.robot.names]
+        if unknown:
+            raise ValueError(f"controller input {unknown[0]!r} is not a sensor of this robot")
+        self._restart(network)
+
+    def close(self) -> None:
+        """Stop the motors and finish the recording (the io is left open)."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._stop()
+        finally:
+            self.learning.close()

@@ -1,0 +1,249 @@
+"""The live window's session over a RobotIO (here `SimulatedIO`): teaching a robot with no map."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pygame
+import pytest
+
+from huntgather.bridge import SimulatedIO
+from huntgather.bridge.protocol import encode_frame
+from huntgather.cli import main
+from huntgather.live.controls import default_bindings
+from huntgather.live.render import Renderer, rgb_array
+from huntgather.live.robot_session import RobotSession
+from huntgather.live.window import run_window
+from huntgather.network import Network
+from huntgather.recording import load_recording
+from huntgather.robot import load_robot
+from huntgather.world import load_world
+
+INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
+WORLD = {
+    "arena": {"width": 4.0, "height": 4.0},
+    "obstacles": [{"shape": "disc", "x": 2.2, "y": 2.0, "radius": 0.3}],
+    "start": {"x": 1.0, "y": 2.0, "heading_deg": 0},
+}
+BINDINGS = default_bindings()
+FORWARD = next(k for k, c in BINDINGS.drive.items() if c == "forward")
+TAKEOVER = next(k for k, a in BINDINGS.mode.items() if a == "takeover")
+
+
+class FakeClock:
+    def tick(self, fps: int = 0) -> float:
+        return 1000.0 / 60.0
+
+
+def make(mode: str = "teach", record=None, net: Network | None = None):
+    robot = load_robot()
+    io = SimulatedIO(load_world(WORLD), robot, seed=0)
+    net = net or Network("linear", list(INPUTS), np.zeros((2, 4)), [0.0, 0.0])
+    return io, RobotSession(io, robot, net, "widrow-hoff", 0.05, record=record, mode=mode)
+
+
+def changed(session: RobotSession, w0: np.ndarray, b0: np.ndarray) -> bool:
+    net = session.network
+    return not (np.array_equal(net.weights, w0) and np.array_equal(net.bias, b0))
+
+
+def run_seconds(session: RobotSession, seconds: float, command, takeover=False) -> int:
+    ticks = 0
+    for _ in range(round(seconds * 60)):
+        ticks += session.advance(1 / 60, command, takeover)
+    return ticks
+
+
+def test_the_interface_before_anything_runs():
+    _io, s = make()
+    assert s.world is None and s.sim is None and s.dt == pytest.approx(1 / 8)
+    assert s.speed == 1.0 and s.gathered == 0 and s.collisions == 0 and s.samples == 0
+    np.testing.assert_array_equal(s.readings, np.zeros(load_robot().n_sensors))
+    assert s.path.shape == (1, 3) and s.targets is None
+    s.set_speed(1.0)
+    with pytest.raises(ValueError, match="real time"):
+        s.set_speed(4.0)
+    with pytest.raises(ValueError):
+        s.set_mode("drive")
+
+
+def test_teach_mode_with_forward_learns_and_drives(tmp_path):
+    path = tmp_path / "robot.jsonl"
+    io, s = make(record=path)
+    w0, b0 = s.network.weights.copy(), s.network.bias.copy()
+    ticks = run_seconds(s, 2.0, "forward")
+    assert ticks == pytest.approx(16, abs=1)
+    assert s.samples == ticks and s.command == "forward"
+    assert changed(s, w0, b0) and len(s.errors) == s.samples
+    assert io.pose[0] > 1.0 + 0.3  # the simulated robot moved forward
+    assert s.time == pytest.approx(2.0, abs=0.15)
+    assert len(s.path) > 100
+    s.close()
+    rec = load_recording(path)
+    assert len(rec) == s.samples and rec.header["notes"]["driver"] == "live-robot"
+    assert np.all(io.motors == 0)  # close stops the motors
+    assert not io.closed  # ... but leaves the io to its owner
+
+
+def test_teach_mode_without_a_command_holds_still_and_learns_nothing():
+    io, s = make()
+    run_seconds(s, 1.0, None)
+    assert s.samples == 0
+    np.testing.assert_allclose(io.pose, [1.0, 2.0, 0.0], atol=1e-9)
+
+
+def test_watch_mode_lets_the_network_drive_and_learns_nothing():
+    net = Network("linear", list(INPUTS), np.zeros((2, 4)), [0.5, 0.5])
+    io, s = make("watch", net=net)
+    w0, b0 = s.network.weights.copy(), s.network.bias.copy()
+    run_seconds(s, 1.0, "left")  # a command without take-over is ignored
+    assert s.samples == 0 and not changed(s, w0, b0) and s.command is None
+    assert io.pose[0] > 1.05  # the network (bias forward) drove
+
+
+def test_takeover_learns_only_while_held():
+    _io, s = make("watch")
+    run_seconds(s, 0.5, "forward", takeover=False)
+    assert s.samples == 0
+    run_seconds(s, 0.5, "forward", takeover=True)
+    held = s.samples
+    assert held > 0 and s.takeover
+    assert all(s.learning.log["cmd"][i] == "forward" for i in range(held))
+    run_seconds(s, 0.5, "forward", takeover=False)
+    assert s.samples == held
+
+
+def test_pause_stops_the_motors_and_reset_keeps_the_weights(tmp_path):
+    io, s = make(record=tmp_path / "r.jsonl")
+    run_seconds(s, 0.5, "forward")
+    assert s.toggle_pause() and np.all(io.motors == 0)
+    assert s.advance(1.0, "forward") == 0
+    assert not s.toggle_pause()
+    w = s.network.weights.copy()
+    s.reset()
+    assert s.samples == 0 and s.recording == tmp_path / "r-2.jsonl"
+    np.testing.assert_array_equal(s.network.weights, w)
+    assert s.time == pytest.approx(0.0)
+    saved = s.save_controller(tmp_path / "c.yaml")
+    s.load_controller(saved)
+    np.testing.assert_allclose(s.network.weights, w)
+    s.close()
+
+
+def test_a_robot_centred_frame_is_drawn_without_a_map():
+    _io, s = make()
+    run_seconds(s, 0.5, "forward")
+    surface = Renderer(None, load_robot()).frame(s)
+    assert isinstance(surface, pygame.Surface)
+    rgb = rgb_array(surface)
+    assert rgb.dtype == np.uint8 and rgb.shape == (700, 1100, 3)
+    s.close()
+
+
+def test_the_window_teaches_a_robot_through_the_bridge():
+    io, s = make()
+    w0, b0 = s.network.weights.copy(), s.network.bias.copy()
+    stats = run_window(
+        s,
+        BINDINGS,
+        max_seconds=1.0,
+        clock=FakeClock(),
+        pressed=lambda: {FORWARD},
+        joystick=None,
+    )
+    assert stats["sim_seconds"] == pytest.approx(1.0, abs=0.13)
+    assert s.samples > 0 and changed(s, w0, b0)
+    assert io.pose[0] > 1.1
+
+
+def test_the_window_in_watch_mode_learns_only_with_takeover_held():
+    _io, s = make("watch")
+    w0, b0 = s.network.weights.copy(), s.network.bias.copy()
+    run_window(
+        s, BINDINGS, max_seconds=0.5, clock=FakeClock(), pressed=lambda: {FORWARD}, joystick=None
+    )
+    assert s.samples == 0 and not changed(s, w0, b0)
+    _io, s = make("watch")
+    run_window(
+        s,
+        BINDINGS,
+        max_seconds=0.5,
+        clock=FakeClock(),
+        pressed=lambda: {FORWARD, TAKEOVER},
+        joystick=None,
+    )
+    assert s.samples > 0
+
+
+def test_robot_teach_without_a_display_says_so_and_exits_2(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env["SDL_VIDEODRIVER"] = "x11"
+    done = subprocess.run(
+        [sys.executable, "-m", "huntgather.cli", "robot", "--udp", "127.0.0.1:9", "--teach"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "display" in lines[0] and lines[0].startswith("error:")
+    assert list(tmp_path.iterdir()) == []
+
+
+def _free_udp_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_robot_teach_opens_the_window_over_udp_and_records(tmp_path, capsys, monkeypatch):
+    import huntgather.live.window as window
+
+    n_sensors = load_robot().n_sensors
+    board = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    board.bind(("127.0.0.1", 0))
+    local = _free_udp_port()
+    stop = threading.Event()
+
+    def stream() -> None:  # a board sending frames at 50 Hz to the host's port
+        seq = 1
+        while not stop.is_set():
+            board.sendto(encode_frame(seq, seq * 20, [0.5] * n_sensors), ("127.0.0.1", local))
+            seq += 1
+            time.sleep(0.02)
+
+    real_run = window.run_window
+
+    def short_run(session, bindings, **kw):
+        kw.update(max_seconds=0.75, clock=FakeClock(), pressed=lambda: {FORWARD}, joystick=None)
+        return real_run(session, bindings, **kw)
+
+    monkeypatch.setattr(window, "run_window", short_run)
+    thread = threading.Thread(target=stream, daemon=True)
+    thread.start()
+    record = tmp_path / "robot.jsonl"
+    address = f"127.0.0.1:{board.getsockname()[1]}"
+    argv = ["robot", "--udp", address, "--local-port", str(local), "--teach"]
+    try:
+        with pytest.raises(SystemExit) as exit_:
+            main([*argv, "--record", str(record), "--eta", "0.05"])
+    finally:
+        stop.set()
+        thread.join(timeout=2)
+        board.close()
+    out, err = capsys.readouterr()
+    assert int(exit_.value.code or 0) == 0, err
+    assert "samples" in out and str(record) in out
+    rec = load_recording(record)
+    assert len(rec) > 0 and rec.header["notes"]["pose"] == "unknown (zeros)"
+    with pytest.raises(SystemExit) as exit_:
+        main([*argv, "--mode", "drive"])
+    assert exit_.value.code == 2 and capsys.readouterr().err.startswith("error: --mode")
