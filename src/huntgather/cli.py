@@ -53,6 +53,21 @@ WorldOption = Annotated[Path, typer.Option("--world", help="World file (YAML).")
 RobotOption = Annotated[
     Path | None, typer.Option("--robot", help="Robot file (YAML); default: the paper's.")
 ]
+RuleOption = Annotated[
+    str, typer.Option("--rule", help="widrow-hoff (linear units) or perceptron (threshold).")
+]
+EtaOption = Annotated[
+    float | None, typer.Option("--eta", help="Learning rate; default: the paper's (0.01 / 0.5).")
+]
+BindingsOption = Annotated[
+    Path | None,
+    typer.Option("--bindings", help="Key and joystick bindings (YAML) over the defaults."),
+]
+RecordOption = Annotated[
+    Path | None,
+    typer.Option("--record", help="Recording to write; default ./teaching-<UTC time>.jsonl."),
+]
+NoRecordOption = Annotated[bool, typer.Option("--no-record", help="Do not write a recording.")]
 
 
 def _console() -> Console:
@@ -543,24 +558,11 @@ def drive_command(
             help="Preset or controller file to continue teaching; default: a zero network.",
         ),
     ] = None,
-    rule: Annotated[
-        str, typer.Option("--rule", help="widrow-hoff (linear units) or perceptron (threshold).")
-    ] = "widrow-hoff",
-    eta: Annotated[
-        float | None,
-        typer.Option("--eta", help="Learning rate; default: the paper's (0.01 / 0.5)."),
-    ] = None,
-    record: Annotated[
-        Path | None,
-        typer.Option("--record", help="Recording to write; default ./teaching-<UTC time>.jsonl."),
-    ] = None,
-    no_record: Annotated[
-        bool, typer.Option("--no-record", help="Do not write a recording.")
-    ] = False,
-    bindings: Annotated[
-        Path | None,
-        typer.Option("--bindings", help="Key and joystick bindings (YAML) over the defaults."),
-    ] = None,
+    rule: RuleOption = "widrow-hoff",
+    eta: EtaOption = None,
+    record: RecordOption = None,
+    no_record: NoRecordOption = False,
+    bindings: BindingsOption = None,
     max_seconds: Annotated[
         float | None,
         typer.Option("--max-seconds", help="Stop after this many simulated seconds."),
@@ -666,29 +668,11 @@ def robot_command(
             "--teach", help="Open the live window and teach the robot with keys or a joystick."
         ),
     ] = False,
-    rule: Annotated[
-        str,
-        typer.Option(
-            "--rule", help="With --teach: widrow-hoff (linear) or perceptron (threshold)."
-        ),
-    ] = "widrow-hoff",
-    eta: Annotated[
-        float | None,
-        typer.Option("--eta", help="With --teach: learning rate; default: the paper's."),
-    ] = None,
-    bindings: Annotated[
-        Path | None,
-        typer.Option("--bindings", help="With --teach: key and joystick bindings (YAML)."),
-    ] = None,
-    record: Annotated[
-        Path | None,
-        typer.Option(
-            "--record", help="With --teach: recording to write; default ./teaching-<UTC>.jsonl."
-        ),
-    ] = None,
-    no_record: Annotated[
-        bool, typer.Option("--no-record", help="With --teach: do not write a recording.")
-    ] = False,
+    rule: RuleOption = "widrow-hoff",
+    eta: EtaOption = None,
+    bindings: BindingsOption = None,
+    record: RecordOption = None,
+    no_record: NoRecordOption = False,
     mode: Annotated[
         str,
         typer.Option(

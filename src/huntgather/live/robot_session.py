@@ -33,7 +33,7 @@ from huntgather.presets import load_controller as _load_network
 from huntgather.robot import Robot
 from huntgather.teaching import Learning
 
-from .session import ERROR_WINDOW, MAX_CATCH_UP, MODES, TAKEOVER_TAG, _numbered
+from .session import ERROR_WINDOW, MAX_CATCH_UP, MODES, TAKEOVER_TAG, ModeSwitch, _numbered
 
 __all__ = ["RobotSession"]
 
@@ -41,7 +41,7 @@ F64 = NDArray[np.float64]
 _EPS = 1e-9
 
 
-class RobotSession:
+class RobotSession(ModeSwitch):
     """A live teaching session on a robot through a RobotIO, built on `teaching.Learning`.
 
     The io is not closed by `close`: whoever opened it owns it.
@@ -212,16 +212,6 @@ class RobotSession:
         return ticks
 
     # ------------------------------------------------------------------ controls
-    def set_mode(self, mode: str) -> None:
-        if mode not in MODES:
-            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
-        self.mode = mode
-
-    def toggle_mode(self) -> str:
-        """Switch teach <-> watch; returns the new mode."""
-        self.set_mode("watch" if self.mode == "teach" else "teach")
-        return self.mode
-
     def toggle_pause(self) -> bool:
         """Pause (the motors stop) or resume; returns whether paused now."""
         self.paused = not self.paused

@@ -62,7 +62,24 @@ def _numbered(path: Path, n: int) -> Path:
     return path.with_name(f"{path.stem}-{n}{path.suffix}")
 
 
-class LiveSession:
+class ModeSwitch:
+    """Teach and watch modes, shared by the simulated and the real robot's sessions."""
+
+    mode: str
+
+    def set_mode(self, mode: str) -> None:
+        """Teach (the person drives and the network learns) or watch (the network drives)."""
+        if mode not in MODES:
+            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        self.mode = mode
+
+    def toggle_mode(self) -> str:
+        """Switch teach <-> watch; returns the new mode."""
+        self.set_mode("watch" if self.mode == "teach" else "teach")
+        return self.mode
+
+
+class LiveSession(ModeSwitch):
     """A live teaching session: a :class:`Lesson` plus mode, pause, speed and take-over."""
 
     def __init__(
@@ -214,16 +231,6 @@ class LiveSession:
         return steps
 
     # ------------------------------------------------------------------ controls
-    def set_mode(self, mode: str) -> None:
-        if mode not in MODES:
-            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
-        self.mode = mode
-
-    def toggle_mode(self) -> str:
-        """Switch teach <-> watch; returns the new mode."""
-        self.set_mode("watch" if self.mode == "teach" else "teach")
-        return self.mode
-
     def toggle_pause(self) -> bool:
         """Pause or resume; returns whether paused now."""
         self.paused = not self.paused
