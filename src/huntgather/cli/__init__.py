@@ -1,0 +1,26 @@
+"""The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
+teach a network by driving it (scripted, or live in a window), replay a teaching recording, and
+drive or teach a real robot. Each group of commands lives in its own module.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from huntgather.cli import episodes, live, robot, teaching
+from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
+
+__all__ = ["EXIT_USER_ERROR", "app", "episodes", "live", "main", "robot", "teaching"]
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Console entry point: run the app, turning bad input into one line and exit status 2."""
+    try:
+        app(args=argv, prog_name="huntgather")
+    except USER_ERRORS as exc:
+        _fail(" ".join(str(exc).split()) or type(exc).__name__)
+    except KeyboardInterrupt:
+        typer.secho("interrupted", err=True, fg=typer.colors.RED)
+        sys.exit(130)

@@ -1,0 +1,5 @@
+"""``python -m huntgather.cli``."""
+
+from huntgather.cli import main
+
+main()

@@ -1,0 +1,152 @@
+"""``huntgather run``, ``presets`` and ``reproduce``: episodes and the paper's figures."""
+
+from __future__ import annotations
+
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+from rich.table import Table
+from rich.text import Text
+
+from huntgather import __version__
+from huntgather.cli.common import (
+    RobotOption,
+    WorldOption,
+    _console,
+    app,
+)
+from huntgather.presets import PRESETS, load_controller, preset_names
+from huntgather.robot import load_robot
+from huntgather.runner import run as run_episode
+from huntgather.world import load_world
+
+
+@app.command("run")
+def run_command(
+    world: WorldOption,
+    robot: RobotOption = None,
+    controller: Annotated[
+        str, typer.Option("--controller", help="Preset name or controller file (YAML).")
+    ] = "paper-fig2",
+    seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds.")] = 60.0,
+    seed: Annotated[int, typer.Option("--seed", help="Seed for random objects and noise.")] = 0,
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/run"),
+) -> None:
+    """Run one episode; write DIR/episode.json and DIR/episode.png and print its metrics."""
+    from huntgather.plots.trajectory import plot_episode, save
+
+    if not seconds > 0:
+        raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
+    w, r, net = load_world(world), load_robot(robot), load_controller(controller)
+    episode = run_episode(w, r, net, seconds, seed)
+    out.mkdir(parents=True, exist_ok=True)
+    json_path = episode.save_json(out / "episode.json")
+    name = w.config.name or Path(world).stem
+    png_path = save(
+        plot_episode(episode, r, f"{net.name or controller} in {name}, seed {seed}"),
+        out / "episode.png",
+    )
+    table = Table(title=f"{net.name or controller} in {name}, seed {seed}")
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    for key, value in episode.metrics.items():
+        shown = "—" if value is None else f"{value:.4g}" if isinstance(value, float) else value
+        table.add_row(key, str(shown))
+    console = _console()
+    console.print(table)
+    console.print(f"wrote {json_path} and {png_path}")
+
+
+@app.command("presets")
+def presets_command() -> None:
+    """List the hand-wired controllers: one line each, name — description."""
+    console = _console()
+    for name in preset_names():
+        line = Text(name, style="bold")
+        line.append(f" — {PRESETS[name].description or ''}")
+        console.print(line)
+
+
+@app.command("reproduce")
+def reproduce_command(
+    names: Annotated[
+        list[str] | None, typer.Argument(help="Experiments: fig1 ... fig6, study, or all.")
+    ] = None,
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out"),
+    jobs: Annotated[
+        int, typer.Option("--jobs", min=1, help="Experiments run at once, each in a process.")
+    ] = min(2, os.cpu_count() or 1),
+) -> None:
+    """Reproduce the paper's figures and write DIR/report.md and DIR/results.json."""
+    from huntgather.experiments import EXPERIMENTS, resolve
+    from huntgather.report import write_report
+
+    keys = resolve(list(names or ["all"]))
+    out.mkdir(parents=True, exist_ok=True)
+    console = _console()
+    started = time.perf_counter()
+    results: dict[str, object] = {}
+    timings: dict[str, float] = {}
+    columns = (
+        SpinnerColumn(),
+        TextColumn("[bold]{task.fields[key]}"),
+        TextColumn("{task.description}"),
+        TimeElapsedColumn(),
+    )
+    with Progress(*columns, console=console) as progress:
+        tasks = {k: progress.add_task("waiting", total=1, key=k, start=False) for k in keys}
+        if jobs == 1 or len(keys) == 1:
+            for key in keys:
+                progress.start_task(tasks[key])
+
+                def status(message: str, task: int = tasks[key]) -> None:
+                    progress.update(task, description=message)
+
+                results[key], timings[key] = _timed(key, out, status)
+                progress.update(
+                    tasks[key], completed=1, description=f"done in {timings[key]:.1f} s"
+                )
+        else:
+            # The slowest experiments start first, so that the workers finish together.
+            order = sorted(keys, key=lambda k: -getattr(EXPERIMENTS[k], "COST", 5.0))
+            with ProcessPoolExecutor(max_workers=jobs) as pool:
+                futures = {pool.submit(_timed, key, out): key for key in order}
+                for key in order:
+                    progress.start_task(tasks[key])
+                    progress.update(tasks[key], description="running")
+                for future in as_completed(futures):
+                    key = futures[future]
+                    results[key], timings[key] = future.result()
+                    progress.update(
+                        tasks[key], completed=1, description=f"done in {timings[key]:.1f} s"
+                    )
+    sections = [results[key] for key in keys]
+    elapsed = time.perf_counter() - started
+    command = " ".join(["huntgather reproduce", *(names or ["all"]), "--out", str(out)])
+    report = write_report(
+        sections,
+        out,
+        {
+            "command": command,
+            "elapsed_seconds": round(elapsed, 2),
+            "timings": timings,
+            "version": __version__,
+        },
+    )
+    console.print(
+        f"report: {report} (and {report.with_name('results.json')}); {elapsed:.1f} s elapsed"
+    )
+
+
+def _timed(key: str, out: Path, status=None):
+    """Run one experiment; its section and how long it took (used in worker processes too)."""
+    from huntgather.experiments import EXPERIMENTS
+
+    t0 = time.perf_counter()
+    section = EXPERIMENTS[key].run(out, status)
+    return section, round(time.perf_counter() - t0, 2)

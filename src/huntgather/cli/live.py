@@ -1,0 +1,126 @@
+"""``huntgather drive``: teach or watch in the live window."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from huntgather.cli.common import (
+    DEFAULT_INPUTS,
+    DRIVE_MODES,
+    RULE_DEFAULTS,
+    BindingsOption,
+    EtaOption,
+    NoRecordOption,
+    RecordOption,
+    RobotOption,
+    RuleOption,
+    _check_eta,
+    _choice,
+    _console,
+    _fail,
+    app,
+)
+from huntgather.learning import RULES
+from huntgather.network import Network
+from huntgather.presets import load_controller
+from huntgather.robot import load_robot
+from huntgather.world import load_world
+
+DRIVE_WORLD = {
+    "name": "drive-room",
+    "arena": {"width": 4.0, "height": 4.0},
+    "obstacles": [
+        {"shape": "polygon", "points": [[1.5, 1.7], [2.3, 1.7], [2.3, 2.3], [1.5, 2.3]]},
+        {"shape": "disc", "x": 3.3, "y": 3.2, "radius": 0.25},
+        {"shape": "disc", "x": 0.8, "y": 3.0, "radius": 0.15},
+        {"shape": "segment", "from": [2.8, 0.0], "to": [2.8, 1.2]},
+    ],
+    "targets": [{"x": 3.4, "y": 0.6}, {"x": 1.8, "y": 1.2}],
+    "start": {"x": 0.5, "y": 0.5, "heading_deg": 45},
+}
+
+
+@app.command("drive")
+def drive_command(
+    world: Annotated[
+        Path | None,
+        typer.Option("--world", help="World file (YAML); default: a small furnished room."),
+    ] = None,
+    robot: RobotOption = None,
+    controller: Annotated[
+        str | None,
+        typer.Option(
+            "--controller",
+            help="Preset or controller file to continue teaching; default: a zero network.",
+        ),
+    ] = None,
+    rule: RuleOption = "widrow-hoff",
+    eta: EtaOption = None,
+    record: RecordOption = None,
+    no_record: NoRecordOption = False,
+    bindings: BindingsOption = None,
+    max_seconds: Annotated[
+        float | None,
+        typer.Option("--max-seconds", help="Stop after this many simulated seconds."),
+    ] = None,
+    mode: Annotated[
+        str, typer.Option("--mode", help="Start in teach (you drive) or watch (it drives).")
+    ] = "teach",
+) -> None:
+    """Open the live window: drive the robot with keys or a joystick while the network learns."""
+    from huntgather.live.controls import default_bindings, load_bindings
+    from huntgather.live.session import LiveSession, default_recording_path
+    from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
+
+    rule = _choice("--rule", rule, list(RULES))
+    mode = _choice("--mode", mode, DRIVE_MODES)
+    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
+    if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
+        raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
+    if no_record and record is not None:
+        raise ValueError("give --record FILE or --no-record, not both")
+    if not no_record:
+        record = default_recording_path(Path.cwd()) if record is None else record
+        if record.exists():
+            raise ValueError(
+                f"--record {record}: already exists; refusing to overwrite a recording"
+            )
+    keys = default_bindings() if bindings is None else load_bindings(bindings)
+    w = load_world(DRIVE_WORLD if world is None else world)
+    r = load_robot(robot)
+    if controller is not None:
+        net = load_controller(controller)
+    else:
+        net = Network(RULES[rule][0], list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
+    missing = [n for n in net.inputs if n not in r.names]
+    if missing:
+        raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")
+    net.name = net.name or f"taught-{rule}"
+
+    from huntgather.live.render import Renderer
+
+    try:
+        open_window(Renderer.DEFAULT_SIZE)
+    except NoDisplay as exc:
+        _fail(str(exc))
+    try:
+        if record is not None:
+            record.parent.mkdir(parents=True, exist_ok=True)
+        session = LiveSession(w, r, net, rule, eta, init="network", record=record, mode=mode)
+    except BaseException:
+        pygame_quit()
+        raise
+    stats = run_window(session, keys, max_seconds=max_seconds)
+    console = _console()
+    console.print(
+        f"{stats['sim_seconds']:.1f} s simulated in {stats['wall_seconds']:.1f} s "
+        f"({stats['fps']:.0f} frames/s, realtime x{stats['realtime_factor']:.2f}); "
+        f"{session.samples} samples, gathered {session.gathered}, "
+        f"collisions {session.collisions}"
+    )
+    if session.recording is not None:
+        console.print(f"recording: {session.recording}")
