@@ -26,8 +26,6 @@ from numpy.typing import NDArray
 from huntgather.bridge.io import RobotIO
 from huntgather.bridge.protocol import SensorFrame
 from huntgather.bridge.teach import teach_tick
-from huntgather.commands import targets_for
-from huntgather.config import dump_controller_config
 from huntgather.network import Network
 from huntgather.presets import load_controller as _load_network
 from huntgather.robot import Robot
@@ -115,11 +113,6 @@ class RobotSession(ModeSwitch):
 
     # ------------------------------------------------------------------ what is shown
     @property
-    def network(self) -> Network:
-        """The network as it is now."""
-        return self.learning.network
-
-    @property
     def readings(self) -> F64:
         """The latest frame's readings in the robot's sensor order (zeros before the first)."""
         return self._readings
@@ -128,15 +121,6 @@ class RobotSession(ModeSwitch):
     def outputs(self) -> F64:
         """The unit outputs driven at the last tick."""
         return self._outputs
-
-    @property
-    def targets(self) -> F64 | None:
-        """The targets zeta of the command applied last tick; None when no command was."""
-        return None if self.command is None else targets_for(self.learning.table, self.command)
-
-    @property
-    def samples(self) -> int:
-        return len(self.learning)
 
     @property
     def time(self) -> float:
@@ -149,10 +133,6 @@ class RobotSession(ModeSwitch):
         if not self._has_pose:
             return np.zeros((0, 3))
         return np.array(self.io.poses[self._path_from :], dtype=float).reshape(-1, 3)
-
-    @property
-    def recording(self) -> Path | None:
-        return self._recording
 
     # ------------------------------------------------------------------ ticking
     def _stop(self) -> None:
@@ -250,12 +230,6 @@ class RobotSession(ModeSwitch):
     def reset(self) -> None:
         """Start again (time, samples, a new recording), keeping the weights learned so far."""
         self._restart(self.network)
-
-    def save_controller(self, path: str | os.PathLike[str]) -> Path:
-        """Write the current network as a controller YAML file; returns its path."""
-        target = Path(path)
-        dump_controller_config(self.network.to_config(), target)
-        return target
 
     def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
         """Replace the network by a preset or controller file and start again from it."""

@@ -29,7 +29,7 @@ from huntgather.config import dump_controller_config
 from huntgather.network import Network
 from huntgather.presets import load_controller as _load_network
 from huntgather.robot import DT, Robot
-from huntgather.teaching import Lesson
+from huntgather.teaching import Learning, Lesson
 from huntgather.world import World
 
 __all__ = [
@@ -63,9 +63,39 @@ def _numbered(path: Path, n: int) -> Path:
 
 
 class ModeSwitch:
-    """Teach and watch modes, shared by the simulated and the real robot's sessions."""
+    """What the simulated and the real robot's live sessions share: the modes, and what the
+    learning behind them shows (the network, the targets, samples, recording, saving)."""
 
     mode: str
+    command: str | None
+    learning: Learning
+    _recording: Path | None
+
+    @property
+    def network(self) -> Network:
+        """The network as it is now."""
+        return self.learning.network
+
+    @property
+    def targets(self) -> NDArray[np.float64] | None:
+        """The targets zeta of the command applied last; None when no command was."""
+        return None if self.command is None else targets_for(self.learning.table, self.command)
+
+    @property
+    def samples(self) -> int:
+        """Learning samples taken so far."""
+        return len(self.learning)
+
+    @property
+    def recording(self) -> Path | None:
+        """The recording file being written, or None."""
+        return self._recording
+
+    def save_controller(self, path: str | os.PathLike[str]) -> Path:
+        """Write the current network as a controller YAML file; returns its path."""
+        target = Path(path)
+        dump_controller_config(self.network.to_config(), target)
+        return target
 
     def set_mode(self, mode: str) -> None:
         """Teach (the person drives and the network learns) or watch (the network drives)."""
@@ -124,9 +154,9 @@ class LiveSession(ModeSwitch):
         return self.lesson.sim
 
     @property
-    def network(self) -> Network:
-        """The network as it is now."""
-        return self.lesson.network
+    def learning(self) -> Learning:
+        """The lesson (a Learning driven by the simulator)."""
+        return self.lesson
 
     @property
     def readings(self) -> F64:
@@ -137,16 +167,6 @@ class LiveSession(ModeSwitch):
     def outputs(self) -> F64:
         """The unit outputs of the last step, (units,)."""
         return np.asarray(self.lesson.outputs, dtype=float)
-
-    @property
-    def targets(self) -> F64 | None:
-        """The targets zeta of the command applied last step; None when no command was."""
-        return None if self.command is None else targets_for(self.lesson.table, self.command)
-
-    @property
-    def samples(self) -> int:
-        """Learning samples taken so far."""
-        return len(self.lesson)
 
     @property
     def gathered(self) -> int:
@@ -168,11 +188,6 @@ class LiveSession(ModeSwitch):
         if len(self._path) < len(poses):
             self._path = np.concatenate([self._path, np.array(poses[len(self._path) :])])
         return self._path
-
-    @property
-    def recording(self) -> Path | None:
-        """The recording file being written, or None."""
-        return self._recording
 
     # ------------------------------------------------------------------ stepping
     def step(self, command: str | None, takeover: bool = False) -> bool:
@@ -277,12 +292,6 @@ class LiveSession(ModeSwitch):
         When recording, the new run goes to a new file: ``<name>-2.jsonl``, ``-3``, ...
         """
         self._restart(self.network)
-
-    def save_controller(self, path: str | os.PathLike[str]) -> Path:
-        """Write the current network as a controller YAML file; returns its path."""
-        target = Path(path)
-        dump_controller_config(self.network.to_config(), target)
-        return target
 
     def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
         """Replace the network by a preset or controller file and restart the lesson from it.
