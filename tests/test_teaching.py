@@ -252,3 +252,36 @@ def test_a_demonstrator_steering_by_the_beams_turns_to_the_side_that_reads_more(
     left_only = (s.x[:, 2] > s.x[:, 3] + 0.05) & (s.x[:, 3] == 0)
     assert left_only.any()
     assert all(c == "left" for c in np.array(s.commands)[left_only])
+
+
+def test_a_gentle_demonstrator_taps_stop_more_often_as_it_closes_in():
+    world = hg.load_world(
+        {
+            "arena": {"width": 6.0, "height": 4.0},
+            "walls": False,
+            "targets": [{"x": 3.3, "y": 2.0}],
+            "start": {"x": 1.0, "y": 2.0, "heading_deg": 0},
+        }
+    )
+    gentle = Demonstrator(ROBOT, slow_gap=1.0)
+    s = teach(world, ROBOT, blank("linear"), gentle, "widrow-hoff", 0.01, 1500, seed=3)
+    cmds = np.array(s.commands)
+    seen = s.x[:, 2] > 0
+    far, near = seen & (s.x[:, 2] < 0.4), seen & (s.x[:, 2] > 0.6)
+    assert far.sum() > 10 and near.sum() > 10
+    assert np.mean(cmds[near] == "stop") > np.mean(cmds[far] == "stop") + 0.2
+    assert [e.kind for e in s.events].count("gather") == 1
+
+
+def test_a_veering_demonstrator_turns_away_before_it_is_near():
+    world = hg.load_world(
+        {
+            "arena": {"width": 4.0, "height": 4.0},
+            "start": {"x": 2.9, "y": 2.0, "heading_deg": 0},
+        }
+    )
+    plain = teach(world, ROBOT, blank("linear"), Demonstrator(ROBOT), "widrow-hoff", 0.01, 40)
+    veer = Demonstrator(ROBOT, veer_gap=1.0)
+    early = teach(world, ROBOT, blank("linear"), veer, "widrow-hoff", 0.01, 40, seed=1)
+    assert set(plain.commands) == {"forward"}  # the wall 0.9 m ahead is not yet near
+    assert {"left", "right"} & set(early.commands)

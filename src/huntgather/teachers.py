@@ -63,6 +63,8 @@ class Demonstrator:
         release: stop turning once the way ahead is clearer than this (m).
         stop_gap: stop when the front is this close to a target's edge (m).
         slow_gap: closer than this, close in by tapping forward and stop (m); 0: never.
+        veer_gap: closer than this to something ahead (but further than `near`), veer off
+            by tapping the turn key, more often the closer it is (m); 0: never.
         aim: turn towards a target only when it is further off the heading than this (rad);
             the sensors' beams overlap over +-15 deg, so nearer the middle both see it alike.
         steer_by_beams: steer towards a target by what the robot's own two target beams read
@@ -80,6 +82,7 @@ class Demonstrator:
     stop_gap: float = 0.1
     slow_gap: float = 0.0
     aim: float = np.radians(20)
+    veer_gap: float = 0.0
     steer_by_beams: bool = False
     prefer: str | None = None
     bias: float = 0.3
@@ -122,10 +125,11 @@ class Demonstrator:
             if not self.steer_by_beams and abs(bearing) > self.aim:
                 return "left" if bearing > 0 else "right"
             if gap < self.slow_gap and self.slow_gap > self.stop_gap:
-                # Close in gently, tapping forward and stop: forward for a share of each
-                # 0.2 s that shrinks with the gap.
+                # Close in gently, tapping forward and stop: forward for a share of the time
+                # that shrinks with the gap, at random moments so that any sampling rate sees
+                # the same share.
                 share = (gap - self.stop_gap) / (self.slow_gap - self.stop_gap)
-                return "forward" if (sim.step_index % 20) < 20 * share else "stop"
+                return "forward" if self._rng.random() < share else "stop"
             return "forward"
         if self._turn is not None:
             self._turn_left_s -= DT
@@ -137,6 +141,12 @@ class Demonstrator:
             self._turn = self._side(ahead_left, ahead_right, clear)
             self._turn_left_s = 0.0
             return self._turn
+        if nearest < self.veer_gap and self.veer_gap > self.near:
+            # Veer off early, tapping the key away from the nearer side for a share of the
+            # time that grows as the way ahead closes in.
+            share = (self.veer_gap - nearest) / (self.veer_gap - self.near)
+            if self._rng.random() < share:
+                return self._side(ahead_left, ahead_right, clear)
         if self.explore_every > 0 and self._rng.random() < DT / self.explore_every:
             self._turn = self._side(ahead_left, ahead_right, clear)
             self._turn_left_s = float(self._rng.uniform(0.4, 1.2))

@@ -25,9 +25,19 @@ def test_fig6_finds_the_first_corner_and_retrains_from_the_trained_weights(tmp_p
     m = section.metrics
     assert m["taught_turn"] in ("left", "right")
     assert 0 <= m["first_corner_sample"] < 600
-    assert m["retrain_samples"] == round(s.retrain_s * s.learn_hz)
+    assert m["retrain_samples"] == m["first_corner_sample"] + round(s.past_s * s.learn_hz)
     assert 0.0 <= m["agreement_before"] <= 1.0
     assert m["weights_before"] != m["weights_after"] or m["agreement_before"] == 1.0
+
+
+def test_fig6_one_more_pass_mends_the_unexpected_turn_at_the_first_corner(tmp_path):
+    """The paper's settings: the trained robot turns the other way at the first corner than it
+    was shown; one more pass through that corner makes it turn the taught way."""
+    s = fig6.Settings(worlds=1, world_seconds=1.0)
+    m = fig6.run(tmp_path, settings=s).metrics
+    assert m["turn_before"] in ("left", "right") and m["turn_before"] != m["taught_turn"]
+    assert m["turn_after"] == m["taught_turn"]
+    assert m["corner_agreement_after"] > m["corner_agreement_before"]
 
 
 def test_turn_at_reads_the_heading_change_near_a_place():

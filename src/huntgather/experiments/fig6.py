@@ -5,7 +5,8 @@ while two threshold units, fed by all four sensors and started from zero, learn 
 Perceptron rule at eta = 0.5. The trained robot then drives alone from the start. The "first
 corner" is the first place the teacher turned away from an obstacle; the experiment measures
 which way the trained robot turns there, retrains with one more pass through that corner
-(starting from the trained weights), and measures the turn, and everything else, again.
+(the robot returned to the start and driven through the corner once more, starting from the
+trained weights), and measures the turn, and everything else, again.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from huntgather.experiments.fig5 import ROOM
 from huntgather.experiments.taught import evaluate, learning_figure, panels, random_worlds
 from huntgather.network import Network
 from huntgather.presets import INPUTS
-from huntgather.robot import DT, Robot, load_robot
+from huntgather.robot import DT, load_robot
 from huntgather.runner import run_batch
 from huntgather.teachers import Demonstrator
 from huntgather.teaching import TeachingSession, teach, with_start
@@ -53,9 +54,10 @@ class Settings:
     eta: float = 0.5
     learn_hz: float = 25.0
     seed: int = 0
-    #: The retraining pass starts this long before the first corner and lasts `retrain_s`.
-    lead_s: float = 2.0
-    retrain_s: float = 5.0
+    #: The retraining pass starts this long before the first corner (None: from the start
+    #: pose, as the paper's robot was returned to the start) and goes on `past_s` beyond it.
+    lead_s: float | None = None
+    past_s: float = 3.0
     try_seconds: float = 90.0
     #: The robot "reaches" the corner within this distance of where the teacher turned (m).
     corner_reach: float = 0.35
@@ -117,7 +119,7 @@ def run(
     if corner is None:
         raise RuntimeError("the demonstration never turned away from an obstacle")
     where, taught_turn = session.pose[corner, :2], session.commands[corner]
-    start = max(0, corner - round(s.lead_s * s.learn_hz))
+    start = 0 if s.lead_s is None else max(0, corner - round(s.lead_s * s.learn_hz))
     say("retraining one pass through the first corner")
     again = teach(
         with_start(world, tuple(session.pose[start])),
@@ -126,7 +128,7 @@ def run(
         Demonstrator(teaching_robot),
         "perceptron",
         s.eta,
-        round(s.retrain_s * s.learn_hz),
+        corner - start + round(s.past_s * s.learn_hz),
         seed=s.seed,
         init="network",
         tag="retrain",
@@ -156,16 +158,20 @@ def run(
         out_dir / "fig6_runs.png",
     )
     learning_figure(session, {"first corner": corner}, out_dir / "fig6_learning.png")
+    window = slice(max(start, corner - round(2.0 * s.learn_hz)), start + len(again))
     body, metrics = _report(
-        s, session, again, corner, taught_turn, turns, (before, after), scores, seeds, robot
+        s, session, again, corner, window, taught_turn, turns, (before, after), scores, seeds
     )
     return Section(KEY, TITLE, PAPER, body, ["fig6_runs.png", "fig6_learning.png"], metrics)
 
 
-def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, robot: Robot):
+def _report(s, session, again, corner, window, taught_turn, turns, runs, scores, seeds):
     nets = [session.network, again.network]
-    lead = round(s.lead_s * s.learn_hz)
-    window = slice(max(0, corner - lead), corner + round(s.retrain_s * s.learn_hz) - lead)
+    where = (
+        "from the start pose"
+        if s.lead_s is None
+        else f"from {session.t[window.start]:.0f} s, {s.lead_s:.0f} s before it"
+    )
     rows = []
     for label, net, (turn, when), ep, sc in zip(
         ["trained (one pass)", "retrained at the first corner"],
@@ -197,8 +203,9 @@ def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, 
             f"from zero weights, learned with the Perceptron rule at η = {s.eta}. The first corner "
             f"is sample {corner} (at {session.t[corner]:.1f} s), where the teacher first turned "
             f"**{taught_turn}** away from an obstacle with no target in view. Retraining drove "
-            f"through that corner once more ({len(again)} samples from {s.lead_s:.0f} s before "
-            "it), starting from the trained weights. Both networks then drove alone from the start "
+            f"through that corner once more ({len(again)} samples {where}, to {s.past_s:.0f} s "
+            "past it), starting from the trained weights. Both networks then drove alone from the "
+            "start "
             f"for {s.try_seconds:.0f} s, and in the same {s.worlds} random worlds "
             f"({s.obstacles} obstacles, {s.targets} targets, seeds {seeds[0]}–{seeds[-1]}).",
             "",
@@ -218,10 +225,11 @@ def _report(s, session, again, corner, taught_turn, turns, runs, scores, seeds, 
             ),
             "",
             f"Retraining changed the weights by {changed:.2f} in total (sum of |Δw|). "
-            "'Agrees' is the share of the original pass's samples on which the network's outputs "
-            "equal the teacher's targets, over the samples around the first corner (the stretch "
-            "the retraining pass repeated) and over the whole pass: the first says whether the "
-            "corner was mended, the second whether what was learned elsewhere was kept.",
+            "'Agrees' is the share of the original pass's samples on which the network's "
+            "outputs equal the teacher's targets, over the samples around the first corner (from "
+            "2 s before it to the end of the retraining pass) and over the whole pass: the first "
+            "says whether the corner was mended, the second whether what was learned elsewhere "
+            "was kept.",
         ]
     )
     metrics = {
