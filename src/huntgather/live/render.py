@@ -193,9 +193,8 @@ class Renderer:
                 )
         return bg
 
-    def _draw_moving_discs(self, session) -> None:
+    def _draw_moving_discs(self, sim) -> None:
         """Dynamic disc obstacles where they are now, and the present targets."""
-        sim = session.sim
         scene, t = sim.scene, sim.time
         if scene.discs.dynamic:
             dx, dy = scene.discs.positions(t, scene.width, scene.height)
@@ -394,6 +393,21 @@ class Renderer:
 
     # --- a frame ------------------------------------------------------------------------------
 
+    def draw_arena(self, sim, path: NDArray[np.float64], readings: NDArray[np.float64]) -> None:
+        """Draw robot 0 of a simulator in its world: objects, path so far, beams and body."""
+        world = getattr(sim.scene, "worlds", (self.world,))[0]
+        if world.config is not self._world_cfg:
+            self._layout(world)
+        surf = self.surface
+        surf.blit(self._background, (0, 0))
+        pose = np.asarray(sim.pose[0], dtype=float)
+        surf.set_clip(pygame.Rect(0, 0, min(ARENA_WIDTH, self.size[0]), self.size[1]))
+        self._draw_path(np.asarray(path, dtype=float).reshape(-1, 3))
+        self._draw_moving_discs(sim)
+        self._draw_beams(pose, readings)
+        self._draw_robot(pose)
+        surf.set_clip(None)
+
     def frame(self, session) -> pygame.Surface:
         """Draw the session as it is now; returns this renderer's surface.
 
@@ -413,18 +427,7 @@ class Renderer:
             self._text("real robot — no map", (MARGIN, MARGIN), MUTED)
             surf.set_clip(None)
         else:
-            world = getattr(session.sim.scene, "worlds", (self.world,))[0]
-            if world.config is not self._world_cfg:
-                self._layout(world)
-            surf.blit(self._background, (0, 0))
-            sim = session.sim
-            pose = np.asarray(sim.pose[0], dtype=float)
-            surf.set_clip(pygame.Rect(0, 0, min(ARENA_WIDTH, self.size[0]), self.size[1]))
-            self._draw_path(np.asarray(session.path, dtype=float).reshape(-1, 3))
-            self._draw_moving_discs(session)
-            self._draw_beams(pose, readings)
-            self._draw_robot(pose)
-            surf.set_clip(None)
+            self.draw_arena(session.sim, session.path, readings)
 
         x, width = ARENA_WIDTH + 18, self.size[0] - ARENA_WIDTH - 36
         y = self._draw_status(session, x, 14)

@@ -1,0 +1,205 @@
+"""HuntGather as a Gymnasium environment: the robot's sensors in, motor commands out.
+
+The environment reads the engine's state and steps it; it owns no physics. One environment step
+holds the action for `frame_skip` simulator steps of 10 ms (default 10: a 10 Hz controller), and
+its reward is what happened over them:
+
+    reward = gathered - collision_penalty * collisions started
+
+An episode is *terminated* when every target is gathered (worlds whose targets are removed) or at
+the first collision in a world that ends on collision, and *truncated* at `max_seconds`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+from huntgather.engine import Simulator
+from huntgather.network import Network
+from huntgather.robot import DT, Robot, load_robot
+from huntgather.scene import Scene
+from huntgather.world import World, load_world
+
+#: The default world: a 4 m x 4 m walled arena with 6 obstacles and 3 targets placed per episode.
+RANDOM_WORLD = {
+    "name": "random",
+    "arena": {"width": 4.0, "height": 4.0},
+    "start": {"x": 0.5, "y": 0.5, "heading_deg": 45},
+    "random": {"obstacles": 6, "targets": 3},
+}
+ACTION_TYPES = ("motors", "units")
+BAD_ACTION_SHAPE = "action must have shape {expected}, got {got}"
+BAD_ACTION_VALUE = "action must be finite numbers, got {action!r}"
+BAD_ACTION_TYPE = "action_type must be one of {known}, got {got!r}"
+NOT_RESET = "call reset() before step()"
+NO_RENDER_MODE = "render() needs a render_mode: 'human' or 'rgb_array'"
+
+
+class HuntGatherEnv(gym.Env):
+    """One robot hunting and gathering in a world whose random objects each reset places.
+
+    Args:
+        world: a world file, mapping or World (default: a random 4 m arena, 6 obstacles, 3 targets).
+        robot: a robot file, mapping or Robot (default: the paper's robot).
+        action_type: "motors" (Box [-1, 1] per motor) or "units" (MultiBinary: threshold unit
+            outputs, driving the motors through `motor_matrix`).
+        motor_matrix: motors x units for action_type "units" (default: one unit per motor).
+        frame_skip: simulator steps per environment step.
+        max_seconds: time limit of an episode (truncation).
+        collision_penalty: reward lost for each collision started.
+        render_mode: None, "human" (a pygame window) or "rgb_array".
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        world: Any = None,
+        robot: Any = None,
+        action_type: str = "motors",
+        motor_matrix: Any = None,
+        frame_skip: int = 10,
+        max_seconds: float = 60.0,
+        collision_penalty: float = 1.0,
+        render_mode: str | None = None,
+    ) -> None:
+        if action_type not in ACTION_TYPES:
+            raise ValueError(BAD_ACTION_TYPE.format(known=", ".join(ACTION_TYPES), got=action_type))
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be 'human', 'rgb_array' or None, got {render_mode!r}"
+            )
+        if frame_skip < 1 or not math.isfinite(max_seconds) or max_seconds <= 0:
+            raise ValueError("frame_skip must be >= 1 and max_seconds a positive number")
+        self.world: World = load_world(RANDOM_WORLD if world is None else world)
+        self.robot: Robot = robot if isinstance(robot, Robot) else load_robot(robot)
+        self.action_type, self.frame_skip = action_type, int(frame_skip)
+        self.max_steps = round(max_seconds / DT)
+        self.collision_penalty = float(collision_penalty)
+        self.render_mode = render_mode
+        n = self.robot.n_sensors
+        self.observation_space = spaces.Box(0.0, 1.0, shape=(n,), dtype=np.float32)
+        if action_type == "motors":
+            self.motor_matrix = np.eye(2)
+            self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        else:
+            m = np.eye(2) if motor_matrix is None else np.asarray(motor_matrix, dtype=float)
+            if m.ndim != 2 or m.shape[0] != 2:
+                raise ValueError(f"motor_matrix must be 2 x units, got shape {m.shape}")
+            self.motor_matrix = m
+            self.action_space = spaces.MultiBinary(m.shape[1])
+        self.sim: Simulator | None = None
+        self.path: list[NDArray[np.float64]] = []
+        self._renderer = None
+        self._window = None
+
+    # ------------------------------------------------------------------- the Env contract
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Place the world's random objects from the episode's generator and start again."""
+        super().reset(seed=seed)
+        concrete = self.world.populate(self.np_random)
+        self.sim = Simulator(Scene.from_worlds([concrete]), self.robot, [self.np_random])
+        self.path = [self.sim.pose[0].copy()]
+        obs = self._observe()
+        if self.render_mode == "human":
+            self.render()
+        return obs, self._info()
+
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """Hold the action for frame_skip simulator steps; reward what happened meanwhile."""
+        if self.sim is None:
+            raise RuntimeError(NOT_RESET)
+        motors = self.motors_for(action)
+        sim = self.sim
+        gathered, collisions = int(sim.gathered[0]), int(sim.collisions[0])
+        for k in range(self.frame_skip):
+            if sim.done[0] or sim.step_index >= self.max_steps:
+                break
+            if k > 0:
+                sim.sense()  # sample-and-hold sensors sample once per simulator step
+            sim.step(motors[None, :])
+            self.path.append(sim.pose[0].copy())
+        reward = (sim.gathered[0] - gathered) - self.collision_penalty * (
+            sim.collisions[0] - collisions
+        )
+        terminated = bool(sim.done[0])
+        truncated = not terminated and sim.step_index >= self.max_steps
+        obs = self._observe()
+        if self.render_mode == "human":
+            self.render()
+        return obs, float(reward), terminated, bool(truncated), self._info()
+
+    def motors_for(self, action: Any) -> NDArray[np.float64]:
+        """Motor commands (2,) for an action, or a clear error for a bad one."""
+        a = np.asarray(action, dtype=float)
+        expected = self.action_space.shape
+        if a.shape != expected:
+            raise ValueError(BAD_ACTION_SHAPE.format(expected=expected, got=a.shape))
+        if not np.all(np.isfinite(a)):
+            raise ValueError(BAD_ACTION_VALUE.format(action=action))
+        if self.action_type == "motors":
+            return np.clip(a, -1.0, 1.0)
+        return self.motor_matrix @ (a > 0.5).astype(float)
+
+    def render(self) -> NDArray[np.uint8] | None:
+        """An RGB frame (rgb_array) or a window update (human) of the arena as it is now."""
+        if self.render_mode is None:
+            gym.logger.warn(NO_RENDER_MODE)
+            return None
+        from huntgather.envs.view import ArenaView
+
+        if self._renderer is None:
+            self._renderer = ArenaView(self.robot, human=self.render_mode == "human")
+        frame = self._renderer.draw(self.sim, np.array(self.path), self._readings())
+        if self.render_mode == "rgb_array":
+            return frame
+        self._renderer.show(self.metadata["render_fps"])
+        return None
+
+    def close(self) -> None:
+        """Close the window, if one was opened."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # ------------------------------------------------------------------- helpers
+    def _readings(self) -> NDArray[np.float64]:
+        if self.sim is None:
+            return np.zeros(self.robot.n_sensors)
+        return self.sim.sense()[0]
+
+    def _observe(self) -> NDArray[np.float32]:
+        return np.clip(self._readings(), 0.0, 1.0).astype(np.float32)
+
+    def _info(self) -> dict[str, Any]:
+        sim = self.sim
+        return {
+            "time": sim.time,
+            "gathered": int(sim.gathered[0]),
+            "collisions": int(sim.collisions[0]),
+            "pose": sim.pose[0].copy(),
+        }
+
+
+def network_policy(network: Network, env: HuntGatherEnv) -> Any:
+    """A function obs -> action that drives env with a network (for trying a controller)."""
+    names = env.robot.names
+    index = [names.index(n) for n in network.inputs]
+    state = {"previous": np.zeros(network.n_units)}
+
+    def act(obs: NDArray[np.float32]) -> NDArray[np.float32]:
+        out = network.outputs(np.asarray(obs, dtype=float)[index], state["previous"])
+        state["previous"] = out
+        if env.action_type == "units":
+            return (out > 0.5).astype(np.int8)
+        return np.clip(network.motor_values(out), -1.0, 1.0).astype(np.float32)
+
+    return act
