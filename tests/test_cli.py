@@ -155,5 +155,6 @@ def test_resolve_names() -> None:
     assert resolve(["all"]) == list(EXPERIMENTS)
     assert resolve([]) == resolve(["all"])
     assert resolve(["fig4", "fig1", "fig4"]) == ["fig1", "fig4"]
+    assert resolve(["claims"]) == ["experience", "separable"]
     with pytest.raises(UnknownExperiment, match="did you mean 'fig2'"):
         resolve(["fgi2"])

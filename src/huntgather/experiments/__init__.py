@@ -8,13 +8,26 @@ from __future__ import annotations
 import difflib
 from types import ModuleType
 
-from huntgather.experiments import corgi, fig1, fig2, fig3, fig4, fig5, fig6, study
+from huntgather.experiments import (
+    corgi,
+    experience,
+    fig1,
+    fig2,
+    fig3,
+    fig4,
+    fig5,
+    fig6,
+    separable,
+    study,
+)
 from huntgather.experiments.base import Progress, Section
 
 EXPERIMENTS: dict[str, ModuleType] = {
-    m.KEY: m for m in (fig1, fig2, fig3, fig4, fig5, fig6, study, corgi)
+    m.KEY: m for m in (fig1, fig2, fig3, fig4, fig5, fig6, study, corgi, experience, separable)
 }
 """Every experiment, by key, in the paper's order."""
+#: Names that stand for several experiments.
+GROUPS: dict[str, tuple[str, ...]] = {"claims": ("experience", "separable")}
 
 
 class UnknownExperiment(ValueError):
@@ -24,7 +37,8 @@ class UnknownExperiment(ValueError):
 def resolve(names: list[str]) -> list[str]:
     """Experiment keys for names given on the command line, in paper order, without repeats.
 
-    "all" (or no names) means every experiment. An unknown name raises UnknownExperiment with
+    "all" (or no names) means every experiment, "claims" the studies of the paper's claims
+    (§1 and §5). An unknown name raises UnknownExperiment with
     a did-you-mean suggestion.
     """
     wanted: set[str] = set()
@@ -34,12 +48,15 @@ def resolve(names: list[str]) -> list[str]:
             wanted.update(EXPERIMENTS)
         elif key in EXPERIMENTS:
             wanted.add(key)
+        elif key in GROUPS:
+            wanted.update(GROUPS[key])
         else:
-            close = difflib.get_close_matches(key, [*EXPERIMENTS, "all"], n=1)
+            names_ = [*EXPERIMENTS, *GROUPS, "all"]
+            close = difflib.get_close_matches(key, names_, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
-            known = ", ".join([*EXPERIMENTS, "all"])
+            known = ", ".join(names_)
             raise UnknownExperiment(f"unknown experiment {name!r}{hint}; known: {known}")
     return [key for key in EXPERIMENTS if key in wanted]
 
 
-__all__ = ["EXPERIMENTS", "Progress", "Section", "UnknownExperiment", "resolve"]
+__all__ = ["EXPERIMENTS", "GROUPS", "Progress", "Section", "UnknownExperiment", "resolve"]

@@ -1,0 +1,213 @@
+"""The §1 claim, measured: how much experience does each way of training a single layer need?
+
+The paper's case for teaching is that supervised learning from a teacher needs far less
+experience than learning from reward or evolution. The same single layer (two units, four
+sensors) is trained three ways and scored after each stretch of experience in the same unseen
+random worlds:
+
+- taught: a demonstrator drives the furnished room while the Perceptron (threshold units) or
+  Widrow-Hoff (linear units) rule learns; experience is the simulator steps driven;
+- evolved: CMA-ES (the `cma` package) searches the ten weights of threshold units, each
+  candidate scored by driving a few training worlds; experience is every step every candidate
+  drove.
+
+The score is targets gathered minus collisions, per minute; the bar to reach is the hand-wired
+`paper-fig2`'s score in the same worlds.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import cma
+import numpy as np
+
+from huntgather.experiments.base import Progress, Section, quiet, table
+from huntgather.experiments.fig5 import ROOM
+from huntgather.experiments.taught import evaluate, random_worlds
+from huntgather.network import Network
+from huntgather.plots.experience import plot_experience
+from huntgather.presets import INPUTS, load_controller
+from huntgather.robot import DT, load_robot
+from huntgather.teachers import Demonstrator
+from huntgather.teaching import teach
+from huntgather.world import load_world
+
+KEY = "experience"
+#: Rough seconds it takes here, so that the slowest experiments are started first.
+COST = 60
+TITLE = "§1 claim — experience needed: taught by demonstration against evolved"
+PAPER = (
+    "The key to the approach is that the robot is trained by a teacher [...] rather than "
+    "learning by trial and error: reinforcement learning and genetic algorithms require many "
+    "trials, which is slow on a real robot."
+)
+TAUGHT = {
+    "taught, Perceptron": ("perceptron", "threshold", 0.5, "zero"),
+    "taught, Widrow-Hoff": ("widrow-hoff", "linear", 0.01, "random"),
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The budgets of each method and the evaluation worlds."""
+
+    samples: int = 3000
+    learn_hz: float = 25.0
+    stops: tuple[int, ...] = (250, 500, 1000, 2000, 3000)
+    seeds: tuple[int, ...] = (0, 1)
+    generations: int = 12
+    popsize: int = 8
+    sigma0: float = 1.0
+    train_worlds: int = 6
+    train_seconds: float = 30.0
+    first_train_seed: int = 100
+    checkpoint_every: int = 2
+    worlds: int = 50
+    world_seconds: float = 60.0
+    first_world_seed: int = 9500
+    obstacles: int = 6
+    targets: int = 3
+
+
+def score(metrics: dict[str, float]) -> float:
+    """Targets gathered minus collisions, per minute."""
+    return metrics["gathered_per_minute"] - metrics["collisions_per_minute"]
+
+
+def network(x: np.ndarray, units: str = "threshold") -> Network:
+    """Two units on the four default inputs from ten numbers: weights row by row, then biases."""
+    return Network(units, INPUTS, np.reshape(x[:8], (2, 4)), x[8:10], name="evolved")
+
+
+def evolve(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
+    """CMA-ES over the ten weights; the mean's score at every checkpoint, with its experience."""
+    rng = np.random.default_rng(seed)
+    opts = {
+        "popsize": s.popsize,
+        "verbose": -9,
+        "randn": lambda *shape: rng.standard_normal(shape),
+        "seed": np.nan,
+    }
+    es = cma.CMAEvolutionStrategy(np.zeros(10), s.sigma0, opts)
+    worlds = random_worlds(s.obstacles, s.targets)
+    train = list(range(s.first_train_seed, s.first_train_seed + s.train_worlds))
+    robot = load_robot()
+    steps, wall, curve = 0, 0.0, []
+    for g in range(1, s.generations + 1):
+        t0 = time.perf_counter()
+        xs = es.ask()
+        scores = evaluate(
+            [network(np.asarray(x)) for x in xs], worlds, robot, s.train_seconds, train
+        )
+        es.tell(xs, [-score(m) for m in scores])
+        wall += time.perf_counter() - t0
+        steps += s.popsize * len(train) * round(s.train_seconds / DT)
+        if g % s.checkpoint_every == 0 or g == s.generations:
+            curve.append({"steps": steps, "wall": wall, "score": score_on(network(es.mean))})
+    return curve
+
+
+def teach_curve(s: Settings, seed: int, how: tuple, score_many) -> list[dict[str, float]]:
+    """One demonstration, its snapshots' scores, and the experience up to each."""
+    rule, units, eta, init = how
+    robot = load_robot({"learning_rate_hz": s.learn_hz})
+    blank = Network(units, INPUTS, np.zeros((2, 4)), [0.0, 0.0], name=rule)
+    t0 = time.perf_counter()
+    session = teach(
+        load_world(ROOM),
+        robot,
+        blank,
+        Demonstrator(robot),
+        rule,
+        eta,
+        s.samples,
+        seed=seed,
+        init=init,
+    )
+    wall = time.perf_counter() - t0
+    steps_per_sample = (len(session.path) - 1) / max(1, len(session))
+    scores = score_many([session.network_at(k) for k in s.stops])
+    return [
+        {"steps": k * steps_per_sample, "wall": wall * k / len(session), "score": sc}
+        for k, sc in zip(s.stops, scores, strict=True)
+    ]
+
+
+def run(
+    out_dir: Path, progress: Progress | None = None, settings: Settings = Settings()
+) -> Section:
+    """Train each way, score every checkpoint in the same worlds, and compare experience."""
+    say, s = quiet(progress), settings
+    robot, worlds = load_robot(), random_worlds(s.obstacles, s.targets)
+    seeds = list(range(s.first_world_seed, s.first_world_seed + s.worlds))
+
+    def score_many(nets: list[Network]) -> list[float]:
+        return [score(m) for m in evaluate(nets, worlds, robot, s.world_seconds, seeds)]
+
+    bar = score_many([load_controller("paper-fig2")])[0]
+    curves: dict[str, list[list[dict]]] = {name: [] for name in [*TAUGHT, "evolved, CMA-ES"]}
+    for seed in s.seeds:
+        for name, how in TAUGHT.items():
+            say(f"{name}, seed {seed}")
+            curves[name].append(teach_curve(s, seed, how, score_many))
+        say(f"CMA-ES, seed {seed}: {s.generations} generations of {s.popsize}")
+        curves["evolved, CMA-ES"].append(evolve(s, seed, lambda n: score_many([n])[0]))
+    plot_experience(curves, bar, out_dir / "experience.png")
+    return Section(KEY, TITLE, PAPER, *_report(s, curves, bar, seeds))
+
+
+def _reached(curve: list[dict], bar: float) -> dict | None:
+    return next((c for c in curve if c["score"] >= bar), None)
+
+
+def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
+    rows = []
+    for name, runs in curves.items():
+        for seed, curve in zip(s.seeds, runs, strict=True):
+            hit = _reached(curve, bar)
+            best = max(curve, key=lambda c: c["score"])
+            rows.append(
+                [
+                    name,
+                    seed,
+                    f"{best['score']:.2f}",
+                    f"{curve[-1]['steps']:,.0f}",
+                    f"{curve[-1]['wall']:.1f}",
+                    "not reached" if hit is None else f"{hit['steps']:,.0f}",
+                    "—" if hit is None else f"{hit['wall']:.1f}",
+                ]
+            )
+    body = "\n".join(
+        [
+            f"Scores are gathered minus collisions per minute over {s.worlds} unseen random "
+            f"worlds ({s.obstacles} obstacles, {s.targets} targets, seeds {seeds[0]}–"
+            f"{seeds[-1]}, {s.world_seconds:.0f} s each). The bar is `paper-fig2`'s score there: "
+            f"**{bar:.2f}**. Taught: one demonstration of {s.samples} samples at {s.learn_hz:g} "
+            f"Hz per seed, scored at {', '.join(map(str, s.stops))} samples. Evolved: CMA-ES "
+            f"from zero weights (σ0 = {s.sigma0}), {s.generations} generations of "
+            f"{s.popsize} candidates, each scored on {s.train_worlds} training worlds of "
+            f"{s.train_seconds:.0f} s; the distribution's mean scored every "
+            f"{s.checkpoint_every} generations. Experience counts 10 ms simulator steps; wall "
+            "time is this machine's, learning only (scoring checkpoints excluded).",
+            "",
+            table(
+                [
+                    "method",
+                    "seed",
+                    "best score",
+                    "steps used",
+                    "wall s used",
+                    "steps to reach the bar",
+                    "wall s to reach the bar",
+                ],
+                rows,
+            ),
+            "",
+            "Reinforcement learning (PPO) is not in this table yet.",
+        ]
+    )
+    metrics = {"bar": bar, "curves": curves}
+    return body, ["experience.png"], metrics
