@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 import huntgather as hg
-from huntgather.cli import app, main
+from huntgather.cli import app
 from huntgather.experiments import EXPERIMENTS, UnknownExperiment, resolve
 
 WORLD = """\
@@ -41,14 +41,6 @@ def world_file(tmp_path: Path) -> Path:
     path = tmp_path / "small.yaml"
     path.write_text(WORLD)
     return path
-
-
-def _main(argv: list[str], capsys) -> tuple[int, str, str]:
-    """Run the console entry point in-process: exit code, stdout, stderr."""
-    with pytest.raises(SystemExit) as stop:
-        main(argv)
-    out, err = capsys.readouterr()
-    return int(stop.value.code or 0), out, err
 
 
 def test_run_writes_json_and_png_matching_a_direct_run(tmp_path, world_file) -> None:
@@ -81,8 +73,8 @@ def test_run_writes_json_and_png_matching_a_direct_run(tmp_path, world_file) -> 
     assert "gathered" in result.output and "coverage" in result.output
 
 
-def test_presets_lists_every_preset(capsys) -> None:
-    code, out, err = _main(["presets"], capsys)
+def test_presets_lists_every_preset(cli) -> None:
+    code, out, err = cli(["presets"])
     assert code == 0 and err == ""
     lines = out.splitlines()
     assert len(lines) == len(hg.PRESETS)
@@ -91,11 +83,11 @@ def test_presets_lists_every_preset(capsys) -> None:
 
 
 @pytest.mark.parametrize("case", sorted(BAD_WORLDS))
-def test_bad_world_file_is_one_line_and_exit_2(case, tmp_path, capsys) -> None:
+def test_bad_world_file_is_one_line_and_exit_2(case, tmp_path, cli) -> None:
     text, field = BAD_WORLDS[case]
     path = tmp_path / f"{case}.yaml"
     path.write_text(text)
-    code, out, err = _main(["run", "--world", str(path), "--out", str(tmp_path / "o")], capsys)
+    code, out, err = cli(["run", "--world", str(path), "--out", str(tmp_path / "o")])
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
@@ -104,24 +96,24 @@ def test_bad_world_file_is_one_line_and_exit_2(case, tmp_path, capsys) -> None:
     assert not (tmp_path / "o").exists()
 
 
-def test_missing_world_file(tmp_path, capsys) -> None:
+def test_missing_world_file(tmp_path, cli) -> None:
     path = tmp_path / "nowhere.yaml"
-    code, _, err = _main(["run", "--world", str(path)], capsys)
+    code, _, err = cli(["run", "--world", str(path)])
     assert code == 2
     assert err.strip().splitlines() == [f"error: {path}: no such file"]
 
 
-def test_unknown_preset_suggests_the_closest(world_file, capsys) -> None:
-    code, _, err = _main(["run", "--world", str(world_file), "--controller", "agression"], capsys)
+def test_unknown_preset_suggests_the_closest(world_file, cli) -> None:
+    code, _, err = cli(["run", "--world", str(world_file), "--controller", "agression"])
     assert code == 2
     (line,) = err.strip().splitlines()
     assert "agression" in line and "did you mean 'aggression'" in line
 
 
-def test_bad_seconds_and_unknown_experiment(world_file, tmp_path, capsys) -> None:
-    code, _, err = _main(["run", "--world", str(world_file), "--seconds", "0"], capsys)
+def test_bad_seconds_and_unknown_experiment(world_file, tmp_path, cli) -> None:
+    code, _, err = cli(["run", "--world", str(world_file), "--seconds", "0"])
     assert code == 2 and len(err.strip().splitlines()) == 1 and "--seconds" in err
-    code, _, err = _main(["reproduce", "fig9", "--out", str(tmp_path)], capsys)
+    code, _, err = cli(["reproduce", "fig9", "--out", str(tmp_path)])
     assert code == 2
     (line,) = err.strip().splitlines()
     assert "fig9" in line and "did you mean" in line

@@ -30,14 +30,6 @@ def world_file(tmp_path_factory) -> Path:
     return path
 
 
-def _main(argv: list[str], capsys) -> tuple[int, str, str]:
-    """Run the console entry point in-process: exit code, stdout, stderr."""
-    with pytest.raises(SystemExit) as stop:
-        main(argv)
-    out, err = capsys.readouterr()
-    return int(stop.value.code or 0), out, err
-
-
 def _teach(world: Path, out: Path, *extra: str) -> list[str]:
     return [
         "teach",
@@ -89,9 +81,9 @@ def test_teach_writes_a_recording_figure_and_summary(taught) -> None:
     assert np.allclose(net.weights, w_last) and np.allclose(net.bias, b_last)
 
 
-def test_replay_with_recorded_rule_is_exact(taught, tmp_path, capsys) -> None:
+def test_replay_with_recorded_rule_is_exact(taught, tmp_path, cli) -> None:
     (recording,) = taught.glob("teaching-*.jsonl")
-    code, out, err = _main(["replay", str(recording), "--out", str(tmp_path)], capsys)
+    code, out, err = cli(["replay", str(recording), "--out", str(tmp_path)])
     assert code == 0, err
     assert "equal the recorded final weights exactly" in out
     assert (tmp_path / "learning.png").stat().st_size > 10_000
@@ -100,20 +92,20 @@ def test_replay_with_recorded_rule_is_exact(taught, tmp_path, capsys) -> None:
     assert np.array_equal(replayed.weights, original.weights)
 
 
-def test_replay_with_another_eta_skips_the_check(taught, capsys) -> None:
+def test_replay_with_another_eta_skips_the_check(taught, cli) -> None:
     (recording,) = taught.glob("teaching-*.jsonl")
-    code, out, _ = _main(["replay", str(recording), "--eta", "0.01"], capsys)
+    code, out, _ = cli(["replay", str(recording), "--eta", "0.01"])
     assert code == 0
     assert "no exactness check" in out
 
 
-def test_teach_perceptron_with_demonstrator_and_learning_rate(world_file, tmp_path, capsys):
+def test_teach_perceptron_with_demonstrator_and_learning_rate(world_file, tmp_path, cli):
     record = tmp_path / "session.jsonl"
     argv = _teach(
         world_file, tmp_path, "--rule", "perceptron", "--learn-hz", "8", "--record", str(record)
     )
     argv[argv.index("--samples") + 1] = "20"
-    code, _, err = _main(argv, capsys)
+    code, _, err = cli(argv)
     assert code == 0, err
     rec = load_recording(record)
     assert len(rec) == 20 and rec.header["units"] == "threshold"
@@ -122,10 +114,10 @@ def test_teach_perceptron_with_demonstrator_and_learning_rate(world_file, tmp_pa
     assert hg.load_controller(tmp_path / "controller.yaml").units == "threshold"
 
 
-def test_teach_refuses_to_overwrite_a_recording(world_file, tmp_path, capsys) -> None:
+def test_teach_refuses_to_overwrite_a_recording(world_file, tmp_path, cli) -> None:
     record = tmp_path / "old.jsonl"
     record.write_text("precious\n")
-    code, _, err = _main(_teach(world_file, tmp_path, "--record", str(record)), capsys)
+    code, _, err = cli(_teach(world_file, tmp_path, "--record", str(record)))
     assert code == 2
     assert err.strip().splitlines() == [
         f"error: --record {record}: already exists; refusing to overwrite a recording"
@@ -150,13 +142,13 @@ BAD_TEACH = {
 
 
 @pytest.mark.parametrize("case", sorted(BAD_TEACH))
-def test_teach_bad_input_is_one_line(case, world_file, tmp_path, capsys) -> None:
+def test_teach_bad_input_is_one_line(case, world_file, tmp_path, cli) -> None:
     extra, expected = BAD_TEACH[case]
     argv = _teach(world_file, tmp_path / "out", *extra)
     if "--samples" in extra:  # the later value wins in click; drop the default one
         i = argv.index("--samples")
         del argv[i : i + 2]
-    code, _, err = _main(argv, capsys)
+    code, _, err = cli(argv)
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: "), err
@@ -165,9 +157,9 @@ def test_teach_bad_input_is_one_line(case, world_file, tmp_path, capsys) -> None
     assert not (tmp_path / "out" / "controller.yaml").exists()
 
 
-def test_teach_missing_world_is_one_line(tmp_path, capsys) -> None:
+def test_teach_missing_world_is_one_line(tmp_path, cli) -> None:
     missing = tmp_path / "nowhere.yaml"
-    code, _, err = _main(_teach(missing, tmp_path / "out"), capsys)
+    code, _, err = cli(_teach(missing, tmp_path / "out"))
     assert code == 2
     assert err.strip().splitlines() == [f"error: {missing}: no such file"]
 
@@ -195,11 +187,11 @@ BAD_REPLAY = {
 
 
 @pytest.mark.parametrize("case", sorted(BAD_REPLAY))
-def test_replay_bad_recording_is_one_line(case, taught, tmp_path, capsys) -> None:
+def test_replay_bad_recording_is_one_line(case, taught, tmp_path, cli) -> None:
     change, expected = BAD_REPLAY[case]
     path = tmp_path / "bad.jsonl"
     path.write_text("\n".join(change(_recording_lines(taught))) + "\n")
-    code, _, err = _main(["replay", str(path)], capsys)
+    code, _, err = cli(["replay", str(path)])
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"error: {path}: "), err
@@ -214,25 +206,25 @@ def test_replay_bad_recording_is_one_line(case, taught, tmp_path, capsys) -> Non
         (["--eta", "0"], "--eta must be a finite number > 0"),
     ],
 )
-def test_replay_bad_options_are_one_line(extra, expected, taught, capsys) -> None:
+def test_replay_bad_options_are_one_line(extra, expected, taught, cli) -> None:
     (recording,) = taught.glob("teaching-*.jsonl")
-    code, _, err = _main(["replay", str(recording), *extra], capsys)
+    code, _, err = cli(["replay", str(recording), *extra])
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0] and "Traceback" not in err
 
 
-def test_replay_missing_file_is_one_line(tmp_path, capsys) -> None:
+def test_replay_missing_file_is_one_line(tmp_path, cli) -> None:
     missing = tmp_path / "gone.jsonl"
-    code, _, err = _main(["replay", str(missing)], capsys)
+    code, _, err = cli(["replay", str(missing)])
     assert code == 2
     assert err.strip().splitlines() == [f"error: {missing}: no such file"]
 
 
-def test_teach_from_a_preset_continues_its_weights(world_file, tmp_path, capsys) -> None:
+def test_teach_from_a_preset_continues_its_weights(world_file, tmp_path, cli) -> None:
     record = tmp_path / "r.jsonl"
     argv = _teach(world_file, tmp_path, "--controller", "paper-fig2", "--record", str(record))
-    code, _, err = _main(argv, capsys)
+    code, _, err = cli(argv)
     assert code == 0, err
     rec = load_recording(record)
     start = hg.load_controller("paper-fig2")
@@ -240,9 +232,9 @@ def test_teach_from_a_preset_continues_its_weights(world_file, tmp_path, capsys)
     assert json.loads((tmp_path / "session.json").read_text())["init"] == "network"
 
 
-def test_teach_preset_of_the_wrong_unit_type_is_one_line(world_file, tmp_path, capsys) -> None:
+def test_teach_preset_of_the_wrong_unit_type_is_one_line(world_file, tmp_path, cli) -> None:
     argv = _teach(world_file, tmp_path, "--controller", "paper-fig2", "--rule", "perceptron")
-    code, _, err = _main(argv, capsys)
+    code, _, err = cli(argv)
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "perceptron" in lines[0] and "Traceback" not in err

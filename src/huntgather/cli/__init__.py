@@ -1,6 +1,7 @@
 """The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
 teach a network by driving it (scripted, or live in a window), replay a teaching recording, and
-drive or teach a real robot. Each group of commands lives in its own module.
+drive or teach a real robot, and export a recording as a dataset. Each group of commands lives
+in its own module.
 """
 
 from __future__ import annotations
@@ -9,10 +10,10 @@ import sys
 
 import typer
 
-from huntgather.cli import episodes, live, robot, teaching
+from huntgather.cli import data, episodes, live, robot, teaching
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
 
-__all__ = ["EXIT_USER_ERROR", "app", "episodes", "live", "main", "robot", "teaching"]
+__all__ = ["EXIT_USER_ERROR", "app", "data", "episodes", "live", "main", "robot", "teaching"]
 
 
 def main(argv: list[str] | None = None) -> None:
