@@ -269,8 +269,13 @@ def test_watchdog_stops_the_motors_within_half_a_second_of_quiet_and_says_so(pai
     stop_at = robot.messages(Stop, after=quiet_from)[0][0]
     assert stop_at - quiet_from < 0.5
     assert link.stopped
-    events = [e for e in link.events if "motors stopped" in e]
-    assert events and events[-1].startswith("watchdog: link quiet for ")
+
+    def stop_events():
+        return [e for e in link.events if "motors stopped" in e]
+
+    assert wait_for(stop_events, 1.0)  # noted just after the STOP line is sent
+    events = stop_events()
+    assert events[-1].startswith("watchdog: link quiet for ")
     assert float(events[-1].split()[4]) >= 0.3
     assert any("link quiet" in r.getMessage() for r in caplog.records)
     # While quiet, motor commands are held back; once frames resume they flow again.

@@ -1,7 +1,7 @@
 """The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
-teach a network by driving it (scripted, or live in a window), replay a teaching recording, and
-drive or teach a real robot, and export a recording as a dataset. Each group of commands lives
-in its own module.
+teach a network by driving it (scripted, or live in a window), replay a teaching recording,
+drive or teach a real robot, export a recording as a dataset, and evaluate, sweep and benchmark
+at scale. Each group of commands lives in its own module.
 """
 
 from __future__ import annotations
@@ -10,10 +10,22 @@ import sys
 
 import typer
 
-from huntgather.cli import data, episodes, live, robot, teaching
+from huntgather.cli import bench, data, episodes, evaluate, live, robot, sweep, teaching
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
 
-__all__ = ["EXIT_USER_ERROR", "app", "data", "episodes", "live", "main", "robot", "teaching"]
+__all__ = [
+    "EXIT_USER_ERROR",
+    "app",
+    "bench",
+    "data",
+    "episodes",
+    "evaluate",
+    "live",
+    "main",
+    "robot",
+    "sweep",
+    "teaching",
+]
 
 
 def main(argv: list[str] | None = None) -> None:

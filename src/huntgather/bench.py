@@ -1,0 +1,253 @@
+"""Benchmarks: how fast the engine, the learners and evaluations run on this machine.
+
+Robot-steps per second for one robot (``huntgather.run``) and for batches of 1 to 16384 robots
+(``run_batch``, ``record=False``) in arenas with 20 objects (12 random obstacles, 4 targets and
+the 4 walls) under a preset controller; learning updates per second, one sample at a time with
+``partial_fit`` and batched (``huntgather.batch_learning``); evaluation episodes per second; and
+the first call (compilation, or loading compiled code) against a warm call. Numbers only: what
+they mean depends on the machine, which the result describes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from typing import Any, TypeVar
+
+import numpy as np
+
+from huntgather import __version__
+from huntgather.batch_learning import batch_partial_fit
+from huntgather.evaluation import evaluate_controller, random_world
+from huntgather.learning import WidrowHoff
+from huntgather.network import Network
+from huntgather.presets import load_controller
+from huntgather.robot import DT, Robot, load_robot
+from huntgather.runner import run, run_batch
+from huntgather.world import PlacementError, World
+
+#: Version of the benchmark JSON layout; bump when a field changes meaning.
+BENCH_SCHEMA_VERSION = 1
+OBSTACLES, TARGETS = 12, 4
+CONTROLLER = "paper-fig2"
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class BenchSettings:
+    """How much work each measurement does."""
+
+    batches: tuple[int, ...]
+    robot_steps: int
+    min_steps: int
+    max_steps: int
+    single_steps: int
+    layouts: int
+    learn_single: int
+    learn_networks: int
+    learn_samples: int
+    eval_worlds: int
+    eval_steps: int
+
+
+FULL = BenchSettings(
+    batches=tuple(4**k for k in range(8)),
+    robot_steps=1_000_000,
+    min_steps=50,
+    max_steps=1000,
+    single_steps=1000,
+    layouts=64,
+    learn_single=20_000,
+    learn_networks=4096,
+    learn_samples=1000,
+    eval_worlds=4096,
+    eval_steps=1000,
+)
+QUICK = BenchSettings(
+    batches=(1, 4, 16),
+    robot_steps=400,
+    min_steps=10,
+    max_steps=50,
+    single_steps=50,
+    layouts=4,
+    learn_single=200,
+    learn_networks=16,
+    learn_samples=50,
+    eval_worlds=8,
+    eval_steps=20,
+)
+
+
+def _timed(fn: Callable[[], T]) -> tuple[float, T]:
+    start = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - start, out
+
+
+def _cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine() -> dict[str, Any]:
+    """The CPU, core count, numba's thread count (if numba imports) and versions."""
+    try:
+        import numba
+
+        threads, numba_version = numba.get_num_threads(), numba.__version__
+    except ImportError:
+        threads, numba_version = None, None
+    return {
+        "cpu": _cpu_model(),
+        "cores": os.cpu_count(),
+        "numba_threads": threads,
+        "platform": platform.platform(),
+        "versions": {
+            "python": platform.python_version(),
+            "numpy": np.__version__,
+            "numba": numba_version,
+            "huntgather": __version__,
+        },
+    }
+
+
+def layouts(count: int) -> list[World]:
+    """count concrete arenas of 12 obstacles and 4 targets, from the first seeds that fit."""
+    world, out, seed = random_world(OBSTACLES, TARGETS), [], 0
+    while len(out) < count:
+        with contextlib.suppress(PlacementError):
+            out.append(world.populate(np.random.default_rng(seed)))
+        seed += 1
+    return out
+
+
+def place(seeds: range) -> int:
+    """Lay out the arenas of seeds as an evaluation would; how many fit."""
+    world, placed = random_world(OBSTACLES, TARGETS), 0
+    for seed in seeds:
+        with contextlib.suppress(PlacementError):
+            world.populate(np.random.default_rng(seed))
+            placed += 1
+    return placed
+
+
+def _rate(work: int, seconds: float) -> float:
+    return work / seconds if seconds > 0 else float("inf")
+
+
+def bench_batches(
+    s: BenchSettings, robot: Robot, net: Network, pool: list[World], note: Callable[[str], None]
+) -> list[dict[str, Any]]:
+    """Robot-steps per second of run_batch for each batch size in s.batches."""
+    out = []
+    for size in s.batches:
+        note(f"run_batch: {size} robots")
+        steps = max(s.min_steps, min(s.max_steps, s.robot_steps // size))
+        worlds = [pool[i % len(pool)] for i in range(size)]
+        seconds, eps = _timed(
+            lambda w=worlds, n=steps, b=size: run_batch(
+                w, robot, net, n * DT, list(range(b)), record=False
+            )
+        )
+        ran = max(round(e.metrics["seconds"] / DT) for e in eps)
+        out.append(
+            {
+                "robots": size,
+                "steps": ran,
+                "seconds": seconds,
+                "robot_steps_per_second": _rate(size * ran, seconds),
+            }
+        )
+    return out
+
+
+def bench_learning(s: BenchSettings, rng: np.random.Generator) -> dict[str, Any]:
+    """Updates per second: WidrowHoff.partial_fit one sample at a time, and batched (best of 3)."""
+    x, z = rng.uniform(0, 1, (s.learn_single, 4)), rng.uniform(-1, 1, (s.learn_single, 2))
+    single, _ = _timed(lambda: WidrowHoff(eta=0.01).partial_fit(x, z))
+    n, t = s.learn_networks, s.learn_samples
+    xb, zb = rng.uniform(0, 1, (n, t, 4)), rng.uniform(-1, 1, (n, t, 2))
+    w0, b0 = np.zeros((n, 2, 4)), np.zeros((n, 2))
+    first, _ = _timed(lambda: batch_partial_fit(w0[:1], b0[:1], xb[:1, :1], zb[:1, :1]))
+    warm, _ = _timed(lambda: batch_partial_fit(w0[:1], b0[:1], xb[:1, :1], zb[:1, :1]))
+    batched = min(
+        _timed(lambda: batch_partial_fit(w0, b0, xb, zb, "widrow-hoff", 0.01))[0] for _ in range(3)
+    )
+    return {
+        "single": {
+            "updates": s.learn_single,
+            "seconds": single,
+            "updates_per_second": _rate(s.learn_single, single),
+        },
+        "batched": {
+            "networks": n,
+            "samples": t,
+            "updates": n * t,
+            "seconds": batched,
+            "updates_per_second": _rate(n * t, batched),
+        },
+        "first_call_seconds": first,
+        "warm_call_seconds": warm,
+    }
+
+
+def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = None) -> dict:
+    """Every measurement, as a JSON-ready dict; note is told what is being measured."""
+    s = QUICK if quick else FULL
+    note = note or (lambda _: None)
+    robot, net = load_robot(), load_controller(CONTROLLER)
+    rng = np.random.default_rng(0)
+    note("arena layouts")
+    pool = layouts(s.layouts)
+    note("first call of run")
+    first, _ = _timed(lambda: run(pool[0], robot, net, 5 * DT, 0))
+    warm, _ = _timed(lambda: run(pool[0], robot, net, 5 * DT, 0))
+    note("run: one robot")
+    single, ep = _timed(lambda: run(pool[0], robot, net, s.single_steps * DT, 0))
+    single_steps = round(ep.metrics["seconds"] / DT)
+    batches = bench_batches(s, robot, net, pool, note)
+    note("learning updates")
+    learning = bench_learning(s, rng)
+    note(f"evaluation: {s.eval_worlds} worlds")
+    seconds = s.eval_steps * DT
+    placing, _ = _timed(lambda: place(range(s.eval_worlds)))
+    evaluating, _ = _timed(
+        lambda: evaluate_controller(net, robot, s.eval_worlds, seconds, 0, OBSTACLES, TARGETS)
+    )
+    return {
+        "schema_version": BENCH_SCHEMA_VERSION,
+        "huntgather_version": __version__,
+        "quick": quick,
+        "settings": asdict(s) | {"controller": CONTROLLER, "obstacles": OBSTACLES},
+        "machine": machine(),
+        "single": {
+            "steps": single_steps,
+            "seconds": single,
+            "robot_steps_per_second": _rate(single_steps, single),
+        },
+        "batches": batches,
+        "learning": learning,
+        "evaluation": {
+            "worlds": s.eval_worlds,
+            "steps": s.eval_steps,
+            "seconds": evaluating,
+            "episodes_per_second": _rate(s.eval_worlds, evaluating),
+            "placement_seconds": placing,
+        },
+        "compile": {
+            "run_first_call_seconds": first,
+            "run_warm_call_seconds": warm,
+            "learning_first_call_seconds": learning["first_call_seconds"],
+            "learning_warm_call_seconds": learning["warm_call_seconds"],
+        },
+    }

@@ -1,0 +1,196 @@
+"""``huntgather eval``: a controller on many random worlds, with confidence intervals.
+
+Also the option checks and the progress bar that ``sweep`` shares. Bad input raises ValueError
+naming the option, which the entry point turns into one line and exit status 2.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+from rich.table import Table
+
+from huntgather.cli.common import RobotOption, _console, app
+from huntgather.evaluation import INTERVAL_METHOD, Evaluation, evaluate_controller, write_json
+from huntgather.network import Network
+from huntgather.presets import load_controller
+from huntgather.robot import Robot, load_robot
+from huntgather.runner import ControllerBank
+
+#: The sweeps behind ``--plots``: obstacle densities, and sensor ranges (m).
+PLOT_DENSITIES = (0, 2, 4, 6, 8, 10, 12)
+PLOT_RANGES = (0.5, 0.75, 1.0, 1.25, 1.5)
+#: The plot sweeps run at most this many of the evaluation's seeds per point.
+PLOT_WORLDS = 50
+SHOWN = (
+    "gathered",
+    "gathered_per_minute",
+    "first_gather_time",
+    "collisions_per_minute",
+    "collision_free",
+    "contact_time",
+    "distance",
+    "coverage",
+    "longest_stall",
+)
+
+JobsOption = Annotated[
+    int, typer.Option("--jobs", help="Worker processes (joblib, loky backend); 1: this one.")
+]
+JsonOption = Annotated[Path | None, typer.Option("--json", help="Write the results here (JSON).")]
+
+
+def check_count(option: str, value: int, least: int) -> int:
+    """value if it is a whole number >= least, else a ValueError naming the option."""
+    if value < least:
+        raise ValueError(f"{option}: expected a whole number >= {least}, got {value}")
+    return value
+
+
+def check_positive(option: str, value: float) -> float:
+    """value if it is a finite number > 0, else a ValueError naming the option."""
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{option}: expected a finite number > 0, got {value:g}")
+    return value
+
+
+def load_pair(controller: str, robot_file: Path | None) -> tuple[Network, Robot]:
+    """The controller and robot, checked to fit each other before anything runs."""
+    robot = load_robot(robot_file)
+    net = load_controller(controller)
+    ControllerBank([net], robot)
+    return net, robot
+
+
+@contextmanager
+def progress_bar(description: str, total: int) -> Iterator[Callable[[int], None]]:
+    """A rich progress bar on stderr (a terminal only, gone when done).
+
+    Yields a function taking the number done so far.
+    """
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+    )
+    console = Console(stderr=True)
+    with Progress(
+        *columns, console=console, transient=True, disable=not console.is_terminal
+    ) as bar:
+        task = bar.add_task(description, total=total)
+        yield lambda done: bar.update(task, completed=done)
+
+
+def _num(value: float, digits: int = 4) -> str:
+    return f"{value:.{digits}g}" if math.isfinite(value) else "—"
+
+
+def wide_console() -> Console:
+    """A console on stdout that never wraps lines; 140 columns wide when not a terminal."""
+    console = _console()
+    if not console.is_terminal:
+        console.width = max(console.width, 140)
+    return console
+
+
+def summary_table(title: str, aggregates: dict, level: float, caption: str = "") -> Table:
+    """One row per shown metric: mean, interval, spread and how many worlds had a value."""
+    table = Table(title=title, caption=caption)
+    table.add_column("metric", no_wrap=True)
+    for name in ("mean", f"{level:.0%} CI", "std", "n"):
+        table.add_column(name, justify="right", no_wrap=True)
+    for name in SHOWN:
+        s = aggregates[name]
+        ci = f"[{_num(s.ci_low, 3)}, {_num(s.ci_high, 3)}]" if math.isfinite(s.ci_low) else "—"
+        table.add_row(name, _num(s.mean), ci, _num(s.std, 3), str(s.n))
+    return table
+
+
+@app.command("eval")
+def eval_command(
+    controller: Annotated[
+        str, typer.Option("--controller", help="Preset name or controller file (YAML).")
+    ] = "paper-fig2",
+    worlds: Annotated[int, typer.Option("--worlds", help="Random worlds to run.")] = 100,
+    seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds each.")] = 60.0,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the first world.")] = 0,
+    robot: RobotOption = None,
+    density: Annotated[int, typer.Option("--density", help="Random obstacles per world.")] = 6,
+    targets: Annotated[int, typer.Option("--targets", help="Random targets per world.")] = 4,
+    json_path: JsonOption = None,
+    plots: Annotated[
+        Path | None,
+        typer.Option("--plots", help="Write distribution and density/range sweep figures here."),
+    ] = None,
+    jobs: JobsOption = 1,
+) -> None:
+    """Evaluate a controller on random 4 m x 4 m worlds (seeds K .. K+N−1): means, 95 % CIs."""
+
+    check_count("--worlds", worlds, 1)
+    check_positive("--seconds", seconds)
+    check_count("--density", density, 0)
+    check_count("--targets", targets, 0)
+    check_count("--jobs", jobs, 1)
+    net, bot = load_pair(controller, robot)
+    with progress_bar(f"eval {net.name or controller}", worlds) as done:
+        result = evaluate_controller(
+            net, bot, worlds, seconds, seed, density, targets, jobs, progress=done
+        )
+    level = result.settings["level"]
+    caption = f"{INTERVAL_METHOD} intervals for the mean"
+    if result.unplaced:
+        caption += f"; {result.unplaced} world(s) could not be laid out and are left out"
+    title = (
+        f"{net.name or controller}: {worlds} worlds ({density} obstacles, {targets} targets), "
+        f"seeds {seed}..{seed + worlds - 1}, {seconds:g} s"
+    )
+    console = _console()
+    console.print(summary_table(title, result.aggregates, level, caption))
+    data = result.to_dict()
+    if plots is not None:
+        data["sweeps"] = _plot(result, net, bot, plots, seed, seconds, density, targets, jobs)
+    if json_path is not None:
+        console.print(f"wrote {write_json(json_path, data)}")
+
+
+def _plot(
+    result: Evaluation,
+    net: Network,
+    bot: Robot,
+    out: Path,
+    seed: int,
+    seconds: float,
+    density: int,
+    targets: int,
+    jobs: int,
+) -> dict:
+    """Run the two sweeps behind the figures, write them, and return their summaries."""
+    from huntgather.plots.evaluation import write_evaluation_plots
+    from huntgather.sweep import run_sweep
+
+    seeds = list(range(seed, seed + min(PLOT_WORLDS, result.settings["worlds"])))
+    label = net.name or "controller"
+    common = {"seeds": seeds, "seconds": seconds, "targets": targets, "jobs": jobs}
+    with progress_bar("density sweep", len(PLOT_DENSITIES) * len(seeds)) as done:
+        by_density = run_sweep({label: net}, bot, PLOT_DENSITIES, [None], progress=done, **common)
+    with progress_bar("range sweep", len(PLOT_RANGES) * len(seeds)) as done:
+        by_range = run_sweep({label: net}, bot, [density], PLOT_RANGES, progress=done, **common)
+    for path in write_evaluation_plots(result, out, by_density, by_range):
+        _console().print(f"wrote {path}")
+    return {"density": by_density.to_dict(), "range": by_range.to_dict()}

@@ -1,0 +1,132 @@
+"""``huntgather sweep``: controllers × obstacle densities × sensor ranges × seeds, in parallel."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.table import Table
+
+from huntgather.cli.common import RobotOption, _fail, app
+from huntgather.cli.evaluate import (
+    JobsOption,
+    JsonOption,
+    check_count,
+    check_positive,
+    load_pair,
+    progress_bar,
+    wide_console,
+)
+
+
+def parse_list(option: str, text: str, kind: type) -> list:
+    """A comma-separated list of kind (int or float), each finite; a ValueError naming option."""
+    items = [part.strip() for part in text.split(",") if part.strip()]
+    if not items:
+        raise ValueError(f"{option}: expected a comma-separated list, got {text!r}")
+    out = []
+    for item in items:
+        try:
+            value = kind(item)
+            if not math.isfinite(value):
+                raise ValueError
+        except ValueError:
+            what = "whole numbers" if kind is int else "numbers"
+            raise ValueError(
+                f"{option}: expected {what} like 0,6,12, could not read {item!r}"
+            ) from None
+        out.append(value)
+    return out
+
+
+def _cell(s: dict, name: str) -> str:
+    m = s["metrics"][name]
+    if not math.isfinite(m.mean):
+        return "—"
+    half = (m.ci_high - m.ci_low) / 2 if math.isfinite(m.ci_low) else math.nan
+    return f"{m.mean:.3g} ± {half:.2g}" if math.isfinite(half) else f"{m.mean:.3g}"
+
+
+@app.command("sweep")
+def sweep_command(
+    controllers: Annotated[
+        str, typer.Option("--controllers", help="Presets or controller files, comma-separated.")
+    ] = "paper-fig2,paper-fig4b",
+    densities: Annotated[
+        str, typer.Option("--densities", help="Random obstacles per world, e.g. 0,6,12.")
+    ] = "0,6,12",
+    ranges: Annotated[
+        str | None,
+        typer.Option("--ranges", help="Sensor ranges in metres, e.g. 0.5,1.0; default: robot's."),
+    ] = None,
+    seeds: Annotated[int, typer.Option("--seeds", help="Seeds (worlds) per grid point.")] = 20,
+    seed: Annotated[int, typer.Option("--seed", help="The first seed.")] = 0,
+    seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds each.")] = 60.0,
+    targets: Annotated[int, typer.Option("--targets", help="Random targets per world.")] = 4,
+    robot: RobotOption = None,
+    jobs: JobsOption = 1,
+    scheduler: Annotated[
+        str | None,
+        typer.Option("--scheduler", help="Dask scheduler address (tcp://HOST:PORT) to run on."),
+    ] = None,
+    json_path: JsonOption = None,
+) -> None:
+    """Run the grid in parallel (joblib here, or Dask with --scheduler); print a mean ± CI table."""
+    from huntgather.sweep import run_sweep
+
+    names = [n.strip() for n in controllers.split(",") if n.strip()]
+    if not names or len(set(names)) != len(names):
+        raise ValueError(f"--controllers: expected distinct names, got {controllers!r}")
+    grid_densities = parse_list("--densities", densities, int)
+    for d in grid_densities:
+        check_count("--densities", d, 0)
+    grid_ranges = [None] if ranges is None else parse_list("--ranges", ranges, float)
+    for r in grid_ranges:
+        if r is not None:
+            check_positive("--ranges", r)
+    check_count("--seeds", seeds, 1)
+    check_positive("--seconds", seconds)
+    check_count("--targets", targets, 0)
+    check_count("--jobs", jobs, 1)
+    nets = {}
+    for name in names:
+        nets[name], bot = load_pair(name, robot)
+    total = len(nets) * len(grid_densities) * len(grid_ranges) * seeds
+    try:
+        with progress_bar("sweep", total) as done:
+            result = run_sweep(
+                nets,
+                bot,
+                grid_densities,
+                grid_ranges,
+                range(seed, seed + seeds),
+                seconds,
+                targets,
+                jobs,
+                scheduler,
+                progress=done,
+            )
+    except ImportError as exc:
+        _fail(f"--scheduler needs dask.distributed (pip install 'huntgather[cluster]'): {exc}")
+    level = result.settings["level"]
+    table = Table(
+        title=f"sweep: {seeds} seeds from {seed}, {seconds:g} s each "
+        f"({result.settings['backend']})",
+        caption=f"mean ± half-width of the {level:.0%} Student-t interval",
+    )
+    for column in ("controller", "density", "range (m)", "worlds"):
+        table.add_column(column, justify="left" if column == "controller" else "right")
+    for column in ("gathered/min", "collisions/min", "coverage", "collision-free"):
+        table.add_column(column, justify="right")
+    for s in result.summaries:
+        shown = "robot's" if s["range"] is None else f"{s['range']:g}"
+        placed = str(s["worlds"] - s["unplaced"])
+        metrics = ("gathered_per_minute", "collisions_per_minute", "coverage", "collision_free")
+        cells = [_cell(s, name) for name in metrics]
+        table.add_row(s["controller"], str(s["density"]), shown, placed, *cells)
+    console = wide_console()
+    console.print(table)
+    if json_path is not None:
+        console.print(f"wrote {result.save_json(Path(json_path))}")

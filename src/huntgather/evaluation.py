@@ -1,0 +1,364 @@
+"""Evaluation at scale: one controller on many seeded random worlds, with confidence intervals.
+
+World i of an evaluation is the random arena with seed K + i, run exactly as ``huntgather.run``
+would run it alone; worlds go through ``run_batch`` in chunks (optionally in parallel processes),
+which changes nothing but speed. Aggregates are means with a two-sided Student-t interval
+(``confidence_interval``), computed here without scipy.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, TypeVar
+
+import numpy as np
+
+from huntgather import __version__
+from huntgather.episode import Episode
+from huntgather.network import Network
+from huntgather.robot import Robot
+from huntgather.runner import run_batch
+from huntgather.world import PlacementError, World, load_world
+
+#: Version of the evaluation JSON layout; bump when a field changes meaning.
+EVALUATION_SCHEMA_VERSION = 1
+#: Metrics aggregated over worlds: the episode metrics, and whether a run had no collision.
+AGGREGATED = (
+    "gathered",
+    "gathered_per_minute",
+    "first_gather_time",
+    "collisions",
+    "collisions_per_minute",
+    "collision_free",
+    "contact_time",
+    "distance",
+    "coverage",
+    "longest_stall",
+)
+#: The interval the aggregates carry, for reports and JSON.
+INTERVAL_METHOD = "student-t"
+T = TypeVar("T")
+_MAX_TERMS = 100_000
+
+
+def random_world(obstacles: int, targets: int) -> World:
+    """The 4 m x 4 m walled arena of the teaching experiments, its objects placed by the seed."""
+    return load_world(
+        {
+            "name": f"random-{obstacles}-obstacles-{targets}-targets",
+            "arena": {"width": 4.0, "height": 4.0},
+            "random": {"obstacles": obstacles, "targets": targets},
+        }
+    )
+
+
+def _betacf(a: float, b: float, x: float) -> float:
+    """Continued fraction of the incomplete beta function (modified Lentz)."""
+    tiny = 1e-300
+    c, d = 1.0, 1.0 - (a + b) * x / (a + 1.0)
+    d = 1.0 / (d if abs(d) > tiny else tiny)
+    h = d
+    for m in range(1, _MAX_TERMS):
+        for aa in (
+            m * (b - m) * x / ((a - 1.0 + 2 * m) * (a + 2 * m)),
+            -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 1.0 + 2 * m)),
+        ):
+            d = 1.0 + aa * d
+            d = 1.0 / (d if abs(d) > tiny else tiny)
+            c = 1.0 + aa / c
+            c = c if abs(c) > tiny else tiny
+            h *= d * c
+        if abs(d * c - 1.0) < 1e-15:
+            return h
+    raise ArithmeticError(f"incomplete beta did not converge for a={a}, b={b}, x={x}")
+
+
+def _betainc(a: float, b: float, x: float) -> float:
+    """The regularised incomplete beta function I_x(a, b)."""
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    log_front = (
+        math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log1p(-x)
+    )
+    if x < (a + 1.0) / (a + b + 2.0):
+        return math.exp(log_front) * _betacf(a, b, x) / a
+    return 1.0 - math.exp(log_front) * _betacf(b, a, 1.0 - x) / b
+
+
+def _tail_and_centre(t: float, df: float) -> tuple[float, float]:
+    """P(T > t) and P(0 < T < t) for Student's t, t >= 0, each without cancellation."""
+    x = df / (df + t * t)
+    if x > 0.5:
+        centre = 0.5 * _betainc(0.5, df / 2.0, t * t / (df + t * t))
+        return 0.5 - centre, centre
+    tail = 0.5 * _betainc(df / 2.0, 0.5, x)
+    return tail, 0.5 - tail
+
+
+def t_quantile(p: float, df: float) -> float:
+    """The p-quantile of Student's t with df > 0 degrees of freedom (bisection).
+
+    Central quantiles are solved on P(0 < T < t) = p − 1/2 and outer ones on P(T > t) = 1 − p,
+    so that neither loses digits to cancellation.
+    """
+    if not 0.0 < p < 1.0 or not df > 0:
+        raise ValueError(f"expected 0 < p < 1 and df > 0, got p={p!r}, df={df!r}")
+    if p < 0.5:
+        return -t_quantile(1.0 - p, df)
+    if p == 0.5:
+        return 0.0
+    central = p < 0.75
+    goal = p - 0.5 if central else 1.0 - p
+
+    def short(t: float) -> bool:
+        tail, centre = _tail_and_centre(t, df)
+        return centre < goal if central else tail > goal
+
+    lo, hi = 0.0, 1.0
+    while short(hi):
+        lo, hi = hi, 2.0 * hi
+    while hi - lo > 4e-16 * hi:
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        lo, hi = (mid, hi) if short(mid) else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def confidence_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+    """Two-sided Student-t interval for the mean: mean ± t_{(1+level)/2, n−1} · s / √n.
+
+    NaN ends for fewer than two values, where the sample spread is undefined.
+    """
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"level must be between 0 and 1, got {level!r}")
+    x = np.asarray(values, dtype=float)
+    if x.size < 2:
+        return math.nan, math.nan
+    mean = float(x.mean())
+    half = t_quantile(0.5 + level / 2.0, x.size - 1) * float(x.std(ddof=1)) / math.sqrt(x.size)
+    return mean - half, mean + half
+
+
+@dataclass(frozen=True)
+class MetricSummary:
+    """One metric over the worlds that had a value for it."""
+
+    n: int
+    mean: float
+    std: float
+    ci_low: float
+    ci_high: float
+    min: float
+    max: float
+
+    @classmethod
+    def of(cls, values: Sequence[float], level: float = 0.95) -> MetricSummary:
+        """The summary of some values (NaN fields where there are too few)."""
+        x = np.asarray(values, dtype=float)
+        if x.size == 0:
+            return cls(0, *([math.nan] * 6))
+        low, high = confidence_interval(x, level)
+        std = float(x.std(ddof=1)) if x.size > 1 else math.nan
+        return cls(x.size, float(x.mean()), std, low, high, float(x.min()), float(x.max()))
+
+
+def metric_values(rows: Iterable[dict[str, Any]], name: str) -> list[float]:
+    """The values of one aggregated metric over the placed worlds among rows (None skipped)."""
+    out = []
+    for row in rows:
+        m = row["metrics"]
+        if m is None:
+            continue
+        value = float(m["collisions"] == 0) if name == "collision_free" else m[name]
+        if value is not None:
+            out.append(float(value))
+    return out
+
+
+def summarise(rows: Sequence[dict[str, Any]], level: float = 0.95) -> dict[str, MetricSummary]:
+    """Every aggregated metric over rows, by name."""
+    return {name: MetricSummary.of(metric_values(rows, name), level) for name in AGGREGATED}
+
+
+def _row(seed: int, episode: Episode | None) -> dict[str, Any]:
+    metrics = None if episode is None else episode.metrics
+    return {"seed": seed, "placed": episode is not None, "metrics": metrics}
+
+
+def _placeable(world: World, seed: int) -> bool:
+    try:
+        world.populate(np.random.default_rng(seed))
+    except PlacementError:
+        return False
+    return True
+
+
+def run_seeds(
+    world: World, robot: Robot, controller: Network, seconds: float, seeds: Sequence[int]
+) -> list[dict[str, Any]]:
+    """One row per seed: its episode metrics, or ``placed: False`` if its objects do not fit.
+
+    A crowded arena cannot always be laid out (rejection sampling gives up); such a seed is kept
+    as a row without metrics rather than ending the whole evaluation.
+    """
+    seeds = [int(s) for s in seeds]
+    try:
+        episodes = run_batch([world] * len(seeds), robot, controller, seconds, seeds, record=False)
+    except PlacementError:
+        placed = [s for s in seeds if _placeable(world, s)]
+        found = run_batch([world] * len(placed), robot, controller, seconds, placed, record=False)
+        by_seed = dict(zip(placed, found, strict=True))
+        return [_row(s, by_seed.get(s)) for s in seeds]
+    return [_row(s, e) for s, e in zip(seeds, episodes, strict=True)]
+
+
+def with_threads(threads: int, fn: Callable[..., T], *args: Any) -> T:
+    """fn(*args) with numba (if present) limited to threads: parallel workers share the cores."""
+    with contextlib.suppress(ImportError):
+        import numba
+
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    return fn(*args)
+
+
+def worker_threads(jobs: int) -> int:
+    """Threads each of jobs parallel workers gets: a fair share of this machine's cores."""
+    return max(1, (os.cpu_count() or 1) // jobs)
+
+
+def chunks(seeds: Sequence[int], size: int) -> list[list[int]]:
+    """seeds split, in order, into lists of at most size."""
+    return [list(seeds[i : i + size]) for i in range(0, len(seeds), size)]
+
+
+def _clean(value: Any) -> Any:
+    """value with NaN and infinities (nested anywhere) as None, for strict JSON."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_clean(v) for v in value]
+    return value
+
+
+def write_json(path: str | os.PathLike[str], data: dict[str, Any]) -> Path:
+    """Write data as strict JSON (NaN as null), atomically: a temporary name, then a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        tmp.write_text(json.dumps(_clean(data), indent=1, allow_nan=False) + "\n")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+@dataclass
+class Evaluation:
+    """Per-world rows and their aggregates, with the settings that produced them."""
+
+    settings: dict[str, Any]
+    rows: list[dict[str, Any]]
+    aggregates: dict[str, MetricSummary] = field(default_factory=dict)
+
+    @property
+    def unplaced(self) -> int:
+        """How many worlds could not be laid out (no metrics)."""
+        return sum(not r["placed"] for r in self.rows)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready record: schema and package versions, seed, settings, aggregates, rows."""
+        return {
+            "schema_version": EVALUATION_SCHEMA_VERSION,
+            "huntgather_version": __version__,
+            "seed": self.settings["seed"],
+            "settings": self.settings,
+            "interval": {"method": INTERVAL_METHOD, "level": self.settings["level"]},
+            "unplaced": self.unplaced,
+            "aggregates": {k: asdict(v) for k, v in self.aggregates.items()},
+            "worlds": self.rows,
+        }
+
+    def save_json(self, path: str | os.PathLike[str]) -> Path:
+        """Write ``to_dict()`` atomically."""
+        return write_json(path, self.to_dict())
+
+
+def evaluate_controller(
+    controller: Network,
+    robot: Robot,
+    worlds: int,
+    seconds: float,
+    seed: int = 0,
+    obstacles: int = 6,
+    targets: int = 4,
+    jobs: int = 1,
+    chunk: int = 256,
+    level: float = 0.95,
+    progress: Callable[[int], None] | None = None,
+) -> Evaluation:
+    """Run controller on worlds random arenas (seeds seed .. seed + worlds − 1) and summarise.
+
+    Args:
+        controller: the network to evaluate.
+        robot: the robot it drives.
+        worlds: how many arenas, >= 1.
+        seconds: simulated seconds per run, finite and > 0.
+        seed: seed of the first arena.
+        obstacles, targets: random objects in each arena.
+        jobs: processes (joblib's loky backend) to spread the chunks over; 1 runs in this one.
+        chunk: most worlds per ``run_batch`` call; smaller evaluations use smaller chunks (at
+            least 64 worlds, about four per job) so that the jobs share them and progress shows.
+        level: confidence level of the intervals.
+        progress: called with the number of worlds finished after every chunk.
+    """
+    if worlds < 1 or jobs < 1 or chunk < 1 or obstacles < 0 or targets < 0:
+        raise ValueError("expected worlds, jobs, chunk >= 1 and obstacles, targets >= 0")
+    if not (math.isfinite(seconds) and seconds > 0):
+        raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
+    world = random_world(obstacles, targets)
+    seeds = list(range(seed, seed + worlds))
+    size = min(chunk, max(64, math.ceil(worlds / (4 * jobs))))
+    parts = chunks(seeds, size)
+    if jobs == 1:
+        results: Iterable[list[dict[str, Any]]] = (
+            run_seeds(world, robot, controller, seconds, part) for part in parts
+        )
+    else:
+        from joblib import Parallel, delayed
+
+        pool = Parallel(n_jobs=jobs, backend="loky", return_as="generator")
+        threads = worker_threads(jobs)
+        results = pool(
+            delayed(with_threads)(threads, run_seeds, world, robot, controller, seconds, p)
+            for p in parts
+        )
+    rows: list[dict[str, Any]] = []
+    for part in results:
+        rows.extend(part)
+        if progress is not None:
+            progress(len(rows))
+    settings = {
+        "controller": controller.name,
+        "worlds": worlds,
+        "seconds": float(seconds),
+        "seed": seed,
+        "obstacles": obstacles,
+        "targets": targets,
+        "robot": robot.config.model_dump(mode="json"),
+        "chunk": size,
+        "jobs": jobs,
+        "level": level,
+    }
+    return Evaluation(settings, rows, summarise(rows, level))

@@ -1,0 +1,68 @@
+"""``huntgather bench --quick``: it runs and its JSON has every field (no timing assertions)."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import huntgather as hg
+from huntgather.bench import BENCH_SCHEMA_VERSION, QUICK, layouts, machine
+from huntgather.cli import main
+
+
+def _number(value: object) -> bool:
+    return isinstance(value, int | float) and not math.isnan(value) and value >= 0
+
+
+def test_machine_describes_this_one() -> None:
+    m = machine()
+    assert m["cores"] == os.cpu_count()
+    assert m["versions"]["python"] == platform.python_version()
+    assert m["versions"]["numpy"] == np.__version__
+    assert m["versions"]["huntgather"] == hg.__version__
+    assert isinstance(m["cpu"], str) and m["cpu"]
+
+
+def test_layouts_have_twenty_objects() -> None:
+    """12 obstacles and 4 targets inside the 4 walls, all placed, in distinct layouts."""
+    worlds = layouts(3)
+    assert all(w.concrete for w in worlds)
+    assert [(len(w.config.obstacles), len(w.config.targets)) for w in worlds] == [(12, 4)] * 3
+    assert len({w.config.obstacles[0].x for w in worlds}) == 3
+
+
+def test_quick_bench_writes_every_field(tmp_path: Path, capsys) -> None:
+    path = tmp_path / "bench.json"
+    with pytest.raises(SystemExit) as stop:
+        main(["bench", "--quick", "--json", str(path)])
+    out, _ = capsys.readouterr()
+    assert stop.value.code in (0, None)
+    assert "robot-steps" in out and "batched learning" in out and "numba threads" in out
+    data = json.loads(path.read_text())
+    assert data["schema_version"] == BENCH_SCHEMA_VERSION and data["quick"] is True
+    assert data["huntgather_version"] == hg.__version__
+    assert set(data["machine"]) >= {"cpu", "cores", "numba_threads", "versions"}
+    assert set(data["machine"]["versions"]) == {"python", "numpy", "numba", "huntgather"}
+    assert _number(data["single"]["robot_steps_per_second"]) and data["single"]["steps"] > 0
+    assert [b["robots"] for b in data["batches"]] == list(QUICK.batches)
+    assert all(_number(b["robot_steps_per_second"]) and b["steps"] > 0 for b in data["batches"])
+    learning = data["learning"]
+    assert learning["batched"]["updates"] == QUICK.learn_networks * QUICK.learn_samples
+    for kind in ("single", "batched"):
+        assert _number(learning[kind]["updates_per_second"])
+    ev = data["evaluation"]
+    assert ev["worlds"] == QUICK.eval_worlds and ev["steps"] == QUICK.eval_steps
+    assert _number(ev["episodes_per_second"]) and _number(ev["placement_seconds"])
+    assert set(data["compile"]) == {
+        "run_first_call_seconds",
+        "run_warm_call_seconds",
+        "learning_first_call_seconds",
+        "learning_warm_call_seconds",
+    }
+    assert all(_number(v) for v in data["compile"].values())
