@@ -9,7 +9,11 @@ random worlds:
   Widrow-Hoff (linear units) rule learns; experience is the simulator steps driven;
 - evolved: CMA-ES (the `cma` package) searches the ten weights of threshold units, each
   candidate scored by driving a few training worlds; experience is every step every candidate
-  drove.
+  drove;
+- reinforced: PPO (stable-baselines3, CPU) with a linear actor, whose deterministic policy is
+  the same two threshold units, rewarded for gathering and penalised for collisions in random
+  worlds; experience is every simulator step of every environment. Only when
+  ``huntgather[rl]`` is installed.
 
 The score is targets gathered minus collisions, per minute; the bar to reach is the hand-wired
 `paper-fig2`'s score in the same worlds.
@@ -65,6 +69,10 @@ class Settings:
     train_seconds: float = 30.0
     first_train_seed: int = 100
     checkpoint_every: int = 2
+    ppo_envs: int = 32
+    ppo_timesteps: int = 200_000
+    ppo_seconds: float = 30.0
+    ppo_checkpoint: int = 25_000
     worlds: int = 50
     world_seconds: float = 60.0
     first_world_seed: int = 9500
@@ -110,6 +118,39 @@ def evolve(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
     return curve
 
 
+def reinforce(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
+    """PPO with a linear actor; its deterministic policy's score at every checkpoint."""
+    from huntgather.envs.vector import HuntGatherVectorEnv
+    from huntgather.rl import policy_network, train_ppo
+
+    env = HuntGatherVectorEnv(
+        s.ppo_envs,
+        world=random_worlds(s.obstacles, s.targets),
+        action_type="units",
+        max_seconds=s.ppo_seconds,
+    )
+    curve: list[dict[str, float]] = []
+    clock = {"wall": 0.0, "since": time.perf_counter()}
+
+    def checkpoint(model, n: int) -> None:
+        clock["wall"] += time.perf_counter() - clock["since"]
+        sc = score_on(policy_network(model))
+        curve.append({"steps": n * env.template.frame_skip, "wall": clock["wall"], "score": sc})
+        clock["since"] = time.perf_counter()
+
+    train_ppo(env, s.ppo_timesteps, seed, s.ppo_checkpoint, checkpoint)
+    return curve
+
+
+def rl_available() -> bool:
+    """Whether stable-baselines3 (the rl extra) is installed."""
+    try:
+        import huntgather.rl  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 def teach_curve(s: Settings, seed: int, how: tuple, score_many) -> list[dict[str, float]]:
     """One demonstration, its snapshots' scores, and the experience up to each."""
     rule, units, eta, init = how
@@ -148,13 +189,17 @@ def run(
         return [score(m) for m in evaluate(nets, worlds, robot, s.world_seconds, seeds)]
 
     bar = score_many([load_controller("paper-fig2")])[0]
-    curves: dict[str, list[list[dict]]] = {name: [] for name in [*TAUGHT, "evolved, CMA-ES"]}
+    methods = [*TAUGHT, "evolved, CMA-ES"] + (["reinforced, PPO"] if rl_available() else [])
+    curves: dict[str, list[list[dict]]] = {name: [] for name in methods}
     for seed in s.seeds:
         for name, how in TAUGHT.items():
             say(f"{name}, seed {seed}")
             curves[name].append(teach_curve(s, seed, how, score_many))
         say(f"CMA-ES, seed {seed}: {s.generations} generations of {s.popsize}")
         curves["evolved, CMA-ES"].append(evolve(s, seed, lambda n: score_many([n])[0]))
+        if "reinforced, PPO" in curves:
+            say(f"PPO, seed {seed}: {s.ppo_timesteps} steps in {s.ppo_envs} worlds")
+            curves["reinforced, PPO"].append(reinforce(s, seed, lambda n: score_many([n])[0]))
     plot_experience(curves, bar, out_dir / "experience.png")
     return Section(KEY, TITLE, PAPER, *_report(s, curves, bar, seeds))
 
@@ -206,8 +251,21 @@ def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
                 rows,
             ),
             "",
-            "Reinforcement learning (PPO) is not in this table yet.",
+            _ppo_note(s, curves),
         ]
     )
     metrics = {"bar": bar, "curves": curves}
     return body, ["experience.png"], metrics
+
+
+def _ppo_note(s: Settings, curves: dict) -> str:
+    if "reinforced, PPO" not in curves:
+        return (
+            "Reinforcement learning (PPO) is left out here: stable-baselines3 is not installed "
+            "(`pip install 'huntgather[rl]'` brings it, with torch)."
+        )
+    return (
+        f"PPO: {s.ppo_envs} random worlds at a time, episodes of {s.ppo_seconds:.0f} s, one action "
+        "every 10 simulator steps, reward = gathered − collisions; the linear actor's "
+        f"deterministic policy scored every {s.ppo_checkpoint:,} environment steps."
+    )
