@@ -142,3 +142,12 @@ def test_the_vector_environment_steps_every_world_as_its_single_environment_woul
         vec.reset(seed=0, options={"reset_mask": np.array([True, False, True])})
     with pytest.raises(ValueError, match=BAD_ACTION_SHAPE.split("{")[0]):
         vec.step(np.zeros((2, 2)))
+
+
+def test_human_rendering_opens_a_window_steps_and_closes_headless():
+    env = gym.make("huntgather/HuntGather-v0", render_mode="human")
+    env.reset(seed=0)
+    for _ in range(3):
+        assert env.step(np.ones(2, dtype=np.float32))[0].shape == (4,)
+    assert env.render() is None
+    env.close()

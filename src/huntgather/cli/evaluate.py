@@ -25,7 +25,13 @@ from rich.progress import (
 from rich.table import Table
 
 from huntgather.cli.common import RobotOption, _console, app
-from huntgather.evaluation import INTERVAL_METHOD, Evaluation, evaluate_controller, write_json
+from huntgather.evaluation import (
+    AGGREGATED,
+    INTERVAL_METHOD,
+    Evaluation,
+    evaluate_controller,
+    write_json,
+)
 from huntgather.network import Network
 from huntgather.presets import load_controller
 from huntgather.robot import Robot, load_robot
@@ -36,17 +42,8 @@ PLOT_DENSITIES = (0, 2, 4, 6, 8, 10, 12)
 PLOT_RANGES = (0.5, 0.75, 1.0, 1.25, 1.5)
 #: The plot sweeps run at most this many of the evaluation's seeds per point.
 PLOT_WORLDS = 50
-SHOWN = (
-    "gathered",
-    "gathered_per_minute",
-    "first_gather_time",
-    "collisions_per_minute",
-    "collision_free",
-    "contact_time",
-    "distance",
-    "coverage",
-    "longest_stall",
-)
+#: The table's rows: every aggregated metric but the raw collision count.
+SHOWN = tuple(m for m in AGGREGATED if m != "collisions")
 
 JobsOption = Annotated[
     int, typer.Option("--jobs", help="Worker processes (joblib, loky backend); 1: this one.")

@@ -139,15 +139,8 @@ class HuntGatherEnv(gym.Env):
 
     def motors_for(self, action: Any) -> NDArray[np.float64]:
         """Motor commands (2,) for an action, or a clear error for a bad one."""
-        a = np.asarray(action, dtype=float)
-        expected = self.action_space.shape
-        if a.shape != expected:
-            raise ValueError(BAD_ACTION_SHAPE.format(expected=expected, got=a.shape))
-        if not np.all(np.isfinite(a)):
-            raise ValueError(BAD_ACTION_VALUE.format(action=action))
-        if self.action_type == "motors":
-            return np.clip(a, -1.0, 1.0)
-        return self.motor_matrix @ (a > 0.5).astype(float)
+        units = None if self.action_type == "motors" else self.motor_matrix
+        return motor_commands(action, self.action_space.shape, units)
 
     def render(self) -> NDArray[np.uint8] | None:
         """An RGB frame (rgb_array) or a window update (human) of the arena as it is now."""
@@ -187,6 +180,26 @@ class HuntGatherEnv(gym.Env):
             "collisions": int(sim.collisions[0]),
             "pose": sim.pose[0].copy(),
         }
+
+
+def motor_commands(
+    action: Any, shape: tuple[int, ...], motor_matrix: NDArray[np.float64] | None
+) -> NDArray[np.float64]:
+    """Motor commands for one action or a batch, or a clear error for a bad one.
+
+    Args:
+        action: motor values in [-1, 1] (clipped), or unit outputs (on above 0.5).
+        shape: the shape the action space expects.
+        motor_matrix: motors x units for unit actions; None when the action is motors already.
+    """
+    a = np.asarray(action, dtype=float)
+    if a.shape != shape:
+        raise ValueError(BAD_ACTION_SHAPE.format(expected=shape, got=a.shape))
+    if not np.all(np.isfinite(a)):
+        raise ValueError(BAD_ACTION_VALUE.format(action=action))
+    if motor_matrix is None:
+        return np.clip(a, -1.0, 1.0)
+    return (a > 0.5).astype(float) @ motor_matrix.T
 
 
 def network_policy(network: Network, env: HuntGatherEnv) -> Any:

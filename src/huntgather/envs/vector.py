@@ -12,13 +12,12 @@ from __future__ import annotations
 from typing import Any, ClassVar
 
 import numpy as np
-from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
 from huntgather.engine import Simulator
-from huntgather.envs.hunt_gather import BAD_ACTION_SHAPE, BAD_ACTION_VALUE, NOT_RESET, HuntGatherEnv
+from huntgather.envs.hunt_gather import NOT_RESET, HuntGatherEnv, motor_commands
 from huntgather.scene import Scene
 
 PARTIAL_RESET = "this vector environment resets the whole batch: give no reset_mask, or all True"
@@ -94,15 +93,9 @@ class HuntGatherVectorEnv(VectorEnv):
 
     def motors_for(self, actions: Any) -> NDArray[np.float64]:
         """Motor commands (B, 2) for a batch of actions, or a clear error for a bad one."""
-        a = np.asarray(actions, dtype=float)
-        expected = self.action_space.shape
-        if a.shape != expected:
-            raise ValueError(BAD_ACTION_SHAPE.format(expected=expected, got=a.shape))
-        if not np.all(np.isfinite(a)):
-            raise ValueError(BAD_ACTION_VALUE.format(action=actions))
-        if isinstance(self.single_action_space, spaces.Box):
-            return np.clip(a, -1.0, 1.0)
-        return (a > 0.5).astype(float) @ self.template.motor_matrix.T
+        t = self.template
+        units = None if t.action_type == "motors" else t.motor_matrix
+        return motor_commands(actions, self.action_space.shape, units)
 
     def _observe(self) -> NDArray[np.float32]:
         return np.clip(self.sim.sense(), 0.0, 1.0).astype(np.float32)
