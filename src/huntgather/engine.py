@@ -1,7 +1,10 @@
 """The batched simulator: B robots, each in its own world, stepped together.
 
-Physics lives here once. One robot is a batch of one. The engine knows nothing of controllers:
-each step takes motor commands, so that a network, a teacher or an outside agent can drive.
+The physics is compiled once, in huntgather.kernels; this class holds a batch's state and calls
+the kernels a step at a time, adding what needs Python: presence-sensor noise from each world's
+Generator, re-placing gathered targets, and the event list. The engine knows nothing of
+controllers: each step takes motor commands, so that a network, a teacher or an outside agent
+can drive. (runner.run_batch runs whole network-driven episodes in one fused kernel instead.)
 """
 
 from __future__ import annotations
@@ -13,24 +16,36 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.geometry import inside_convex, point_segment_distance
-from huntgather.robot import DT, Robot, integrate
+from huntgather.kernels import bodies, step
+from huntgather.kernels import constants as k
+from huntgather.kernels.constants import (
+    COVERAGE_CELL,
+    EPS,
+    GATHER_DISTANCE,
+    REST_RADIUS,
+    REST_SPEED,
+    REST_TIME,
+)
+from huntgather.kernels.layout import State, coverage_grid, new_state
+from huntgather.robot import DT, Robot
 from huntgather.scene import Scene
-from huntgather.sensors import noisy, readings_from_distances, sensor_distances
+from huntgather.sensors import noisy, sense_scene
 
 F64 = NDArray[np.float64]
+_EPS = EPS
 
-#: SPEC "The world": at rest means slower than this (m/s) ...
-REST_SPEED = 0.01
-#: ... for this long (s), with the front of the body this close (m) to a target's edge.
-REST_TIME = 0.5
-#: A robot whose front stays this close (m) to where it settled is at rest too, even if its
-#: wheels twitch back and forth (a linear unit dithering at a beam's edge does).
-REST_RADIUS = REST_SPEED * REST_TIME
-GATHER_DISTANCE = 0.15
-#: Side of the square cells used for coverage (m).
-COVERAGE_CELL = 0.1
-_EPS = 1e-9
+__all__ = [
+    "COVERAGE_CELL",
+    "GATHER_DISTANCE",
+    "REST_RADIUS",
+    "REST_SPEED",
+    "REST_TIME",
+    "Event",
+    "Simulator",
+    "due",
+    "rest_update",
+    "schedule",
+]
 
 
 def rest_update(
@@ -48,10 +63,13 @@ def rest_update(
         rest_time: time at rest so far, (B,).
         dt: the step.
     """
-    moved = np.hypot(front[:, 0] - anchor[:, 0], front[:, 1] - anchor[:, 1]) > REST_RADIUS
-    reset = ~slow & moved
-    anchor = np.where((slow | reset)[:, None], front, anchor)
-    return anchor, np.where(reset, 0.0, rest_time + dt)
+    return bodies.rest_steps(
+        np.ascontiguousarray(slow, dtype=bool),
+        np.ascontiguousarray(front, dtype=float),
+        np.ascontiguousarray(anchor, dtype=float),
+        np.ascontiguousarray(rest_time, dtype=float),
+        float(dt),
+    )
 
 
 @dataclass(frozen=True)
@@ -76,8 +94,21 @@ def due(step: int, rate_hz: float | None, dt: float = DT) -> bool:
     return np.floor(step * dt * rate_hz + _EPS) > np.floor((step - 1) * dt * rate_hz + _EPS)
 
 
+def schedule(steps: int, rate_hz: float | None, dt: float = DT) -> NDArray[np.bool_]:
+    """`due` for steps 0 .. steps - 1 at once (the same arithmetic, elementwise), (steps,)."""
+    out = np.ones(steps, dtype=bool)
+    if rate_hz is not None and steps > 1:
+        n = np.arange(1, steps)
+        out[1:] = np.floor(n * dt * rate_hz + _EPS) > np.floor((n - 1) * dt * rate_hz + _EPS)
+    return out
+
+
 class Simulator:
-    """State of B robots in B worlds, advanced one 10 ms step at a time."""
+    """State of B robots in B worlds, advanced one 10 ms step at a time.
+
+    The state arrays (pose, wheels, present, collisions, ...) are views of one kernels.State
+    that each step updates in place; copy them to keep a value.
+    """
 
     def __init__(
         self, scene: Scene, robot: Robot, rngs: Sequence[np.random.Generator], dt: float = DT
@@ -85,50 +116,119 @@ class Simulator:
         if len(rngs) != scene.size:
             raise ValueError("one generator per world is needed")
         self.scene, self.robot, self.rngs, self.dt = scene, robot, list(rngs), dt
-        b, s = scene.size, robot.n_sensors
         self.step_index = 0
-        self.pose = np.array([w.start for w in scene.worlds], dtype=float)
-        self.wheels = np.zeros((b, 2))
         self.targets = dataclasses.replace(
             scene.targets,
             x0=scene.targets.x0.copy(),
             y0=scene.targets.y0.copy(),
             kind=scene.targets.kind.copy(),
         )
-        self.present = scene.targets.on.copy()
-        self.readings = np.zeros((b, s))
-        self.in_contact = np.zeros(b, dtype=bool)
-        self.collisions = np.zeros(b, dtype=int)
-        self.contact_time = np.zeros(b)
-        self.rest_time = np.zeros(b)
-        self.rest_anchor = np.stack(robot.front(self.pose), axis=1)
-        self.longest_stall = np.zeros(b)
-        self.gathered = np.zeros(b, dtype=int)
-        self.first_gather = np.full(b, np.nan)
-        self.distance = np.zeros(b)
-        self.done = np.zeros(b, dtype=bool)
-        self.end_time = np.full(b, np.nan)
-        self.events: list[list[Event]] = [[] for _ in range(b)]
+        pose = np.array([w.start for w in scene.worlds], dtype=float)
+        front = np.stack(robot.front(pose), axis=1)
+        self.state: State = new_state(pose, scene.targets.on, front, coverage_grid(scene))
+        self.readings = np.zeros((scene.size, robot.n_sensors))
+        self.events: list[list[Event]] = [[] for _ in range(scene.size)]
+        self._body = robot.body_table(dt)
         self._rates = [sc.rate_hz for sc in robot.config.sensors]
-        self._end_on_collision = np.array([w.config.end_on_collision for w in scene.worlds])
-        self._touch = np.array([w.config.gather == "touch" for w in scene.worlds])
-        self._replace = np.array([w.config.on_gather == "replace" for w in scene.worlds])
-        self._init_coverage()
-        self._mark_coverage()
+        step.cover_batch(scene.arrays, self._body, self.state)
+
+    # ------------------------------------------------------------- state views
+    @property
+    def pose(self) -> F64:
+        """Axle poses (x, y, heading), (B, 3)."""
+        return self.state.sf[:, k.X : k.TH + 1]
+
+    @property
+    def wheels(self) -> F64:
+        """Wheel speeds (m/s), (B, 2)."""
+        return self.state.sf[:, k.WL : k.WR + 1]
+
+    @property
+    def present(self) -> NDArray[np.bool_]:
+        """Which targets are still there, (B, T)."""
+        return self.state.present
+
+    @property
+    def in_contact(self) -> NDArray[np.bool_]:
+        """Whether each body overlaps an obstacle or wall now (a copy), (B,)."""
+        return self.state.si[:, k.IN_CONTACT] != 0
+
+    @property
+    def collisions(self) -> NDArray[np.int64]:
+        """Contacts begun so far, (B,)."""
+        return self.state.si[:, k.COLLISIONS]
+
+    @property
+    def contact_time(self) -> F64:
+        """Seconds spent overlapping, (B,)."""
+        return self.state.sf[:, k.CONTACT]
+
+    @property
+    def rest_time(self) -> F64:
+        """Seconds at rest so far, by the rest clock, (B,)."""
+        return self.state.sf[:, k.REST]
+
+    @property
+    def rest_anchor(self) -> F64:
+        """Where each rest clock's anchor is, (B, 2)."""
+        return self.state.sf[:, k.ANCHOR_X : k.ANCHOR_Y + 1]
+
+    @property
+    def longest_stall(self) -> F64:
+        """Longest rest away from any target so far, (B,)."""
+        return self.state.sf[:, k.STALL]
+
+    @property
+    def gathered(self) -> NDArray[np.int64]:
+        """Targets gathered so far, (B,)."""
+        return self.state.si[:, k.GATHERED]
+
+    @property
+    def first_gather(self) -> F64:
+        """Time of the first gather (NaN before it), (B,)."""
+        return self.state.sf[:, k.FIRST_GATHER]
+
+    @property
+    def distance(self) -> F64:
+        """Path length of the axle so far (m), (B,)."""
+        return self.state.sf[:, k.DIST]
+
+    @property
+    def done(self) -> NDArray[np.bool_]:
+        """Whose episode has ended (a copy), (B,)."""
+        return self.state.si[:, k.DONE] != 0
+
+    @property
+    def visited(self) -> NDArray[np.bool_]:
+        """Coverage cells the body has covered, (B, nx, ny)."""
+        return self.state.visited
+
+    @property
+    def end_time(self) -> F64:
+        """When each episode ended (NaN while running), (B,)."""
+        end = self.state.si[:, k.END_STEP]
+        return np.where(end >= 0, end * self.dt, np.nan)
 
     @property
     def time(self) -> float:
         """Simulated time, seconds."""
         return self.step_index * self.dt
 
+    @property
+    def coverage(self) -> F64:
+        """Fraction of each arena's cells that the body has covered, (B,)."""
+        wi = self.scene.arrays.wi
+        return self.state.si[:, k.VISITED] / (wi[:, k.W_CELLS_X] * wi[:, k.W_CELLS_Y])
+
+    # ------------------------------------------------------------------ steps
     def sense(self) -> F64:
         """Sensor readings (B, S) at the current time, sampled and held at each sensor's rate."""
         due_now = np.array([due(self.step_index, r, self.dt) for r in self._rates])
         if due_now.any():
-            dist = sensor_distances(
-                self.scene, self.robot, self.pose, self.time, self.targets, self.present
+            where = self.state.sf[:, [k.X, k.Y, k.COS, k.SIN]]
+            fresh = sense_scene(
+                self.scene, self.robot, where, self.time, self.targets, self.present, True
             )
-            fresh = readings_from_distances(self.robot, dist)
             rows = np.flatnonzero(~self.done)
             fresh = noisy(fresh, np.where(due_now, self.robot.reliability, 1.0), self.rngs, rows)
             self.readings = np.where(due_now, fresh, self.readings)
@@ -136,137 +236,50 @@ class Simulator:
 
     def step(self, motors: F64) -> None:
         """Drive every robot with motor commands (B, 2) for one step, then check events."""
-        motors = np.where(self.done[:, None], 0.0, np.asarray(motors, dtype=float))
-        self.wheels = self.robot.motor_response(self.wheels, motors, self.dt)
-        self.wheels[self.done] = 0.0
-        left, right = self.wheels[:, 0], self.wheels[:, 1]
-        self.pose = integrate(self.pose, left, right, self.robot.config.wheel_base, self.dt)
-        live = ~self.done
-        self.distance += np.where(live, np.abs(0.5 * (left + right)) * self.dt, 0.0)
+        motors = np.array(np.broadcast_to(motors, (self.scene.size, 2)), dtype=float)
+        live = step.move_batch(self.state, motors, self._body, self.dt)
         self.step_index += 1
-        self._collisions(live)
-        self._gathering(live)
-        self._mark_coverage()
+        ev = step.settle_batch(
+            self.scene.arrays,
+            self.scene.discs.arrays,
+            self.targets.arrays,
+            self._body,
+            self.state,
+            live,
+            self.step_index,
+            self.dt,
+        )
+        for b in np.flatnonzero((ev[:, 0] != 0) | (ev[:, 1] != 0) | (ev[:, 2] >= 0)):
+            self._log(int(b), ev[b])
+        for b in np.flatnonzero(ev[:, 3] != 0):
+            self._event(int(b), "end:all-gathered")
 
     # ----------------------------------------------------------------- events
-    def _body_overlap(self) -> NDArray[np.bool_]:
-        sc, rb = self.scene, self.robot.config.body_radius
-        cx, cy = self.robot.body_centre(self.pose)
-        dx, dy = sc.discs.positions(self.time, sc.width, sc.height)
-        hit = np.any(
-            sc.discs.on & (np.hypot(dx - cx[:, None], dy - cy[:, None]) < sc.discs.r + rb), axis=1
-        )
-        seg = sc.seg
-        ds = point_segment_distance(
-            cx[:, None], cy[:, None], seg[..., 0], seg[..., 1], seg[..., 2], seg[..., 3]
-        )
-        hit |= np.any(sc.seg_on & (ds < rb), axis=1)
-        ex, ey = sc.poly_edges
-        inside = inside_convex(
-            cx[:, None, None], cy[:, None, None], sc.poly_x, sc.poly_y, ex, ey, sc.poly_v
-        )
-        return hit | np.any(inside & sc.poly_on, axis=1)
-
-    def _collisions(self, live: NDArray[np.bool_]) -> None:
-        overlap = self._body_overlap() & live
-        self.contact_time += np.where(overlap, self.dt, 0.0)
-        started = overlap & ~self.in_contact
-        self.in_contact = overlap
-        for b in np.flatnonzero(started):
-            self.collisions[b] += 1
+    def _log(self, b: int, ev: NDArray[np.int64]) -> None:
+        if ev[0]:
             self._event(b, "collision")
-        self._finish(started & self._end_on_collision, "collision")
+        if ev[1]:
+            self._event(b, "end:collision")
+        if ev[2] >= 0:
+            self._event(b, "gather", int(ev[2]))
+            if self.scene.arrays.wi[b, k.W_REPLACE]:
+                self._replace(b, int(ev[2]))
 
-    def _target_gaps(self) -> F64:
-        """Distance from each robot's front to each target's edge, inf when gone, (B, T)."""
-        fx, fy = self.robot.front(self.pose)
+    def _replace(self, b: int, j: int) -> None:
+        """Put gathered target j of world b somewhere free, drawn from the world's generator."""
+        world = self.scene.worlds[b]
         tx, ty = self.targets.positions(self.time, self.scene.width, self.scene.height)
-        gap = np.hypot(tx - fx[:, None], ty - fy[:, None]) - self.targets.r
-        return np.where(self.present, gap, np.inf)
-
-    def _gathering(self, live: NDArray[np.bool_]) -> None:
-        slow = np.max(np.abs(self.wheels), axis=1) < REST_SPEED
-        front = np.stack(self.robot.front(self.pose), axis=1)
-        self.rest_anchor, rest = rest_update(slow, front, self.rest_anchor, self.rest_time, self.dt)
-        self.rest_time = np.where(live, rest, 0.0)
-        gaps = self._target_gaps()
-        near = np.min(gaps, axis=1) <= GATHER_DISTANCE
-        resting = self.rest_time >= REST_TIME - _EPS
-        stall = np.where(resting & live & ~near, self.rest_time, 0.0)
-        self.longest_stall = np.maximum(self.longest_stall, stall)
-        if self._touch.any():
-            cx, cy = self.robot.body_centre(self.pose)
-            tx, ty = self.targets.positions(self.time, self.scene.width, self.scene.height)
-            body_gap = np.hypot(tx - cx[:, None], ty - cy[:, None]) - self.targets.r
-            touch_gap = np.where(self.present, body_gap - self.robot.config.body_radius, np.inf)
-        rested = resting & near & ~self._touch
-        for b in np.flatnonzero(live & (rested | self._touch)):
-            if self._touch[b]:
-                hits = np.flatnonzero(touch_gap[b] <= 0.0)
-                if hits.size == 0:
-                    continue
-                j = int(hits[np.argmin(touch_gap[b, hits])])
-            else:
-                j = int(np.argmin(gaps[b]))
-            self._gather(b, j)
-
-    def _gather(self, b: int, j: int) -> None:
-        self.gathered[b] += 1
-        if np.isnan(self.first_gather[b]):
-            self.first_gather[b] = self.time
-        self.rest_time[b] = 0.0
-        self._event(b, "gather", j)
-        if self._replace[b]:
-            world = self.scene.worlds[b]
-            tx, ty = self.targets.positions(self.time, self.scene.width, self.scene.height)
-            avoid = [
-                (float(tx[b, k]), float(ty[b, k]), float(self.targets.r[b, k]))
-                for k in np.flatnonzero(self.present[b])
-                if k != j
-            ]
-            cx, cy = self.robot.body_centre(self.pose[b])
-            avoid.append((float(cx), float(cy), 0.5))
-            x, y = world.random_target_position(self.rngs[b], float(self.targets.r[b, j]), avoid)
-            self.targets.x0[b, j], self.targets.y0[b, j] = x, y
-            self.targets.kind[b, j] = 0
-        else:
-            self.present[b, j] = False
-            if not self.present[b].any():
-                self._finish(np.arange(self.scene.size) == b, "all-gathered")
+        avoid = [
+            (float(tx[b, m]), float(ty[b, m]), float(self.targets.r[b, m]))
+            for m in np.flatnonzero(self.present[b])
+            if m != j
+        ]
+        cx, cy = self.robot.body_centre(self.pose[b])
+        avoid.append((float(cx), float(cy), 0.5))
+        x, y = world.random_target_position(self.rngs[b], float(self.targets.r[b, j]), avoid)
+        self.targets.x0[b, j], self.targets.y0[b, j] = x, y
+        self.targets.kind[b, j] = k.STATIC
 
     def _event(self, b: int, kind: str, index: int = -1) -> None:
         x, y = self.pose[b, 0], self.pose[b, 1]
         self.events[b].append(Event(round(self.time, 9), kind, float(x), float(y), index))
-
-    def _finish(self, which: NDArray[np.bool_], reason: str) -> None:
-        for b in np.flatnonzero(which & ~self.done):
-            self.done[b] = True
-            self.end_time[b] = self.time
-            self._event(b, f"end:{reason}")
-
-    # --------------------------------------------------------------- coverage
-    def _init_coverage(self) -> None:
-        nx = int(np.ceil(np.max(self.scene.width) / COVERAGE_CELL - _EPS))
-        ny = int(np.ceil(np.max(self.scene.height) / COVERAGE_CELL - _EPS))
-        self.visited = np.zeros((self.scene.size, nx, ny), dtype=bool)
-        reach = int(np.ceil(self.robot.config.body_radius / COVERAGE_CELL)) + 1
-        off = np.arange(-reach, reach + 1)
-        self._stencil = np.stack(np.meshgrid(off, off, indexing="ij"), -1).reshape(-1, 2)
-        self._cells_x = np.ceil(self.scene.width / COVERAGE_CELL - _EPS).astype(int)
-        self._cells_y = np.ceil(self.scene.height / COVERAGE_CELL - _EPS).astype(int)
-
-    def _mark_coverage(self) -> None:
-        cx, cy = self.robot.body_centre(self.pose)
-        ix = np.floor(cx / COVERAGE_CELL).astype(int)[:, None] + self._stencil[:, 0]
-        iy = np.floor(cy / COVERAGE_CELL).astype(int)[:, None] + self._stencil[:, 1]
-        ccx, ccy = (ix + 0.5) * COVERAGE_CELL, (iy + 0.5) * COVERAGE_CELL
-        inside = np.hypot(ccx - cx[:, None], ccy - cy[:, None]) <= self.robot.config.body_radius
-        inside &= (ix >= 0) & (iy >= 0) & (ix < self._cells_x[:, None])
-        inside &= (iy < self._cells_y[:, None]) & ~self.done[:, None]
-        b = np.broadcast_to(np.arange(self.scene.size)[:, None], ix.shape)
-        self.visited[b[inside], ix[inside], iy[inside]] = True
-
-    @property
-    def coverage(self) -> F64:
-        """Fraction of each arena's cells that the body has covered, (B,)."""
-        return self.visited.sum(axis=(1, 2)) / (self._cells_x * self._cells_y)

@@ -12,13 +12,22 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import RobotConfig, load_robot_config
+from huntgather.kernels import kinematics, layout
+from huntgather.kernels.constants import (
+    B_ALPHA,
+    B_IDEAL,
+    B_MAX_SPEED,
+    OBSTACLE,
+    PRESENCE,
+    PROXIMITY,
+    TARGET,
+)
 
 F64 = NDArray[np.float64]
 
 #: The simulator's step, seconds (paper §2: "each step of the simulator lasting only 10 ms").
 DT = 0.010
-OBSTACLE, TARGET = 0, 1
-PROXIMITY, PRESENCE = 0, 1
+__all__ = ["DT", "OBSTACLE", "PRESENCE", "PROXIMITY", "TARGET", "Robot", "integrate", "load_robot"]
 
 
 @dataclass(frozen=True)
@@ -74,6 +83,21 @@ class Robot:
         """Probability that a sensor reports the truth in a frame, (S,)."""
         return np.array([s.reliability for s in self.config.sensors])
 
+    @cached_property
+    def sensor_table(self) -> F64:
+        """The sensors as the compiled kernels take them (kernels.layout.sensor_table)."""
+        return layout.sensor_table(self)
+
+    def body_table(self, dt: float = DT) -> F64:
+        """Body and drive as the compiled kernels take them, for steps of dt."""
+        if dt == DT:
+            return self._body_table
+        return layout.body_table(self, dt)
+
+    @cached_property
+    def _body_table(self) -> F64:
+        return layout.body_table(self, DT)
+
     def body_centre(self, pose: F64) -> tuple[F64, F64]:
         """Centre of the body disc for poses (..., 3)."""
         off = self.config.body_offset
@@ -97,11 +121,19 @@ class Robot:
         `ideal` motors follow the command at once. `first_order` motors follow it through a lag
         with time constant tau, discretised exactly for a command held over the step.
         """
-        target = self.wheel_targets(motors)
-        if self.config.motor.model == "ideal":
-            return target
-        alpha = 1.0 - np.exp(-dt / self.config.motor.tau)
-        return wheels + alpha * (target - wheels)
+        wheels, motors = np.broadcast_arrays(np.asarray(wheels, float), np.asarray(motors, float))
+        shape = wheels.shape
+        p = self.body_table(dt)
+        out = np.empty(wheels.size)
+        kinematics.wheel_speeds(
+            np.ascontiguousarray(wheels).reshape(-1),
+            np.ascontiguousarray(motors).reshape(-1),
+            float(p[B_MAX_SPEED]),
+            float(p[B_ALPHA]),
+            bool(p[B_IDEAL]),
+            out,
+        )
+        return out.reshape(shape)
 
 
 def load_robot(source: str | os.PathLike[str] | Mapping[str, Any] | Robot | None = None) -> Robot:
@@ -116,15 +148,14 @@ def integrate(pose: F64, left: F64, right: F64, wheel_base: float, dt: float) ->
 
     The chord of a circular arc of turn w*dt has length v*dt*sinc(w*dt/2) and points along the
     mean heading, which is exact for any turn rate, including none (a straight line) and a spin
-    on the spot (v = 0).
+    on the spot (v = 0). The arithmetic is the engine's kernel (kernels.kinematics.arc).
     """
-    v = 0.5 * (left + right)
-    w = (right - left) / wheel_base
-    half = 0.5 * w * dt
-    chord = v * dt * np.sinc(half / np.pi)
-    mid = pose[..., 2] + half
-    out = np.empty(np.broadcast_shapes(pose.shape, (*np.shape(v), 3)))
-    out[..., 0] = pose[..., 0] + chord * np.cos(mid)
-    out[..., 1] = pose[..., 1] + chord * np.sin(mid)
-    out[..., 2] = pose[..., 2] + w * dt
-    return out
+    pose = np.asarray(pose, dtype=float)
+    shape = np.broadcast_shapes(pose.shape, (*np.shape(left), 3), (*np.shape(right), 3))
+    lead = shape[:-1]
+    flat = np.ascontiguousarray(np.broadcast_to(pose, shape)).reshape(-1, 3)
+    lf = np.ascontiguousarray(np.broadcast_to(np.asarray(left, dtype=float), lead)).reshape(-1)
+    rf = np.ascontiguousarray(np.broadcast_to(np.asarray(right, dtype=float), lead)).reshape(-1)
+    out = np.empty_like(flat)
+    kinematics.arcs(flat, lf, rf, float(wheel_base), float(dt), out)
+    return out.reshape(shape)

@@ -1,4 +1,13 @@
-"""Autonomous runs: networks drive robots through the engine, and episodes come out."""
+"""Autonomous runs: networks drive robots through the engine, and episodes come out.
+
+Two paths share one copy of the physics (huntgather.kernels). The fused path runs whole
+episodes of every robot inside one compiled, thread-parallel kernel (kernels.rollout); it is
+used whenever it can be. The stepwise path drives the Simulator a step at a time from Python,
+and is used for what the fused kernel cannot do: noisy presence sensors (reliability < 1; their
+noise comes from each world's numpy Generator) and worlds with ``on_gather: replace`` (new places
+come from the world's Python placer). Both give the same episodes, metrics and events.
+Set the number of threads with huntgather.kernels.set_threads.
+"""
 
 from __future__ import annotations
 
@@ -7,19 +16,26 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.engine import Simulator, due
+from huntgather.engine import Event, Simulator, due, schedule
 from huntgather.episode import Episode, metrics_dict
+from huntgather.kernels import constants as k
+from huntgather.kernels import control, rollout
+from huntgather.kernels.constants import EVENT_NAMES
+from huntgather.kernels.layout import State, coverage_grid, new_state
 from huntgather.network import Network
 from huntgather.robot import DT, Robot
 from huntgather.scene import Scene
-from huntgather.sensors import readings_from_distances, sensor_distances
+from huntgather.sensors import frame, sense_scene
 from huntgather.world import World
 
 F64 = NDArray[np.float64]
+#: What an episode run without recording holds for its logs (empty, shared, read-only).
+_NONE1, _NONE2 = np.empty(0), np.empty((0, 0))
+_NONE1.flags.writeable = _NONE2.flags.writeable = False
 
 
 class ControllerBank:
-    """Networks for a batch, stacked so that one matrix product serves every robot.
+    """Networks for a batch, stacked so that one kernel call serves every robot.
 
     All networks in a bank share recurrence and shape; weights and unit type may differ.
     """
@@ -39,27 +55,35 @@ class ControllerBank:
                 f"controller input {unknown[0]!r} is not a sensor of this robot "
                 f"(its sensors: {', '.join(robot.names)})"
             )
-        self.index = np.array([robot.names.index(n) for n in first.inputs])
-        self.weights = np.stack([n.weights for n in networks])
-        self.bias = np.stack([n.bias for n in networks])
-        self.motors = np.stack([n.motors for n in networks])
-        self.threshold = np.array([n.threshold for n in networks])[:, None]
-        self.recurrent = first.recurrent
+        self.index = np.array([robot.names.index(n) for n in first.inputs], dtype=np.int64)
+        self.weights = _stack([n.weights for n in networks])
+        self.bias = _stack([n.bias for n in networks])
+        self.motors = _stack([n.motors for n in networks])
+        self.threshold = np.array([n.threshold for n in networks], dtype=bool)
+        self.recurrent = bool(first.recurrent)
         self.previous = np.zeros(self.bias.shape)
+        self.arrays = control.Controllers(
+            self.weights, self.bias, self.motors, self.threshold, self.index, self.recurrent
+        )
 
     def act(self, readings: F64) -> tuple[F64, F64]:
         """Unit outputs (B, U) and motor commands (B, 2) for sensor readings (B, S)."""
-        x = readings[:, self.index]
-        if self.recurrent:
-            x = np.concatenate([x, self.previous], axis=1)
-        act = np.einsum("bui,bi->bu", self.weights, x) + self.bias
-        out = np.where(self.threshold, (act > 0.0).astype(float), act)
-        self.previous = out
-        return out, np.einsum("bmu,bu->bm", self.motors, out)
+        return control.act_batch(self.arrays, np.ascontiguousarray(readings), self.previous)
 
 
-def _generators(seeds: Sequence[int]) -> list[np.random.Generator]:
-    return [np.random.default_rng(int(s)) for s in seeds]
+def _stack(arrays: list[F64]) -> F64:
+    """Stack per-network arrays (cheaply when the batch repeats one network) into a new,
+    writable array: the kernels are compiled for writable arrays, and a read-only one would
+    need a second compilation."""
+    if all(a is arrays[0] for a in arrays):
+        return np.repeat(np.asarray(arrays[0], dtype=float)[None], len(arrays), axis=0)
+    return np.stack(arrays).astype(float, copy=False)
+
+
+def fusable(worlds: Sequence[World], robot: Robot) -> bool:
+    """Whether the fused kernel can run these worlds (else run_batch steps the Simulator)."""
+    noisy = bool(np.any(robot.reliability < 1.0))
+    return not noisy and not any(w.config.on_gather == "replace" for w in worlds)
 
 
 def run_batch(
@@ -69,75 +93,211 @@ def run_batch(
     seconds: float,
     seeds: Sequence[int],
     record: bool = True,
+    fused: bool | None = None,
 ) -> list[Episode]:
     """Run one robot per world, each with its own seed, all stepped together.
 
-    World i with seed i gives the same episode whichever other worlds share the batch.
+    World i with seed i gives the same episode whichever other worlds share the batch, and
+    whichever path runs it.
+
+    Args:
+        fused: True to require the fused kernel, False to step the Simulator, None (default)
+            to use the fused kernel whenever `fusable` allows.
     """
     if len(worlds) != len(seeds):
         raise ValueError("one seed per world is needed")
-    rngs = _generators(seeds)
-    concrete = [w.populate(g) for w, g in zip(worlds, rngs, strict=True)]
     nets = [controllers] * len(worlds) if isinstance(controllers, Network) else list(controllers)
     if len(nets) != len(worlds):
         raise ValueError(f"one controller per world is needed: {len(nets)} for {len(worlds)}")
+    can = fusable(worlds, robot)
+    if fused and not can:
+        raise ValueError("noisy sensors and on_gather: replace need the stepwise engine")
+    steps = round(seconds / DT)
+    if fused is False or not can:
+        rngs = [np.random.default_rng(int(s)) for s in seeds]
+        concrete = [w.populate(g) for w, g in zip(worlds, rngs, strict=True)]
+        return _stepwise(concrete, robot, nets, steps, seeds, record, rngs)
+    concrete = [
+        w if w.concrete else w.populate(np.random.default_rng(int(s)))
+        for w, s in zip(worlds, seeds, strict=True)
+    ]
+    return _fused(concrete, robot, nets, steps, seeds, record)
+
+
+def _fused(
+    concrete: list[World],
+    robot: Robot,
+    nets: list[Network],
+    steps: int,
+    seeds: Sequence[int],
+    record: bool,
+    cap: int | None = None,
+) -> list[Episode]:
+    """Whole episodes in the fused kernel; robots with more events than cap run again."""
+    scene = Scene.from_worlds(concrete)
+    bank = ControllerBank(nets, robot)
+    body = robot.body_table(DT)
+    pose = np.array([w.start for w in concrete], dtype=float)
+    front = np.stack(robot.front(pose), 1)
+    st = new_state(pose, scene.targets.on, front, coverage_grid(scene))
+    rates = [s.rate_hz for s in robot.config.sensors]
+    due_sensors = np.ascontiguousarray(np.stack([schedule(steps, r) for r in rates], axis=1))
+    timing = rollout.Schedule(
+        due_sensors, due_sensors.any(axis=1), schedule(steps, robot.config.controller_rate_hz)
+    )
+    b, s, u = scene.size, robot.n_sensors, bank.bias.shape[1]
+    rec = rollout.new_record(record, b, steps, s, u)
+    cap = 16 + steps // 64 if cap is None else cap
+    log = rollout.new_events(b, cap)
+    rollout.rollout(
+        scene.arrays,
+        scene.discs.arrays,
+        scene.targets.arrays,
+        robot.sensor_table,
+        body,
+        bank.arrays,
+        timing,
+        st,
+        rec,
+        log,
+        steps,
+        DT,
+    )
+    over = np.flatnonzero(log.count > cap)
+    again: dict[int, Episode] = {}
+    if over.size:
+        redo = _fused(
+            [concrete[i] for i in over],
+            robot,
+            [nets[i] for i in over],
+            steps,
+            [seeds[i] for i in over],
+            record,
+            int(log.count.max()),
+        )
+        again = dict(zip(over.tolist(), redo, strict=True))
+    end_step = st.si[:, k.END_STEP]
+    last = steps if np.any(end_step < 0) else int(end_step.max(initial=0))
+    episodes, finals = [], _finals(scene, st)
+    for i, (count, ended) in enumerate(zip(log.count.tolist(), end_step.tolist(), strict=True)):
+        if i in again:
+            episodes.append(again[i])
+            continue
+        end = ended if ended >= 0 else last
+        events = [
+            Event(round(step * DT, 9), EVENT_NAMES[kind], x, y, index)
+            for kind, step, index, (x, y) in zip(
+                log.kind[i, :count].tolist(),
+                log.step[i, :count].tolist(),
+                log.index[i, :count].tolist(),
+                log.xy[i, :count].tolist(),
+                strict=True,
+            )
+        ]
+        logs = None
+        if record:
+            logs = (rec.poses[i, : end + 1], rec.readings[i, :end], rec.outputs[i, :end])
+            logs += (rec.motors[i, :end], rec.rest[i, :end])
+        episodes.append(_episode(concrete[i], finals, i, end, events, logs, seeds[i], nets[i]))
+    return episodes
+
+
+def _finals(scene: Scene, st: State) -> tuple[list, list, list]:
+    """The final state rows and world facts of a batch as Python lists (quick to index)."""
+    return st.sf.tolist(), st.si.tolist(), scene.arrays.wi.tolist()
+
+
+def _episode(
+    world: World,
+    finals: tuple[list, list, list],
+    i: int,
+    end: int,
+    events: list[Event],
+    logs: tuple[F64, ...] | None,
+    seed: int,
+    net: Network,
+) -> Episode:
+    """Episode i of a batch from the final state (see _finals).
+
+    logs: poses, readings, outputs, motors and rest times, or None when not recorded.
+    """
+    sf, si, wi = finals[0][i], finals[1][i], finals[2][i]
+    metrics = metrics_dict(
+        end * DT,
+        si[k.GATHERED],
+        wi[k.W_TARGETS],
+        sf[k.FIRST_GATHER],
+        si[k.COLLISIONS],
+        sf[k.CONTACT],
+        sf[k.DIST],
+        si[k.VISITED] / (wi[k.W_CELLS_X] * wi[k.W_CELLS_Y]),
+        sf[k.STALL],
+    )
+    if logs is None:
+        poses, readings, outputs, motors, rest = _NONE2, _NONE2, _NONE2, _NONE2, _NONE1
+    else:
+        poses, readings, outputs, motors, rest = (np.array(a) for a in logs)
+    return Episode(
+        world=world,
+        times=np.arange(end + 1) * DT,
+        poses=poses,
+        readings=readings,
+        outputs=outputs,
+        motors=motors,
+        rest_time=rest,
+        events=events,
+        metrics=metrics,
+        seed=int(seed),
+        controller=net.name,
+    )
+
+
+def _stepwise(
+    concrete: list[World],
+    robot: Robot,
+    nets: list[Network],
+    steps: int,
+    seeds: Sequence[int],
+    record: bool,
+    rngs: list[np.random.Generator],
+) -> list[Episode]:
+    """Episodes by stepping the Simulator from Python (noise and re-placed targets)."""
     scene = Scene.from_worlds(concrete)
     sim = Simulator(scene, robot, rngs)
     bank = ControllerBank(nets, robot)
-    steps = round(seconds / DT)
     b, s, u = scene.size, robot.n_sensors, bank.bias.shape[1]
-    poses = np.empty((steps + 1, b, 3)) if record else None
-    readings = np.empty((steps, b, s)) if record else None
-    outputs = np.empty((steps, b, u)) if record else None
-    motors_log = np.empty((steps, b, 2)) if record else None
-    resting = np.empty((steps, b)) if record else None
+    kept = steps if record else 0
+    poses, readings = np.empty((kept + 1, b, 3)), np.empty((kept, b, s))
+    outputs, motors_log, resting = (
+        np.empty((kept, b, u)),
+        np.empty((kept, b, 2)),
+        np.empty((kept, b)),
+    )
     if record:
         poses[0] = sim.pose
     rate = robot.config.controller_rate_hz
     out, motors = np.zeros((b, u)), np.zeros((b, 2))
     last = 0
-    for k in range(steps):
+    for n in range(steps):
         x = sim.sense()
-        if due(k, rate):
+        if due(n, rate):
             out, motors = bank.act(x)
         sim.step(motors)
-        last = k + 1
+        last = n + 1
         if record:
-            poses[k + 1], readings[k], outputs[k], motors_log[k] = sim.pose, x, out, motors
-            resting[k] = sim.rest_time
+            poses[n + 1], readings[n], outputs[n], motors_log[n] = sim.pose, x, out, motors
+            resting[n] = sim.rest_time
         if sim.done.all():
             break
-    coverage = sim.coverage
-    episodes = []
+    episodes, finals = [], _finals(scene, sim.state)
     for i in range(b):
-        end = last if np.isnan(sim.end_time[i]) else round(sim.end_time[i] / DT)
-        dur = end * DT
-        metrics = metrics_dict(
-            dur,
-            sim.gathered[i],
-            int(scene.targets.on[i].sum()),
-            sim.first_gather[i],
-            sim.collisions[i],
-            sim.contact_time[i],
-            sim.distance[i],
-            coverage[i],
-            sim.longest_stall[i],
-        )
-        empty = np.empty((0, 0))
+        end = int(sim.state.si[i, k.END_STEP]) if sim.done[i] else last
+        logs = None
+        if record:
+            logs = (poses[: end + 1, i], readings[:end, i], outputs[:end, i])
+            logs += (motors_log[:end, i], resting[:end, i])
         episodes.append(
-            Episode(
-                world=concrete[i],
-                times=np.arange(end + 1) * DT,
-                poses=poses[: end + 1, i].copy() if record else empty,
-                readings=readings[:end, i].copy() if record else empty,
-                outputs=outputs[:end, i].copy() if record else empty,
-                motors=motors_log[:end, i].copy() if record else empty,
-                rest_time=resting[:end, i].copy() if record else np.empty(0),
-                events=sim.events[i],
-                metrics=metrics,
-                seed=int(seeds[i]),
-                controller=nets[i].name,
-            )
+            _episode(concrete[i], finals, i, end, sim.events[i], logs, seeds[i], nets[i])
         )
     return episodes
 
@@ -154,5 +314,5 @@ def sense(world: World, robot: Robot, pose: Sequence[float], seed: int = 0) -> F
     """
     concrete = world.populate(np.random.default_rng(seed))
     scene = Scene.from_worlds([concrete])
-    dist = sensor_distances(scene, robot, np.asarray(pose, dtype=float).reshape(1, 3))
-    return readings_from_distances(robot, dist)[0]
+    where = frame(np.asarray(pose, dtype=float).reshape(1, 3))
+    return sense_scene(scene, robot, where, 0.0, scene.targets, scene.targets.on, True)[0]

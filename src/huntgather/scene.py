@@ -6,6 +6,7 @@ the inside tests. Axis 0 is always the world in the batch.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -15,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
+from huntgather.kernels.layout import WorldArrays, world_arrays
 from huntgather.motion import BOUNCE, STATIC, WAYPOINTS, DiscArrays
 from huntgather.world import World
 
@@ -59,6 +61,11 @@ class Scene:
             np.roll(self.poly_y, -1, axis=-1) - self.poly_y,
         )
 
+    @cached_property
+    def arrays(self) -> WorldArrays:
+        """Static geometry and world rules as the compiled kernels take them."""
+        return world_arrays(self)
+
     @property
     def size(self) -> int:
         """Number of worlds in the batch."""
@@ -66,12 +73,39 @@ class Scene:
 
     @classmethod
     def from_worlds(cls, worlds: Sequence[World]) -> Scene:
-        """Stack concrete worlds into one padded scene."""
+        """Stack concrete worlds into one padded scene.
+
+        A world that appears several times (the same object) is packed once and repeated.
+        """
         if not worlds:
             raise ValueError("a scene needs at least one world")
+        first: dict[int, int] = {}
+        unique: list[World] = []
         for w in worlds:
-            if not w.concrete:
-                raise ValueError("populate a world's random objects before building a scene")
+            if id(w) not in first:
+                if not w.concrete:
+                    raise ValueError("populate a world's random objects before building a scene")
+                first[id(w)] = len(unique)
+                unique.append(w)
+        if len(unique) == len(worlds):
+            return cls._stack(list(worlds))
+        return cls._stack(unique)._repeat(np.array([first[id(w)] for w in worlds]), worlds)
+
+    def _repeat(self, rows: NDArray[np.intp], worlds: Sequence[World]) -> Scene:
+        """The scene whose world i is this scene's world rows[i]."""
+        fields = {
+            f.name: getattr(self, f.name)[rows]
+            for f in dataclasses.fields(self)
+            if f.name not in ("worlds", "discs", "targets")
+        }
+        discs, targets = (
+            DiscArrays(*(getattr(d, f.name)[rows] for f in dataclasses.fields(d)))
+            for d in (self.discs, self.targets)
+        )
+        return Scene(worlds=tuple(worlds), discs=discs, targets=targets, **fields)
+
+    @classmethod
+    def _stack(cls, worlds: list[World]) -> Scene:
         cfgs = [w.config for w in worlds]
         discs = [[o for o in c.obstacles if isinstance(o, DiscObstacle)] for c in cfgs]
         polys = [[o for o in c.obstacles if isinstance(o, PolygonObstacle)] for c in cfgs]
@@ -141,19 +175,25 @@ def disc_arrays(per_world: Sequence[Sequence]) -> DiscArrays:
     kind = np.full((b, n), STATIC, dtype=np.int8)
     wp = np.zeros((b, n, k, 2))
     cum = np.zeros((b, n, k + 1))
-    for i, discs in enumerate(per_world):
-        for j, o in enumerate(discs):
-            x0[i, j], y0[i, j], r[i, j], on[i, j] = o.x, o.y, o.radius, True
-            if o.velocity is not None:
-                kind[i, j] = BOUNCE
-                vx[i, j], vy[i, j] = o.velocity
-            elif o.waypoints:
-                kind[i, j] = WAYPOINTS
-                loop = [(o.x, o.y), *o.waypoints]
-                loop += [loop[0]] * (k - len(loop))
-                wp[i, j] = loop
-                legs = [math.dist(loop[m], loop[(m + 1) % k]) for m in range(k)]
-                cum[i, j, 1:] = np.cumsum(legs)
-                speed[i, j] = o.speed
-            wp[i, j] = wp[i, j] if kind[i, j] == WAYPOINTS else (o.x, o.y)
+    where = [(i, j, o) for i, discs in enumerate(per_world) for j, o in enumerate(discs)]
+    if where:
+        ii = np.array([i for i, _, _ in where])
+        jj = np.array([j for _, j, _ in where])
+        x0[ii, jj] = [o.x for _, _, o in where]
+        y0[ii, jj] = [o.y for _, _, o in where]
+        r[ii, jj] = [o.radius for _, _, o in where]
+        on[ii, jj] = True
+        wp[ii, jj] = np.stack([x0[ii, jj], y0[ii, jj]], axis=-1)[:, None, :]
+    for i, j, o in where:
+        if o.velocity is not None:
+            kind[i, j] = BOUNCE
+            vx[i, j], vy[i, j] = o.velocity
+        elif o.waypoints:
+            kind[i, j] = WAYPOINTS
+            loop = [(o.x, o.y), *o.waypoints]
+            loop += [loop[0]] * (k - len(loop))
+            wp[i, j] = loop
+            legs = [math.dist(loop[m], loop[(m + 1) % k]) for m in range(k)]
+            cum[i, j, 1:] = np.cumsum(legs)
+            speed[i, j] = o.speed
     return DiscArrays(x0, y0, r, on, kind, vx, vy, wp, cum, speed)

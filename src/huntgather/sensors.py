@@ -3,6 +3,8 @@
 A reading is 1 - d/range for the distance d from the mount point to the closest point of any
 object of the sensor's kind inside the beam, and 0 when nothing is inside. Target sensors are
 not occluded by obstacles; a mount point inside an object (or beyond a boundary wall) reads 1.
+The geometry is compiled (kernels/sensing.py); this module calls it for whole batches and adds
+the presence sensors' noise, which draws from each world's own numpy Generator.
 """
 
 from __future__ import annotations
@@ -10,72 +12,52 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.geometry import inside_convex, sector_disc_distance, sector_segment_distance
+from huntgather.kernels import sensing
+from huntgather.kernels.constants import S_RANGE
 from huntgather.motion import DiscArrays
-from huntgather.robot import OBSTACLE, PRESENCE, TARGET, Robot
+from huntgather.robot import Robot
 from huntgather.scene import Scene
 
 F64 = NDArray[np.float64]
 
 
-def mount_frame(robot: Robot, pose: F64) -> tuple[F64, F64, F64]:
-    """World positions and beam axes of every sensor, each (B, S), for poses (B, 3)."""
-    c, s = np.cos(pose[:, 2:3]), np.sin(pose[:, 2:3])
-    m = robot.mount
-    mx = pose[:, 0:1] + c * m[:, 0] - s * m[:, 1]
-    my = pose[:, 1:2] + s * m[:, 0] + c * m[:, 1]
-    return mx, my, pose[:, 2:3] + robot.direction
+def frame(pose: F64) -> F64:
+    """Poses (B, 3) as the sensors take them: x, y and the heading's cosine and sine, (B, 4)."""
+    pose = np.asarray(pose, dtype=float)
+    return np.column_stack([pose[:, 0], pose[:, 1], np.cos(pose[:, 2]), np.sin(pose[:, 2])])
 
 
-def obstacle_distance(scene: Scene, px: F64, py: F64, phi: F64, half: F64, t: float) -> F64:
-    """Distance to the closest obstacle or wall inside each sector; inputs and output (B, K)."""
-    ax, ay, az = px[..., None], py[..., None], phi[..., None]
-    h = half[..., None]
-    dx, dy = scene.discs.positions(t, scene.width, scene.height)
-    d = sector_disc_distance(ax, ay, az, h, dx[:, None], dy[:, None], scene.discs.r[:, None])
-    best = np.min(np.where(scene.discs.on[:, None], d, np.inf), axis=-1)
-    seg = scene.seg[:, None]
-    ds = sector_segment_distance(ax, ay, az, h, seg[..., 0], seg[..., 1], seg[..., 2], seg[..., 3])
-    best = np.minimum(best, np.min(np.where(scene.seg_on[:, None], ds, np.inf), axis=-1))
-    ex, ey = scene.poly_edges
-    inside = inside_convex(
-        ax[..., None],
-        ay[..., None],
-        scene.poly_x[:, None],
-        scene.poly_y[:, None],
-        ex[:, None],
-        ey[:, None],
-        scene.poly_v[:, None],
-    )
-    inside_any = np.any(inside & scene.poly_on[:, None], axis=-1)
-    # Beyond a boundary wall is inside the wall, as far as a sensor is concerned.
-    w, h = scene.width[:, None], scene.height[:, None]
-    outside = scene.walls[:, None] & ((px < 0) | (py < 0) | (px > w) | (py > h))
-    return np.where(inside_any | outside, 0.0, best)
-
-
-def target_distance(
+def sense_scene(
     scene: Scene,
-    px: F64,
-    py: F64,
-    phi: F64,
-    half: F64,
+    robot: Robot,
+    where: F64,
     t: float,
     targets: DiscArrays,
     present: NDArray[np.bool_],
+    as_readings: bool,
 ) -> F64:
-    """Distance to the closest present target inside each sector; inputs and output (B, K)."""
+    """Readings, or distances, (B, S) of every sensor of robots at frames `where` (B, 4) at time t.
+
+    The engine passes the cosines and sines it keeps; others make frames with `frame`.
+    """
+    dx, dy = scene.discs.positions(t, scene.width, scene.height)
     tx, ty = targets.positions(t, scene.width, scene.height)
-    d = sector_disc_distance(
-        px[..., None],
-        py[..., None],
-        phi[..., None],
-        half[..., None],
-        tx[:, None],
-        ty[:, None],
-        targets.r[:, None],
+    table = robot.sensor_table
+    cuts = table[:, S_RANGE].copy() if as_readings else np.full(len(table), np.inf)
+    dist = sensing.sense_batch(
+        scene.arrays,
+        scene.discs.r,
+        targets.r,
+        table,
+        np.ascontiguousarray(where, dtype=float),
+        np.ascontiguousarray(dx),
+        np.ascontiguousarray(dy),
+        np.ascontiguousarray(tx),
+        np.ascontiguousarray(ty),
+        np.ascontiguousarray(present, dtype=bool),
+        cuts,
     )
-    return np.min(np.where(present[:, None], d, np.inf), axis=-1)
+    return sensing.readings_of(dist, table) if as_readings else dist
 
 
 def sensor_distances(
@@ -88,29 +70,19 @@ def sensor_distances(
 ) -> F64:
     """Distance seen by every sensor (inf when nothing is in its sector), (B, S).
 
-    targets and present default to the scene's own targets, all present.
+    Distances are exact at any range (not cut off at the sensor's). targets and present
+    default to the scene's own targets, all present.
     """
     targets = scene.targets if targets is None else targets
     present = targets.on if present is None else present
-    mx, my, phi = mount_frame(robot, pose)
-    half = np.broadcast_to(robot.half_beam, phi.shape)
-    out = np.full(phi.shape, np.inf)
-    kind = robot.kind
-    for k, fn in ((OBSTACLE, obstacle_distance), (TARGET, target_distance)):
-        idx = np.flatnonzero(kind == k)
-        if idx.size == 0:
-            continue
-        args = (scene, mx[:, idx], my[:, idx], phi[:, idx], half[:, idx], t)
-        out[:, idx] = fn(*args, targets, present) if k == TARGET else fn(*args)
-    return out
+    return sense_scene(scene, robot, frame(pose), t, targets, present, False)
 
 
 def readings_from_distances(robot: Robot, dist: F64) -> F64:
     """Turn distances into readings: proximity 1 - d/range, or presence 0/1."""
-    rng = robot.range
-    seen = dist <= rng
-    proximity = np.where(seen, 1.0 - np.minimum(dist, rng) / rng, 0.0)
-    return np.where(robot.output == PRESENCE, seen.astype(float), proximity)
+    dist = np.asarray(dist, dtype=float)
+    flat = np.ascontiguousarray(dist.reshape(-1, dist.shape[-1]))
+    return sensing.readings_of(flat, robot.sensor_table).reshape(dist.shape)
 
 
 def noisy(

@@ -1,0 +1,95 @@
+"""Compiled (numba) kernels: the one copy of the simulator's physics.
+
+- `layout`: the small tables and named tuples of arrays the kernels read and write.
+- `jit`: how kernels are compiled.
+- `motion`: where moving discs are at a time.
+- `kinematics`: motors and exact arcs.
+- `sensing`: sector proximity sensors.
+- `bodies`: body overlap, target gaps, the rest clock, coverage.
+- `step`: one step of the engine's rules, per robot and per batch (the Simulator's path).
+- `control`: single-layer network controllers.
+- `rollout`: whole episodes of network-driven robots, in parallel (the fast path).
+
+Kernels are compiled on first use and cached on disk next to these files (numba `cache=True`);
+later processes load them in well under a second. Numba checks a cached kernel against its own
+source file only, not against the kernels it calls, so on import the cache is emptied whenever
+any kernel source differs from the one it was compiled from (`_drop_stale_cache`).
+All kernels run in float64 without fast-math, so results do not depend on the machine's
+vector width, and a batch gives every robot exactly what it would get alone.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import os
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numba
+
+_threads = int(numba.config.NUMBA_NUM_THREADS)
+_pool: ThreadPoolExecutor | None = None
+_pool_key = (0, 0)
+
+
+def set_threads(n: int | None = None) -> int:
+    """Run batches on n threads (None: as many as numba's NUMBA_NUM_THREADS, by default the
+    number of CPUs). Returns the number now in use."""
+    global _threads
+    _threads = max(1, int(numba.config.NUMBA_NUM_THREADS if n is None else n))
+    return _threads
+
+
+def threads() -> int:
+    """How many threads batches run on."""
+    return _threads
+
+
+def chunks(n: int) -> list[tuple[int, int]]:
+    """Split robots 0 .. n - 1 into contiguous ranges for the threads (a few per thread, so
+    that robots whose episodes end early do not leave a thread idle)."""
+    parts = max(1, 1 if _threads == 1 else min(n, 4 * _threads))
+    edges = [round(i * n / parts) for i in range(parts + 1)]
+    return [(a, b) for a, b in itertools.pairwise(edges) if b > a] or [(0, 0)]
+
+
+def pool() -> ThreadPoolExecutor:
+    """The worker threads: made on first use, and again when the thread count changes or in a
+    forked child process (which inherits the pool but not its threads)."""
+    global _pool, _pool_key
+    key = (_threads, os.getpid())
+    if _pool is None or _pool_key != key:
+        if _pool is not None and _pool_key[1] == key[1]:
+            _pool.shutdown(wait=False)
+        _pool, _pool_key = ThreadPoolExecutor(_threads, thread_name_prefix="huntgather"), key
+    return _pool
+
+
+def _drop_stale_cache() -> None:
+    """Empty the on-disk kernel cache if it was compiled from other kernel sources.
+
+    A kernel inlines the kernels it calls, so a cached one goes stale when any of them changes,
+    which numba alone would not notice. The cache directory is the one numba uses for this
+    package; failures (a read-only install) leave the cache alone.
+    """
+    try:
+        from numba.core.caching import FunctionCache
+
+        cache = Path(FunctionCache(set_threads)._cache_path)
+        here = Path(__file__).resolve().parent
+        digest = hashlib.sha256(numba.__version__.encode())
+        for path in sorted(here.glob("*.py")):
+            digest.update(path.name.encode() + path.read_bytes())
+        stamp = cache / "huntgather-kernels.sha256"
+        if stamp.is_file() and stamp.read_text() == digest.hexdigest():
+            return
+        for old in itertools.chain(cache.glob("*.nbi"), cache.glob("*.nbc")):
+            old.unlink(missing_ok=True)
+        cache.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(digest.hexdigest())
+    except Exception:  # a cache that cannot be checked is left as it is
+        return
+
+
+_drop_stale_cache()

@@ -1,0 +1,85 @@
+"""Single-layer network controllers, compiled (SPEC "Neural controllers").
+
+Unit i computes V_i = g(sum_j w_ij x_j + theta_i) over the selected sensor readings and, for a
+recurrent network, the units' previous outputs; g is the identity (linear units) or the
+Heaviside step (threshold units). Motor commands are M V. The stepwise runner and the fused
+rollout both go through `act`, so their sums are taken in the same order.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.kernels.jit import inlined, kernel
+
+F64 = NDArray[np.float64]
+
+
+class Controllers(NamedTuple):
+    """One network per robot, stacked: all share shape and recurrence."""
+
+    weights: F64  # (B, U, I [+ U])
+    bias: F64  # (B, U)
+    motors: F64  # (B, 2, U)
+    threshold: NDArray[np.bool_]  # (B,)
+    index: NDArray[np.int64]  # (I,) which readings feed the inputs
+    recurrent: bool
+
+
+@inlined
+def act(
+    weights: np.ndarray, bias: np.ndarray, motor_matrix: np.ndarray, threshold: bool,
+    index: np.ndarray, recurrent: bool, readings: np.ndarray, previous: np.ndarray,
+    out: np.ndarray, motors: np.ndarray,
+) -> None:  # fmt: skip
+    """One network's unit outputs (U,) into out, and motor commands (2,) into motors.
+
+    weights (U, I [+ U]), bias (U,), motor_matrix (2, U): the network's rows; index picks its
+    inputs from the readings. previous holds the last outputs (used if recurrent), updated.
+    """
+    n_units, n_in = bias.shape[0], index.shape[0]
+    for u in range(n_units):
+        a = 0.0
+        for i in range(n_in):
+            a += weights[u, i] * readings[index[i]]
+        if recurrent:
+            for v in range(n_units):
+                a += weights[u, n_in + v] * previous[v]
+        a += bias[u]
+        if threshold:
+            a = 1.0 if a > 0.0 else 0.0
+        out[u] = a
+    for u in range(n_units):
+        previous[u] = out[u]
+    for m in range(motors.shape[0]):
+        total = 0.0
+        for u in range(n_units):
+            total += motor_matrix[m, u] * out[u]
+        motors[m] = total
+
+
+@kernel
+def act_batch(
+    ctl: Controllers, readings: np.ndarray, previous: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """`act` for every robot: readings (B, S), previous (B, U) updated; (outputs, motors)."""
+    n = readings.shape[0]
+    out = np.empty((n, ctl.bias.shape[1]))
+    motors = np.empty((n, 2))
+    for b in range(n):
+        act(
+            ctl.weights[b],
+            ctl.bias[b],
+            ctl.motors[b],
+            ctl.threshold[b],
+            ctl.index,
+            ctl.recurrent,
+            readings[b],
+            previous[b],
+            out[b],
+            motors[b],
+        )
+    return out, motors

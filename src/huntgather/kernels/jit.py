@@ -1,0 +1,38 @@
+"""How the kernels are compiled.
+
+Everything is float64 without fast-math, so results agree with numpy to 1e-9 and are the same
+on every machine, and the machine code is cached on disk next to these files.
+
+Two rules keep the hot loops fast. Kernels (called from Python) hold numba's reference counting
+(NRT), which allocating arrays needs; helpers (called only from compiled code) are compiled
+without it, since it would otherwise touch the count of every array argument on every call,
+the dominant cost of a step. And a helper that passes a world's many arrays on to others is
+inlined into its caller, so that they are not copied into each call. A helper must therefore
+not allocate, and must not hand a new view to a kernel (see sensing.world_row).
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+#: Entry points, called from Python (and from other kernels).
+kernel = njit(cache=True, fastmath=False, no_cfunc_wrapper=True)
+
+#: Kernels that run in several Python threads at once (they release the GIL).
+nogil = njit(cache=True, fastmath=False, nogil=True, no_cfunc_wrapper=True)
+
+#: Helpers, without reference counting and without wrappers for Python.
+helper = njit(
+    cache=True, fastmath=False, _nrt=False, no_cpython_wrapper=True, no_cfunc_wrapper=True
+)
+
+#: Helpers compiled into their callers' code (numba IR inlining): those called in every step
+#: with a world's arrays.
+inlined = njit(
+    cache=True,
+    fastmath=False,
+    _nrt=False,
+    no_cpython_wrapper=True,
+    no_cfunc_wrapper=True,
+    inline="always",
+)

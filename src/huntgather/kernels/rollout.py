@@ -1,0 +1,260 @@
+"""The fused episode loop: sense, controller, motors, kinematics and events in one kernel.
+
+Each robot's whole episode runs inside compiled code, robots spread over threads (they are
+independent, so the result does not depend on the thread count). The threads are Python
+threads each running the compiled kernel on a range of robots with the GIL released; numba's
+`prange` ran as fast but took about seven seconds longer to compile. The loop body is the
+stepwise Simulator's step, made of the same functions (sensing.sense_robot, control.act,
+step.move, step.settle), so the fused and stepwise paths give the same numbers bit for bit.
+
+What it does not do (runner.run_batch falls back to the stepwise Simulator for these): noisy
+presence sensors, whose per-world numpy Generators cannot enter compiled code, and
+`on_gather: replace`, whose new target places come from the world's Python placer.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.kernels import chunks, pool
+from huntgather.kernels.constants import (
+    COS,
+    DONE,
+    EV_GATHER,
+    REST,
+    S_OUTPUT,
+    S_RANGE,
+    SIN,
+    TH,
+    W_DISCS_MOVE,
+    W_TARGETS_MOVE,
+    X,
+    Y,
+)
+from huntgather.kernels.control import Controllers, act
+from huntgather.kernels.jit import helper, inlined, nogil
+from huntgather.kernels.layout import DiscSet, State, WorldArrays
+from huntgather.kernels.motion import locate
+from huntgather.kernels.sensing import reading, sense_robot, world_row
+from huntgather.kernels.step import cover_body, move, settle
+
+F64 = NDArray[np.float64]
+I64 = NDArray[np.int64]
+
+
+class Schedule(NamedTuple):
+    """Which processes sample at each step (sample and hold)."""
+
+    sensors: NDArray[np.bool_]  # (steps, S)
+    any_sensor: NDArray[np.bool_]  # (steps,)
+    controller: NDArray[np.bool_]  # (steps,)
+
+
+class Record(NamedTuple):
+    """Per-step logs; with on False the arrays are empty and nothing is written."""
+
+    on: bool
+    poses: F64  # (B, steps + 1, 3)
+    readings: F64  # (B, steps, S)
+    outputs: F64  # (B, steps, U)
+    motors: F64  # (B, steps, 2)
+    rest: F64  # (B, steps)
+
+
+class EventLog(NamedTuple):
+    """Events per robot, up to a capacity; count keeps counting past it."""
+
+    kind: NDArray[np.int8]  # (B, cap): constants.EV_*
+    step: I64  # (B, cap)
+    index: I64  # (B, cap): the target gathered, or -1
+    xy: F64  # (B, cap, 2): where the robot was
+    count: I64  # (B,)
+
+
+def new_record(on: bool, b: int, steps: int, s: int, u: int) -> Record:
+    """Log arrays for B robots over steps (empty when not recording)."""
+    n, m = (b, steps) if on else (0, 0)
+    return Record(
+        on,
+        np.empty((n, m + 1 if on else 0, 3)),
+        np.empty((n, m, s)),
+        np.empty((n, m, u)),
+        np.empty((n, m, 2)),
+        np.empty((n, m)),
+    )
+
+
+def new_events(b: int, cap: int) -> EventLog:
+    """An empty event log for B robots with room for cap events each."""
+    return EventLog(
+        np.empty((b, cap), dtype=np.int8),
+        np.empty((b, cap), dtype=np.int64),
+        np.empty((b, cap), dtype=np.int64),
+        np.empty((b, cap, 2)),
+        np.zeros(b, dtype=np.int64),
+    )
+
+
+@inlined
+def log_events(log: EventLog, b: int, ev: np.ndarray, step: int, x: float, y: float) -> None:
+    """Append a step's events (see step.settle) for robot b, in the order they happened.
+
+    Events beyond the log's capacity are dropped but counted.
+    """
+    for code in range(4):
+        happened = ev[code] >= 0 if code == EV_GATHER else ev[code] != 0
+        if happened:
+            n = log.count[b]
+            if n < log.kind.shape[1]:
+                log.kind[b, n], log.step[b, n] = code, step
+                log.index[b, n] = ev[code] if code == EV_GATHER else -1
+                log.xy[b, n, 0], log.xy[b, n, 1] = x, y
+            log.count[b] = n + 1
+
+
+@inlined
+def record_step(
+    rec: Record, b: int, k: int, sf: np.ndarray, readings: np.ndarray, out: np.ndarray,
+    motors: np.ndarray,
+) -> None:  # fmt: skip
+    """Log step k of robot b: what it read and did, and where it got to."""
+    for i in range(readings.shape[0]):
+        rec.readings[b, k, i] = readings[i]
+    for u in range(out.shape[0]):
+        rec.outputs[b, k, u] = out[u]
+    rec.motors[b, k, 0], rec.motors[b, k, 1] = motors[0], motors[1]
+    rec.poses[b, k + 1, 0], rec.poses[b, k + 1, 1], rec.poses[b, k + 1, 2] = sf[X], sf[Y], sf[TH]
+    rec.rest[b, k] = sf[REST]
+
+
+class Scratch(NamedTuple):
+    """Working arrays for one thread's robots, one at a time."""
+
+    sf: F64  # the robot's float state
+    si: I64  # and integer state
+    present: NDArray[np.bool_]
+    dxs: F64  # disc centres now
+    dys: F64
+    txs: F64  # target centres now
+    tys: F64
+    ranges: F64  # the sensors' ranges (their cutoffs)
+    readings: F64
+    fresh: F64  # what the sensors see this step, before sample and hold
+    previous: F64  # unit outputs: the last (recurrence), this step's
+    out: F64
+    motors: F64
+    near_d: I64  # objects close enough to matter (sensing.sense_robot)
+    near_s: I64
+    ev: I64  # a step's events
+
+
+@helper
+def copy_row(table: np.ndarray, b: int, row: np.ndarray, out: bool) -> None:
+    """Copy row b of a table into row (out True), or row back into it."""
+    for i in range(row.shape[0]):
+        if out:
+            row[i] = table[b, i]
+        else:
+            table[b, i] = row[i]
+
+
+@nogil
+def episodes(
+    lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
+    bp: np.ndarray, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
+    steps: int, dt: float,
+) -> None:  # fmt: skip
+    """The whole episodes of robots lo .. hi - 1, from their starts, for up to `steps` steps.
+
+    Runs without the GIL, so that threads can share a batch. Allocates the working arrays and
+    leaves the steps to `drive`, which needs no reference counting.
+    """
+    n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
+    work = Scratch(
+        np.empty(st.sf.shape[1]), np.empty(st.si.shape[1], dtype=np.int64),
+        np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
+        np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s), np.empty(n_s),
+        np.empty(n_u), np.empty(n_u), np.empty(2), np.empty(max(n_d, n_t), dtype=np.int64),
+        np.empty(w.seg.shape[1], dtype=np.int64), np.empty(4, dtype=np.int64),
+    )  # fmt: skip
+    drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work)
+
+
+@helper
+def drive(
+    lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
+    bp: np.ndarray, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
+    steps: int, dt: float, work: Scratch,
+) -> None:  # fmt: skip
+    """The episodes of robots lo .. hi - 1, one after the other (see `episodes`).
+
+    Each robot's state is worked on in the scratch copies (no cache lines shared between
+    threads) and written back at the end.
+    """
+    sf, si, present, readings, fresh = work.sf, work.si, work.present, work.readings, work.fresh
+    dxs, dys, txs, tys, ranges = work.dxs, work.dys, work.txs, work.tys, work.ranges
+    previous, out, motors = work.previous, work.out, work.motors
+    near_d, near_s = work.near_d, work.near_s
+    n_s = sens.shape[0]
+    sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
+    index, recurrent = ctl.index, ctl.recurrent
+    for b in range(lo, hi):
+        copy_row(st.sf, b, sf, True)
+        copy_row(st.si, b, si, True)
+        copy_row(st.present, b, present, True)
+        readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
+        visited = st.visited[b]
+        width, height = w.wf[b, 0], w.wf[b, 1]
+        locate(discs, b, 0.0, width, height, dxs, dys)
+        locate(targets, b, 0.0, width, height, txs, tys)
+        row = world_row(w, b, dxs, dys, discs.r[b], txs, tys, targets.r[b], present)
+        d_move, t_move = w.wi[b, W_DISCS_MOVE] != 0, w.wi[b, W_TARGETS_MOVE] != 0
+        weights, bias, mm, threshold = ctl.weights[b], ctl.bias[b], ctl.motors[b], ctl.threshold[b]
+        cover_body(sf, si, visited, row.wi, bp)
+        if rec.on:
+            rec.poses[b, 0, 0], rec.poses[b, 0, 1], rec.poses[b, 0, 2] = sf[X], sf[Y], sf[TH]
+        for k in range(steps):
+            if si[DONE]:
+                break
+            if any_due[k]:
+                sense_robot(
+                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, fresh, near_d, near_s
+                )
+                for i in range(n_s):
+                    if sens_due[k, i]:
+                        readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
+            if ctl_due[k]:
+                act(weights, bias, mm, threshold, index, recurrent, readings, previous, out, motors)
+            live = si[DONE] == 0
+            move(sf, si, motors[0], motors[1], bp, dt)
+            if d_move:
+                locate(discs, b, (k + 1) * dt, width, height, dxs, dys)
+            if t_move:
+                locate(targets, b, (k + 1) * dt, width, height, txs, tys)
+            settle(sf, si, visited, row, bp, live, k + 1, dt, sf[COS], sf[SIN], work.ev)
+            log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
+            if rec.on:
+                record_step(rec, b, k, sf, readings, out, motors)
+        copy_row(st.sf, b, sf, False)
+        copy_row(st.si, b, si, False)
+        copy_row(st.present, b, present, False)
+
+
+def rollout(
+    w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray, bp: np.ndarray,
+    ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog, steps: int,
+    dt: float,
+) -> None:  # fmt: skip
+    """Every robot's episode, in parallel over robots (kernels.set_threads sets how many).
+
+    Robots are independent, so each gets the same result whichever thread runs it.
+    """
+    args = (w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt)
+    parts = chunks(st.sf.shape[0])
+    if len(parts) == 1:
+        episodes(*parts[0], *args)
+    else:
+        list(pool().map(lambda part: episodes(*part, *args), parts))

@@ -1,0 +1,314 @@
+"""Sector proximity sensors (SPEC "Sensors"), compiled: distance to the closest object inside.
+
+A sensor's sector is the wedge between two edge rays from its mount point (half-angle at most
+90 degrees, so the wedge is the intersection of two half-planes and convex). Inside tests use
+cross products with the edge rays, not angles, and the rays are the robot-frame edge vectors
+turned by the heading, so a sensor costs no trigonometry per object or per sensor.
+
+An obstacle sensor whose mount lies inside an obstacle, or beyond a boundary wall, sees
+distance 0 (reads 1); target sensors see only present targets and are not occluded.
+
+Every search takes a cutoff: objects that cannot come closer than it are skipped. Readings use
+the sensor's range (anything further reads 0 anyway); raw distances use infinity. Sensors that
+share a mount point, kind and range (the usual left and right pair) share one list of the
+objects close enough to matter, made in a first, branch-free pass over the world's objects.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from huntgather.kernels.constants import (
+    OBSTACLE,
+    PRESENCE,
+    S_KIND,
+    S_LX,
+    S_LY,
+    S_MX,
+    S_MY,
+    S_OUTPUT,
+    S_RANGE,
+    S_RX,
+    S_RY,
+    W_DISCS,
+    W_POLYS,
+    W_SEGS,
+    W_TARGETS,
+    W_WALLS,
+)
+from huntgather.kernels.jit import helper, inlined, kernel
+from huntgather.kernels.layout import WorldArrays, WorldRow
+
+INF = math.inf
+
+
+@helper
+def sector_disc(
+    px: float, py: float, urx: float, ury: float, ulx: float, uly: float, cx: float, cy: float,
+    r: float, cut: float,
+) -> float:  # fmt: skip
+    """Distance from the apex p to the closest point of a disc inside the wedge.
+
+    The wedge lies left of the right edge ray ur and right of the left edge ray ul. If the disc's
+    centre direction is inside the wedge, the disc's nearest point is too; otherwise the closest
+    point of the (convex) intersection lies on an edge ray, where it is the ray's entry into the
+    disc. Returns 0 when the apex is in the disc, inf when nothing of it within cut is inside.
+    """
+    rx, ry = cx - px, cy - py
+    d2 = rx * rx + ry * ry
+    r2 = r * r
+    if d2 <= r2:
+        return 0.0
+    lim = cut + r
+    if d2 > lim * lim:
+        return INF
+    cross_r = urx * ry - ury * rx
+    cross_l = ulx * ry - uly * rx
+    if cross_r >= 0.0 and cross_l <= 0.0:
+        return math.sqrt(d2) - r
+    if cross_r < -r or cross_l > r:
+        return INF  # wholly outside one of the two half-planes
+    best = INF
+    along = rx * urx + ry * ury
+    h2 = d2 - along * along
+    if along > 0.0 and h2 <= r2:
+        best = along - math.sqrt(max(r2 - h2, 0.0))
+    along = rx * ulx + ry * uly
+    h2 = d2 - along * along
+    if along > 0.0 and h2 <= r2:
+        best = min(best, along - math.sqrt(max(r2 - h2, 0.0)))
+    return best
+
+
+@helper
+def sector_segment(
+    px: float, py: float, urx: float, ury: float, ulx: float, uly: float, ax: float, ay: float,
+    bx: float, by: float, cut: float,
+) -> float:  # fmt: skip
+    """Distance from the apex p to the closest point of segment a-b inside the wedge.
+
+    Clipping the segment's parameter range [0, 1] by the two half-planes leaves the part inside;
+    its closest point to the apex is the clamped projection. Returns inf when no part is inside
+    (or, cheaply, when the segment's bounding box is further than cut along x or y).
+    """
+    if (
+        max(ax, bx) < px - cut
+        or min(ax, bx) > px + cut
+        or max(ay, by) < py - cut
+        or min(ay, by) > py + cut
+    ):
+        return INF
+    ex, ey = bx - ax, by - ay
+    qx, qy = ax - px, ay - py
+    t0, t1 = 0.0, 1.0
+    # Left of the right edge ray: const + slope * t >= 0.
+    const = qy * urx - qx * ury
+    slope = ey * urx - ex * ury
+    if slope > 0.0:
+        t0 = max(t0, -const / slope)
+    elif slope < 0.0:
+        t1 = min(t1, -const / slope)
+    elif const < 0.0:
+        return INF
+    # Right of the left edge ray.
+    const = qx * uly - qy * ulx
+    slope = ex * uly - ey * ulx
+    if slope > 0.0:
+        t0 = max(t0, -const / slope)
+    elif slope < 0.0:
+        t1 = min(t1, -const / slope)
+    elif const < 0.0:
+        return INF
+    if t0 > t1:
+        return INF
+    t = min(max(-(qx * ex + qy * ey) / (ex * ex + ey * ey), t0), t1)
+    hx, hy = qx + t * ex, qy + t * ey
+    return math.sqrt(hx * hx + hy * hy)
+
+
+@helper
+def inside_polygon(poly: np.ndarray, poly_c: np.ndarray, p: int, px: float, py: float) -> bool:
+    """Whether point p lies inside (or on) convex polygon p of a world (poly, poly_c rows)."""
+    cx, cy, rad = poly_c[p, 0], poly_c[p, 1], poly_c[p, 2]
+    if (px - cx) * (px - cx) + (py - cy) * (py - cy) > rad * rad:
+        return False
+    for v in range(int(poly_c[p, 3])):
+        vx, vy, ex, ey = poly[p, v, 0], poly[p, v, 1], poly[p, v, 2], poly[p, v, 3]
+        if ex * (py - vy) - ey * (px - vx) < 0.0:
+            return False
+    return True
+
+
+@inlined
+def buried(px: float, py: float, row: WorldRow) -> bool:
+    """Whether a point lies inside a polygon or, in a walled arena, beyond the walls."""
+    if row.wi[W_WALLS] and (px < 0.0 or py < 0.0 or px > row.width or py > row.height):
+        return True
+    for p in range(row.wi[W_POLYS]):  # noqa: SIM110 (a plain loop compiles to the simplest code)
+        if inside_polygon(row.poly, row.poly_c, p, px, py):
+            return True
+    return False
+
+
+@helper
+def near_discs(
+    px: float, py: float, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int,
+    out: np.ndarray,
+) -> int:  # fmt: skip
+    """Indices (into out) of the first n discs that may come within cut of p; how many."""
+    m = 0
+    for j in range(n):
+        ox, oy, lim = xs[j] - px, ys[j] - py, cut + rs[j]
+        out[m] = j
+        m += ox * ox + oy * oy <= lim * lim
+    return m
+
+
+@inlined
+def near_targets(px: float, py: float, cut: float, row: WorldRow, out: np.ndarray) -> int:
+    """Indices (into out) of the present targets that may come within cut of p; how many."""
+    m = 0
+    for j in range(row.wi[W_TARGETS]):
+        ox, oy, lim = row.txs[j] - px, row.tys[j] - py, cut + row.tr[j]
+        out[m] = j
+        m += (ox * ox + oy * oy <= lim * lim) & row.present[j]
+    return m
+
+
+@helper
+def near_segments(
+    px: float, py: float, cut: float, seg: np.ndarray, n: int, out: np.ndarray
+) -> int:
+    """Indices (into out) of the first n segments whose bounding boxes come within cut of p."""
+    m = 0
+    for g in range(n):
+        ax, ay, bx, by = seg[g, 0], seg[g, 1], seg[g, 2], seg[g, 3]
+        far = max(ax, bx) < px - cut or min(ax, bx) > px + cut
+        far = far or max(ay, by) < py - cut or min(ay, by) > py + cut
+        out[m] = g
+        m += not far
+    return m
+
+
+@inlined
+def sense_robot(
+    x: float, y: float, c: float, s: float, sens: np.ndarray, row: WorldRow, cuts: np.ndarray,
+    out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
+) -> None:  # fmt: skip
+    """What every sensor of one robot at (x, y), heading cosine c and sine s, sees: out (S,).
+
+    sens: the sensor table (S, N_SENSOR_COLUMNS). out gets the distance to the closest object
+    inside each sector, or inf when none is within the sensor's cutoff (cuts, (S,): the ranges,
+    for readings, or inf). near_d (N or T,) and near_s (G,): scratch for the lists of objects
+    close enough.
+    """
+    last_x, last_y, last_kind, last_cut = math.nan, math.nan, -1.0, math.nan
+    n_d = n_s = 0
+    inside = False
+    for k in range(sens.shape[0]):
+        m0, m1 = sens[k, S_MX], sens[k, S_MY]
+        px = x + c * m0 - s * m1
+        py = y + s * m0 + c * m1
+        urx = c * sens[k, S_RX] - s * sens[k, S_RY]
+        ury = s * sens[k, S_RX] + c * sens[k, S_RY]
+        ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
+        uly = s * sens[k, S_LX] + c * sens[k, S_LY]
+        kind, cut = sens[k, S_KIND], cuts[k]
+        if not (px == last_x and py == last_y and kind == last_kind and cut == last_cut):
+            last_x, last_y, last_kind, last_cut = px, py, kind, cut
+            if kind == OBSTACLE:
+                inside = buried(px, py, row)
+                n_d = near_discs(px, py, cut, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d)
+                n_s = near_segments(px, py, cut, row.seg, row.wi[W_SEGS], near_s)
+            else:
+                n_d = near_targets(px, py, cut, row, near_d)
+        best = INF
+        if kind == OBSTACLE:
+            if inside:
+                best = 0.0
+            else:
+                for q in range(n_d):
+                    j = near_d[q]
+                    d = sector_disc(
+                        px, py, urx, ury, ulx, uly, row.dxs[j], row.dys[j], row.dr[j],
+                        min(cut, best),
+                    )  # fmt: skip
+                    best = min(best, d)
+                for q in range(n_s):
+                    g = near_s[q]
+                    d = sector_segment(
+                        px, py, urx, ury, ulx, uly, row.seg[g, 0], row.seg[g, 1], row.seg[g, 2],
+                        row.seg[g, 3], min(cut, best),
+                    )  # fmt: skip
+                    best = min(best, d)
+        else:
+            for q in range(n_d):
+                j = near_d[q]
+                d = sector_disc(
+                    px, py, urx, ury, ulx, uly, row.txs[j], row.tys[j], row.tr[j], min(cut, best)
+                )
+                best = min(best, d)
+        out[k] = best
+
+
+@helper
+def reading(d: float, rng: float, output: int) -> float:
+    """A distance as a reading: proximity 1 - d/range, or presence 1; 0 beyond the range."""
+    if d <= rng:
+        return 1.0 if output == PRESENCE else 1.0 - d / rng
+    return 0.0
+
+
+@helper
+def world_row(
+    w: WorldArrays, b: int, dxs: np.ndarray, dys: np.ndarray, dr: np.ndarray, txs: np.ndarray,
+    tys: np.ndarray, tr: np.ndarray, present: np.ndarray,
+) -> WorldRow:  # fmt: skip
+    """World b's rows of the batch arrays, with the given disc and target arrays (N,), (T,).
+
+    The rows are views made without reference counting: use this only from helpers (code
+    compiled without it), never from a kernel.
+    """
+    return WorldRow(
+        dxs, dys, dr, txs, tys, tr, present, w.seg[b], w.poly[b], w.poly_c[b], w.wi[b],
+        w.wf[b, 0], w.wf[b, 1],
+    )  # fmt: skip
+
+
+@kernel
+def sense_batch(
+    w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
+    dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
+    cuts: np.ndarray,
+) -> np.ndarray:  # fmt: skip
+    """`sense_robot` for every robot; frame (B, 4): x, y and the heading's cosine and sine."""
+    out = np.empty((frame.shape[0], sens.shape[0]))
+    near_d = np.empty(max(dx.shape[1], tx.shape[1]), dtype=np.int64)
+    near_s = np.empty(w.seg.shape[1], dtype=np.int64)
+    sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, out, near_d, near_s)
+    return out
+
+
+@helper
+def sense_rows(
+    w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
+    dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
+    cuts: np.ndarray, out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
+) -> None:  # fmt: skip
+    """The loop of `sense_batch`, with its working arrays."""
+    for b in range(frame.shape[0]):
+        row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
+        x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
+        sense_robot(x, y, c, s, sens, row, cuts, out[b], near_d, near_s)
+
+
+@kernel
+def readings_of(dist: np.ndarray, sens: np.ndarray) -> np.ndarray:
+    """`reading` for distances (B, S) of the sensors in a sensor table."""
+    out = np.empty(dist.shape)
+    for b in range(dist.shape[0]):
+        for k in range(dist.shape[1]):
+            out[b, k] = reading(dist[b, k], sens[k, S_RANGE], int(sens[k, S_OUTPUT]))
+    return out
