@@ -285,3 +285,18 @@ def test_a_veering_demonstrator_turns_away_before_it_is_near():
     early = teach(world, ROBOT, blank("linear"), veer, "widrow-hoff", 0.01, 40, seed=1)
     assert set(plain.commands) == {"forward"}  # the wall 0.9 m ahead is not yet near
     assert {"left", "right"} & set(early.commands)
+
+
+def test_a_demonstrator_backs_off_from_what_is_too_close_ahead():
+    world = hg.load_world(
+        {
+            "arena": {"width": 4.0, "height": 4.0},
+            "start": {"x": 3.55, "y": 2.0, "heading_deg": 0},
+        }
+    )
+    careful = Demonstrator(ROBOT, back_gap=0.4)
+    s = teach(world, ROBOT, blank("linear"), careful, "widrow-hoff", 0.01, 30)
+    assert s.commands[0] == "reverse"  # the wall is 0.27 m ahead of the front
+    assert s.path[-1, 0] < s.path[0, 0]  # it backed away
+    plain = teach(world, ROBOT, blank("linear"), Demonstrator(ROBOT), "widrow-hoff", 0.01, 30)
+    assert "reverse" not in plain.commands

@@ -74,6 +74,9 @@ class Demonstrator:
             how much it is favoured (`bias`: 0.3 counts the preferred side 30 % clearer).
         explore_every: mean seconds between exploratory turns in open space (0: never; open
             space is explored by driving on, and turns without a reason teach noise).
+        back_gap: closer than this to something ahead (m), back off with the reverse key
+            before turning away, as a person about to hit it would (reverse drives the motors
+            at -1, so only linear units can follow it); 0: never.
     """
 
     robot: Robot
@@ -87,6 +90,7 @@ class Demonstrator:
     prefer: str | None = None
     bias: float = 0.3
     explore_every: float = 0.0
+    back_gap: float = 0.0
     _probe: Robot = field(init=False, repr=False)
     _turn: str | None = field(default=None, init=False)
     _turn_left_s: float = field(default=0.0, init=False)
@@ -131,6 +135,8 @@ class Demonstrator:
                 share = (gap - self.stop_gap) / (self.slow_gap - self.stop_gap)
                 return "forward" if self._rng.random() < share else "stop"
             return "forward"
+        if nearest < self.back_gap:
+            return "reverse"
         if self._turn is not None:
             self._turn_left_s -= DT
             if nearest > self.release and self._turn_left_s <= 0:
