@@ -41,7 +41,7 @@ from huntgather.world import load_world
 
 KEY = "experience"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
-COST = 60
+COST = 40
 TITLE = "§1 claim — experience needed: taught by demonstration against evolved"
 PAPER = (
     "The key to the approach is that the robot is trained by a teacher [...] rather than "
@@ -61,14 +61,14 @@ class Settings:
     samples: int = 3000
     learn_hz: float = 25.0
     stops: tuple[int, ...] = (250, 500, 1000, 2000, 3000)
-    seeds: tuple[int, ...] = (0, 1)
-    generations: int = 12
-    popsize: int = 8
+    seeds: tuple[int, ...] = (0, 1, 2)
+    generations: int = 80
+    popsize: int = 12
     sigma0: float = 1.0
-    train_worlds: int = 6
+    train_worlds: int = 10
     train_seconds: float = 30.0
     first_train_seed: int = 100
-    checkpoint_every: int = 2
+    checkpoint_every: int = 8
     ppo_envs: int = 32
     ppo_timesteps: int = 200_000
     ppo_seconds: float = 30.0
@@ -220,6 +220,7 @@ def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
                     seed,
                     f"{best['score']:.2f}",
                     f"{curve[-1]['steps']:,.0f}",
+                    f"{curve[-1]['steps'] * DT / 3600:.2f}",
                     f"{curve[-1]['wall']:.1f}",
                     "not reached" if hit is None else f"{hit['steps']:,.0f}",
                     "—" if hit is None else f"{hit['wall']:.1f}",
@@ -236,7 +237,8 @@ def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
             f"{s.popsize} candidates, each scored on {s.train_worlds} training worlds of "
             f"{s.train_seconds:.0f} s; the distribution's mean scored every "
             f"{s.checkpoint_every} generations. Experience counts 10 ms simulator steps; wall "
-            "time is this machine's, learning only (scoring checkpoints excluded).",
+            "time is this machine's, learning only (scoring checkpoints excluded); driving "
+            "hours are what the steps would take a real robot (10 ms each).",
             "",
             table(
                 [
@@ -244,6 +246,7 @@ def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
                     "seed",
                     "best score",
                     "steps used",
+                    "driving hours used",
                     "wall s used",
                     "steps to reach the bar",
                     "wall s to reach the bar",
