@@ -20,6 +20,7 @@ from huntgather.episode import Episode, metrics_dict
 from huntgather.network import Network
 from huntgather.robot import DT, Robot
 from huntgather.scene import Scene
+from huntgather.sensors import noisy  # random draws, not geometry: shared with the engine
 from huntgather.world import World
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -27,7 +28,6 @@ from reference_geometry import (
     inside_convex,
     integrate,
     motor_response,
-    noisy,
     point_segment_distance,
     positions,
     readings_from_distances,

@@ -289,20 +289,3 @@ def readings_from_distances(robot: Robot, dist: F64) -> F64:
     seen = dist <= rng
     proximity = np.where(seen, 1.0 - np.minimum(dist, rng) / rng, 0.0)
     return np.where(robot.output == PRESENCE, seen.astype(float), proximity)
-
-
-def noisy(
-    readings: F64, reliability: F64, rngs: list[np.random.Generator], rows: NDArray[np.intp]
-) -> F64:
-    """Flip presence readings with probability 1 - reliability, one draw per sensor per frame.
-
-    Only the rows (worlds) listed are drawn for, each from its own generator, so that a world's
-    noise does not depend on which other worlds share its batch.
-    """
-    if np.all(reliability >= 1.0):
-        return readings
-    out = readings.copy()
-    for b in rows:
-        flip = rngs[b].random(readings.shape[1]) >= reliability
-        out[b] = np.where(flip, 1.0 - out[b], out[b])
-    return out

@@ -151,3 +151,18 @@ def test_human_rendering_opens_a_window_steps_and_closes_headless():
         assert env.step(np.ones(2, dtype=np.float32))[0].shape == (4,)
     assert env.render() is None
     env.close()
+
+
+def test_rendering_does_not_change_a_noisy_episode():
+    """The real-robot profile's sensors are noisy: drawing a frame must not use up draws."""
+    runs = []
+    for mode in (None, "rgb_array"):
+        env = gym.make("huntgather/HuntGatherCorgi-v0", render_mode=mode)
+        obs, _ = env.reset(seed=5)
+        seen = [obs]
+        for _ in range(30):
+            if mode is not None:
+                env.render()
+            seen.append(env.step(np.array([1, 0, 1, 0]))[0])
+        runs.append(np.array(seen))
+    np.testing.assert_array_equal(runs[0], runs[1])

@@ -95,6 +95,7 @@ class HuntGatherEnv(gym.Env):
             self.motor_matrix = m
             self.action_space = spaces.MultiBinary(m.shape[1])
         self.sim: Simulator | None = None
+        self._last = np.zeros(self.robot.n_sensors)
         self.path: list[NDArray[np.float64]] = []
         self._renderer = None
         self._window = None
@@ -151,7 +152,7 @@ class HuntGatherEnv(gym.Env):
 
         if self._renderer is None:
             self._renderer = ArenaView(self.robot, human=self.render_mode == "human")
-        frame = self._renderer.draw(self.sim, np.array(self.path), self._readings())
+        frame = self._renderer.draw(self.sim, np.array(self.path), self._last)
         if self.render_mode == "rgb_array":
             return frame
         self._renderer.show(self.metadata["render_fps"])
@@ -164,13 +165,10 @@ class HuntGatherEnv(gym.Env):
             self._renderer = None
 
     # ------------------------------------------------------------------- helpers
-    def _readings(self) -> NDArray[np.float64]:
-        if self.sim is None:
-            return np.zeros(self.robot.n_sensors)
-        return self.sim.sense()[0]
-
     def _observe(self) -> NDArray[np.float32]:
-        return np.clip(self._readings(), 0.0, 1.0).astype(np.float32)
+        # Sensed once per simulator step: drawing again (to render) would use up noise draws.
+        self._last = self.sim.sense()[0].copy()
+        return np.clip(self._last, 0.0, 1.0).astype(np.float32)
 
     def _info(self) -> dict[str, Any]:
         sim = self.sim

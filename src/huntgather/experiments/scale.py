@@ -75,8 +75,9 @@ def taught() -> dict[str, Network]:
     robot = load_robot({"learning_rate_hz": 25.0})
     wh = Network("linear", INPUTS[:2], np.zeros((2, 2)), [0.0, 0.0], name="taught, Widrow-Hoff")
     pe = Network("threshold", INPUTS, np.zeros((2, 4)), [0.0, 0.0], name="taught, Perceptron")
-    demo = Demonstrator(robot)
-    a = teach(room(), robot, wh, demo, "widrow-hoff", 0.01, 2000, seed=0, init="random")
+    a = teach(
+        room(), robot, wh, Demonstrator(robot), "widrow-hoff", 0.01, 2000, seed=0, init="random"
+    )
     b = teach(load_world(ROOM), robot, pe, Demonstrator(robot), "perceptron", 0.5, 3000, seed=0)
     a.network.name, b.network.name = wh.name, pe.name
     return {wh.name: a.network, pe.name: b.network}
