@@ -166,3 +166,47 @@ def test_rendering_does_not_change_a_noisy_episode():
             seen.append(env.step(np.array([1, 0, 1, 0]))[0])
         runs.append(np.array(seen))
     np.testing.assert_array_equal(runs[0], runs[1])
+
+
+def test_shaping_rewards_each_metre_closed_on_the_nearest_target():
+    world = hg.load_world(
+        {
+            "arena": {"width": 4.0, "height": 3.0},
+            "targets": [{"x": 3.0, "y": 1.5}, {"x": 3.9, "y": 2.9}],
+            "start": {"x": 0.5, "y": 1.5, "heading_deg": 0},
+        }
+    )
+    plain, shaped = HuntGatherEnv(world=world), HuntGatherEnv(world=world, shaping=2.0)
+    plain.reset(seed=0)
+    shaped.reset(seed=0)
+    half = np.full(2, 0.5, dtype=np.float32)
+    for _ in range(20):
+        _, r0, *_ = plain.step(half)
+        _, r1, *_ = shaped.step(half)
+        # Straight on at 0.15 m/s for 0.1 s, towards the target ahead (the nearer one).
+        assert r0 == 0.0
+        assert r1 == pytest.approx(2.0 * 0.015, abs=1e-12)
+
+
+def test_shaping_adds_only_the_start_distance_minus_the_end_distance_over_an_episode():
+    from huntgather.envs.hunt_gather import target_distance
+    from huntgather.envs.vector import HuntGatherVectorEnv
+
+    vec = HuntGatherVectorEnv(3, shaping=1.0, max_seconds=6.0)
+    plain = HuntGatherVectorEnv(3, max_seconds=6.0)
+    vec.reset(seed=5)
+    plain.reset(seed=5)
+    start = target_distance(vec.sim).copy()
+    singles = [HuntGatherEnv(shaping=1.0, max_seconds=6.0) for _ in range(3)]
+    for i, env in enumerate(singles):
+        env.reset(seed=5 + i)
+    rng = np.random.default_rng(1)
+    extra = np.zeros(3)
+    for _ in range(60):
+        actions = rng.uniform(-1, 1, size=(3, 2)).astype(np.float32)
+        _, shaped, *_ = vec.step(actions)
+        _, rewards, *_ = plain.step(actions)
+        extra += shaped - rewards
+        for i, env in enumerate(singles):
+            assert env.step(actions[i])[1] == shaped[i]
+    np.testing.assert_allclose(extra, start - target_distance(vec.sim), atol=1e-12)

@@ -17,15 +17,25 @@ def test_experience_compares_teaching_and_evolution_on_the_same_worlds(tmp_path)
         checkpoint_every=1,
         worlds=2,
         world_seconds=5.0,
+        ppo_envs=4,
+        ppo_timesteps=256,
+        ppo_seconds=2.0,
+        ppo_checkpoint=128,
     )
     section = experience.run(tmp_path, settings=s)
     curves = section.metrics["curves"]
-    assert set(curves) == {"taught, Perceptron", "taught, Widrow-Hoff", "evolved, CMA-ES"}
+    ppo = {"reinforced, PPO"} if experience.rl_available() else set()
+    assert set(curves) == {"taught, Perceptron", "taught, Widrow-Hoff", "evolved, CMA-ES"} | ppo
     evolved = curves["evolved, CMA-ES"][0]
     assert [c["steps"] for c in evolved] == [4 * 2 * 300, 2 * 4 * 2 * 300]
     taught = curves["taught, Perceptron"][0]
     assert taught[1]["steps"] == 2 * taught[0]["steps"] and taught[1]["steps"] > 0
     assert (tmp_path / "experience.png").stat().st_size > 10_000
+    if ppo:
+        reinforced = curves["reinforced, PPO"][0]
+        # Environment steps of 10 simulator steps, every 128 (PPO runs whole rollouts).
+        steps = [c["steps"] for c in reinforced]
+        assert len(steps) >= 2 and steps == [1280 * (k + 1) for k in range(len(steps))]
 
 
 def test_evolution_is_the_same_for_the_same_seed():

@@ -5,6 +5,12 @@ holds the action for `frame_skip` simulator steps of 10 ms (default 10: a 10 Hz 
 its reward is what happened over them:
 
     reward = gathered - collision_penalty * collisions started
+             + shaping * (distance to the nearest target before - after)
+
+The last term is off by default (shaping 0). It is potential-based shaping (Ng, Harada and
+Russell, 1999) with the distance to the nearest target still there as the potential, so over an
+episode it adds only the start distance minus the end distance, and the best policies stay the
+best. It gives a learner from reward a signal before its first target is found.
 
 An episode is *terminated* when every target is gathered (worlds whose targets are removed) or at
 the first collision in a world that ends on collision, and *truncated* at `max_seconds`.
@@ -53,6 +59,7 @@ class HuntGatherEnv(gym.Env):
         frame_skip: simulator steps per environment step.
         max_seconds: time limit of an episode (truncation).
         collision_penalty: reward lost for each collision started.
+        shaping: reward per metre closed on the nearest target (potential-based; 0 turns it off).
         render_mode: None, "human" (a pygame window) or "rgb_array".
     """
 
@@ -67,6 +74,7 @@ class HuntGatherEnv(gym.Env):
         frame_skip: int = 10,
         max_seconds: float = 60.0,
         collision_penalty: float = 1.0,
+        shaping: float = 0.0,
         render_mode: str | None = None,
     ) -> None:
         if action_type not in ACTION_TYPES:
@@ -77,11 +85,13 @@ class HuntGatherEnv(gym.Env):
             )
         if frame_skip < 1 or not math.isfinite(max_seconds) or max_seconds <= 0:
             raise ValueError("frame_skip must be >= 1 and max_seconds a positive number")
+        if not (math.isfinite(collision_penalty) and math.isfinite(shaping)):
+            raise ValueError("collision_penalty and shaping must be finite numbers")
         self.world: World = load_world(RANDOM_WORLD if world is None else world)
         self.robot: Robot = robot if isinstance(robot, Robot) else load_robot(robot)
         self.action_type, self.frame_skip = action_type, int(frame_skip)
         self.max_steps = round(max_seconds / DT)
-        self.collision_penalty = float(collision_penalty)
+        self.collision_penalty, self.shaping = float(collision_penalty), float(shaping)
         self.render_mode = render_mode
         n = self.robot.n_sensors
         self.observation_space = spaces.Box(0.0, 1.0, shape=(n,), dtype=np.float32)
@@ -121,6 +131,7 @@ class HuntGatherEnv(gym.Env):
         motors = self.motors_for(action)
         sim = self.sim
         gathered, collisions = int(sim.gathered[0]), int(sim.collisions[0])
+        before = target_distance(sim)[0] if self.shaping else 0.0
         for k in range(self.frame_skip):
             if sim.done[0] or sim.step_index >= self.max_steps:
                 break
@@ -131,6 +142,8 @@ class HuntGatherEnv(gym.Env):
         reward = (sim.gathered[0] - gathered) - self.collision_penalty * (
             sim.collisions[0] - collisions
         )
+        if self.shaping:
+            reward += self.shaping * (before - target_distance(sim)[0])
         terminated = bool(sim.done[0])
         truncated = not terminated and sim.step_index >= self.max_steps
         obs = self._observe()
@@ -198,6 +211,15 @@ def motor_commands(
     if motor_matrix is None:
         return np.clip(a, -1.0, 1.0)
     return (a > 0.5).astype(float) @ motor_matrix.T
+
+
+def target_distance(sim: Simulator) -> NDArray[np.float64]:
+    """Distance (m) from each robot's centre to the nearest target still there; 0 if none, (B,)."""
+    tx, ty = sim.targets.positions(sim.time, sim.scene.width, sim.scene.height)
+    pose = sim.pose
+    d = np.hypot(tx - pose[:, :1], ty - pose[:, 1:2])
+    d = np.where(sim.present, d, np.inf).min(axis=1, initial=np.inf)
+    return np.where(np.isfinite(d), d, 0.0)
 
 
 def network_policy(network: Network, env: HuntGatherEnv) -> Any:

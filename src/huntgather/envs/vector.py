@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
 from huntgather.engine import Simulator
-from huntgather.envs.hunt_gather import NOT_RESET, HuntGatherEnv, motor_commands
+from huntgather.envs.hunt_gather import NOT_RESET, HuntGatherEnv, motor_commands, target_distance
 from huntgather.scene import Scene
 
 PARTIAL_RESET = "this vector environment resets the whole batch: give no reset_mask, or all True"
@@ -29,7 +29,7 @@ class HuntGatherVectorEnv(VectorEnv):
     Args:
         num_envs: how many environments.
         **kwargs: the single environment's arguments (world, robot, action_type, motor_matrix,
-            frame_skip, max_seconds, collision_penalty); rendering is not offered here.
+            frame_skip, max_seconds, collision_penalty, shaping); rendering is not offered here.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"autoreset_mode": AutoresetMode.DISABLED}
@@ -79,6 +79,7 @@ class HuntGatherVectorEnv(VectorEnv):
         motors = self.motors_for(actions)
         sim, t = self.sim, self.template
         gathered, collisions = sim.gathered.copy(), sim.collisions.copy()
+        before = target_distance(sim) if t.shaping else 0.0
         for k in range(t.frame_skip):
             if sim.done.all() or sim.step_index >= t.max_steps:
                 break
@@ -86,6 +87,8 @@ class HuntGatherVectorEnv(VectorEnv):
                 sim.sense()
             sim.step(motors)
         rewards = (sim.gathered - gathered) - t.collision_penalty * (sim.collisions - collisions)
+        if t.shaping:
+            rewards = rewards + t.shaping * (before - target_distance(sim))
         terminated = sim.done.copy()
         truncated = ~terminated & (sim.step_index >= t.max_steps)
         info = {"gathered": sim.gathered.copy(), "collisions": sim.collisions.copy()}

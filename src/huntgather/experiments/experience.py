@@ -11,9 +11,9 @@ random worlds:
   candidate scored by driving a few training worlds; experience is every step every candidate
   drove;
 - reinforced: PPO (stable-baselines3, CPU) with a linear actor, whose deterministic policy is
-  the same two threshold units, rewarded for gathering and penalised for collisions in random
-  worlds; experience is every simulator step of every environment. Only when
-  ``huntgather[rl]`` is installed.
+  the same two threshold units, rewarded for gathering (and, shaped, for closing on a target)
+  and penalised for collisions in random worlds; experience is every simulator step of every
+  environment. Only when ``huntgather[rl]`` is installed.
 
 The score is targets gathered minus collisions, per minute; the bar to reach is the hand-wired
 `paper-fig2`'s score in the same worlds.
@@ -41,7 +41,7 @@ from huntgather.world import load_world
 
 KEY = "experience"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
-COST = 40
+COST = 270
 TITLE = "§1 claim — experience needed: taught by demonstration against evolved"
 PAPER = (
     "The key to the approach is that the robot is trained by a teacher [...] rather than "
@@ -70,9 +70,10 @@ class Settings:
     first_train_seed: int = 100
     checkpoint_every: int = 8
     ppo_envs: int = 32
-    ppo_timesteps: int = 200_000
+    ppo_timesteps: int = 500_000
     ppo_seconds: float = 30.0
-    ppo_checkpoint: int = 25_000
+    ppo_checkpoint: int = 50_000
+    ppo_shaping: float = 1.0
     worlds: int = 50
     world_seconds: float = 60.0
     first_world_seed: int = 9500
@@ -128,6 +129,7 @@ def reinforce(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
         world=random_worlds(s.obstacles, s.targets),
         action_type="units",
         max_seconds=s.ppo_seconds,
+        shaping=s.ppo_shaping,
     )
     curve: list[dict[str, float]] = []
     clock = {"wall": 0.0, "since": time.perf_counter()}
@@ -265,10 +267,12 @@ def _ppo_note(s: Settings, curves: dict) -> str:
     if "reinforced, PPO" not in curves:
         return (
             "Reinforcement learning (PPO) is left out here: stable-baselines3 is not installed "
-            "(`pip install 'huntgather[rl]'` brings it, with torch)."
+            "(`pip install 'huntgather[rl]'` brings it, with torch; `make setup` installs it)."
         )
     return (
         f"PPO: {s.ppo_envs} random worlds at a time, episodes of {s.ppo_seconds:.0f} s, one action "
-        "every 10 simulator steps, reward = gathered − collisions; the linear actor's "
+        "every 10 simulator steps, reward = gathered − collisions + "
+        f"{s.ppo_shaping:g} × metres closed on the nearest target (potential-based shaping: "
+        "without it PPO learns to stand still, which never collides); the linear actor's "
         f"deterministic policy scored every {s.ppo_checkpoint:,} environment steps."
     )
