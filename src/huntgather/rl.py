@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 try:
+    import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import VecEnv
@@ -99,8 +100,14 @@ def train_ppo(
     seed: int,
     checkpoint_every: int,
     on_checkpoint: Callable[[PPO, int], None],
+    threads: int = 1,
 ) -> PPO:
-    """Train a linear-actor PPO for `timesteps` environment steps, calling back at checkpoints."""
+    """Train a linear-actor PPO for `timesteps` environment steps, calling back at checkpoints.
+
+    torch runs on `threads` threads (this process-wide setting is left so): the networks are tiny,
+    and more threads only spin against the simulator and the other experiments.
+    """
+    torch.set_num_threads(threads)
     vec = BatchVecEnv(env, seed=seed * 1_000_003)
     model = PPO(
         "MlpPolicy",

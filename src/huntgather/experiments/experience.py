@@ -42,7 +42,7 @@ from huntgather.world import load_world
 KEY = "experience"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
 COST = 270
-TITLE = "§1 claim — experience needed: taught by demonstration against evolved"
+TITLE = "§1 claim — experience needed: taught by demonstration, evolved, reinforced"
 PAPER = (
     "The key to the approach is that the robot is trained by a teacher [...] rather than "
     "learning by trial and error: reinforcement learning and genetic algorithms require many "
