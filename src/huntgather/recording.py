@@ -11,7 +11,6 @@ and the weights can be rebuilt and checked after every update.
 from __future__ import annotations
 
 import json
-import math
 import os
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -23,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather import __version__
+from huntgather.recording_checks import SAMPLE_KEYS, header_problem, sample_problem
 
 __all__ = [
     "BAD_HEADER",
@@ -55,10 +55,6 @@ EMPTY_FILE = "the file is empty"
 NO_SUCH_FILE = "no such file"
 FILE_EXISTS = "{path}: already exists (pass overwrite=True to replace it)"
 
-#: Keys every sample line must have; ``"tag"`` is optional.
-SAMPLE_KEYS = ("i", "t", "pose", "x", "command", "zeta", "v", "w", "b")
-_HEADER_KEYS = ("rule", "eta", "inputs", "units", "initial_weights", "initial_bias")
-
 
 class RecordingError(ValueError):
     """A recording file is unusable; the message is one line, ``"<path>: <what>"``."""
@@ -77,94 +73,6 @@ def _plain(value: Any) -> Any:
     if hasattr(value, "model_dump"):
         return value.model_dump(mode="json", by_alias=True)
     return value
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def _vector_problem(key: str, value: Any, width: int) -> str | None:
-    if not isinstance(value, list) or not all(_is_number(v) for v in value):
-        return f"{key!r} must be a list of {width} finite numbers"
-    if len(value) != width:
-        return f"{key!r} has width {len(value)}, expected width {width}"
-    return None
-
-
-def _matrix_problem(key: str, value: Any, rows: int, cols: int) -> str | None:
-    if not isinstance(value, list) or len(value) != rows:
-        return f"{key!r} must be {rows} x {cols} (units x weights)"
-    for row in value:
-        problem = _vector_problem(key, row, cols)
-        if problem:
-            return f"{key!r} must be {rows} x {cols} (units x weights): {problem}"
-    return None
-
-
-def _header_problem(header: dict[str, Any]) -> str | None:
-    """What is wrong with a header's learning fields, or None."""
-    missing = [k for k in _HEADER_KEYS if k not in header]
-    if missing:
-        return f"missing key {missing[0]!r}"
-    if header["units"] not in ("linear", "threshold"):
-        return f"'units' must be 'linear' or 'threshold', got {header['units']!r}"
-    inputs = header["inputs"]
-    if not isinstance(inputs, list) or not all(isinstance(n, str) for n in inputs):
-        return "'inputs' must be a list of sensor names"
-    if not _is_number(header["eta"]):
-        return "'eta' must be a finite number"
-    bias = header["initial_bias"]
-    if not isinstance(bias, list) or not bias:
-        return "'initial_bias' must be a non-empty list of numbers"
-    weights = header["initial_weights"]
-    if not (isinstance(weights, list) and weights and isinstance(weights[0], list)):
-        return "'initial_weights' must be a list of rows, one per unit"
-    cols = len(weights[0])
-    if cols < len(inputs):
-        return f"'initial_weights' rows must have at least {len(inputs)} weights (one per input)"
-    problem = _vector_problem("initial_bias", bias, len(bias)) or _matrix_problem(
-        "initial_weights", weights, len(bias), cols
-    )
-    if problem:
-        return problem
-    mask = header.get("mask")
-    if mask is not None and (
-        not isinstance(mask, list)
-        or len(mask) != len(bias)
-        or not all(
-            isinstance(r, list) and len(r) == cols and all(isinstance(m, bool) for m in r)
-            for r in mask
-        )
-    ):
-        return f"'mask' must be null or {len(bias)} x {cols} booleans"
-    return None
-
-
-def _sample_problem(sample: dict[str, Any], header: dict[str, Any], index: int) -> str | None:
-    """What is wrong with one (plain) sample given its header, or None."""
-    if not isinstance(sample, dict):
-        return "a sample must be a JSON object"
-    missing = [k for k in SAMPLE_KEYS if k not in sample]
-    if missing:
-        return f"missing key {missing[0]!r}"
-    if sample["i"] != index or isinstance(sample["i"], bool):
-        return f"'i' is {sample['i']!r}, expected {index}"
-    if not _is_number(sample["t"]):
-        return "'t' must be a finite number"
-    if not isinstance(sample["command"], str):
-        return "'command' must be a string"
-    if "tag" in sample and not isinstance(sample["tag"], str):
-        return "'tag' must be a string"
-    units = len(header["initial_bias"])
-    cols = len(header["initial_weights"][0])
-    return (
-        _vector_problem("pose", sample["pose"], 3)
-        or _vector_problem("x", sample["x"], len(header["inputs"]))
-        or _vector_problem("zeta", sample["zeta"], units)
-        or _vector_problem("v", sample["v"], units)
-        or _matrix_problem("w", sample["w"], units, cols)
-        or _vector_problem("b", sample["b"], units)
-    )
 
 
 def _header_defaults() -> dict[str, Any]:
@@ -237,7 +145,7 @@ class RecordingWriter:
             raise ValueError(
                 f"recording header: format must be {FORMAT!r}, schema_version {SCHEMA_VERSION}"
             )
-        problem = _header_problem(self.header)
+        problem = header_problem(self.header)
         if problem:
             raise ValueError(f"recording header: {problem}")
         line = self._dumps(self.header)
@@ -271,7 +179,7 @@ class RecordingWriter:
         """Append one sample; ``"i"`` defaults to the running index. Bad widths -> ValueError."""
         plain = _plain(dict(sample))
         plain.setdefault("i", self.count)
-        problem = _sample_problem(plain, self.header, self.count)
+        problem = sample_problem(plain, self.header, self.count)
         if problem:
             raise ValueError(f"sample {self.count}: {problem}")
         self._write_line(self._dumps(plain))
@@ -372,7 +280,7 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
                 version=header.get("schema_version"), supported=SCHEMA_VERSION
             )
         )
-    problem = _header_problem(header)
+    problem = header_problem(header)
     if problem:
         raise fail(BAD_HEADER.format(reason=problem))
 
@@ -389,7 +297,7 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
                 complete = False
                 break
             raise fail(BAD_LINE.format(line=number, reason="not valid JSON")) from None
-        problem = _sample_problem(sample, header, len(samples))
+        problem = sample_problem(sample, header, len(samples))
         if problem:
             raise fail(BAD_LINE.format(line=number, reason=problem))
         samples.append(sample)
