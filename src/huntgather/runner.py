@@ -11,7 +11,8 @@ Set the number of threads with huntgather.kernels.set_threads.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import MutableSequence, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,7 +22,8 @@ from huntgather.episode import Episode, metrics_dict
 from huntgather.kernels import constants as k
 from huntgather.kernels import control, rollout
 from huntgather.kernels.constants import EVENT_NAMES
-from huntgather.kernels.layout import State, coverage_grid, new_state
+from huntgather.kernels.layout import new_state
+from huntgather.lazy_episodes import LazyEpisodes
 from huntgather.network import Network
 from huntgather.robot import DT, Robot
 from huntgather.scene import Scene
@@ -42,7 +44,7 @@ class ControllerBank:
 
     def __init__(self, networks: Sequence[Network], robot: Robot) -> None:
         first = networks[0]
-        for net in networks:
+        for net in {id(n): n for n in networks}.values():
             if (net.recurrent, net.weights.shape, net.motors.shape) != (
                 first.recurrent,
                 first.weights.shape,
@@ -94,11 +96,12 @@ def run_batch(
     seeds: Sequence[int],
     record: bool = True,
     fused: bool | None = None,
-) -> list[Episode]:
+) -> MutableSequence[Episode]:
     """Run one robot per world, each with its own seed, all stepped together.
 
     World i with seed i gives the same episode whichever other worlds share the batch, and
-    whichever path runs it.
+    whichever path runs it. The result behaves as a list; the fused path's is a LazyEpisodes,
+    which builds each Episode when first looked at and gives metrics without building any.
 
     Args:
         fused: True to require the fused kernel, False to step the Simulator, None (default)
@@ -132,14 +135,17 @@ def _fused(
     seeds: Sequence[int],
     record: bool,
     cap: int | None = None,
-) -> list[Episode]:
-    """Whole episodes in the fused kernel; robots with more events than cap run again."""
+) -> LazyEpisodes:
+    """Whole episodes in the fused kernel; robots with more events than cap run again.
+
+    The episodes are built when first looked at (see lazy_episodes).
+    """
     scene = Scene.from_worlds(concrete)
     bank = ControllerBank(nets, robot)
     body = robot.body_table(DT)
-    pose = np.array([w.start for w in concrete], dtype=float)
+    pose = scene.starts
     front = np.stack(robot.front(pose), 1)
-    st = new_state(pose, scene.targets.on, front, coverage_grid(scene))
+    st = new_state(pose, scene.targets.on, front, (0, 0))  # coverage: per thread
     rates = [s.rate_hz for s in robot.config.sensors]
     due_sensors = np.ascontiguousarray(np.stack([schedule(steps, r) for r in rates], axis=1))
     timing = rollout.Schedule(
@@ -178,12 +184,18 @@ def _fused(
         again = dict(zip(over.tolist(), redo, strict=True))
     end_step = st.si[:, k.END_STEP]
     last = steps if np.any(end_step < 0) else int(end_step.max(initial=0))
-    episodes, finals = [], _finals(scene, st)
-    for i, (count, ended) in enumerate(zip(log.count.tolist(), end_step.tolist(), strict=True)):
+    ends = np.where(end_step >= 0, end_step, last)
+    wi = scene.arrays.wi
+
+    def metrics(i: int) -> dict[str, Any]:
         if i in again:
-            episodes.append(again[i])
-            continue
-        end = ended if ended >= 0 else last
+            return again[i].metrics
+        return _metrics(st.sf[i].tolist(), st.si[i].tolist(), wi[i].tolist(), int(ends[i]))
+
+    def build(i: int) -> Episode:
+        if i in again:
+            return again[i]
+        end, count = int(ends[i]), int(log.count[i])
         events = [
             Event(round(step * DT, 9), EVENT_NAMES[kind], x, y, index)
             for kind, step, index, (x, y) in zip(
@@ -198,31 +210,14 @@ def _fused(
         if record:
             logs = (rec.poses[i, : end + 1], rec.readings[i, :end], rec.outputs[i, :end])
             logs += (rec.motors[i, :end], rec.rest[i, :end])
-        episodes.append(_episode(concrete[i], finals, i, end, events, logs, seeds[i], nets[i]))
-    return episodes
+        return _episode(concrete[i], metrics(i), end, events, logs, seeds[i], nets[i])
+
+    return LazyEpisodes(b, build, metrics)
 
 
-def _finals(scene: Scene, st: State) -> tuple[list, list, list]:
-    """The final state rows and world facts of a batch as Python lists (quick to index)."""
-    return st.sf.tolist(), st.si.tolist(), scene.arrays.wi.tolist()
-
-
-def _episode(
-    world: World,
-    finals: tuple[list, list, list],
-    i: int,
-    end: int,
-    events: list[Event],
-    logs: tuple[F64, ...] | None,
-    seed: int,
-    net: Network,
-) -> Episode:
-    """Episode i of a batch from the final state (see _finals).
-
-    logs: poses, readings, outputs, motors and rest times, or None when not recorded.
-    """
-    sf, si, wi = finals[0][i], finals[1][i], finals[2][i]
-    metrics = metrics_dict(
+def _metrics(sf: list[float], si: list[int], wi: list[int], end: int) -> dict[str, Any]:
+    """The metrics of a robot whose episode ended at step end, from its final state rows."""
+    return metrics_dict(
         end * DT,
         si[k.GATHERED],
         wi[k.W_TARGETS],
@@ -233,6 +228,21 @@ def _episode(
         si[k.VISITED] / (wi[k.W_CELLS_X] * wi[k.W_CELLS_Y]),
         sf[k.STALL],
     )
+
+
+def _episode(
+    world: World,
+    metrics: dict[str, Any],
+    end: int,
+    events: list[Event],
+    logs: tuple[F64, ...] | None,
+    seed: int,
+    net: Network,
+) -> Episode:
+    """An episode that ended at step end.
+
+    logs: poses, readings, outputs, motors and rest times, or None when not recorded.
+    """
     if logs is None:
         poses, readings, outputs, motors, rest = _NONE2, _NONE2, _NONE2, _NONE2, _NONE1
     else:
@@ -289,16 +299,16 @@ def _stepwise(
             resting[n] = sim.rest_time
         if sim.done.all():
             break
-    episodes, finals = [], _finals(scene, sim.state)
+    episodes = []
+    sf, si, wi = sim.state.sf.tolist(), sim.state.si.tolist(), scene.arrays.wi.tolist()
     for i in range(b):
         end = int(sim.state.si[i, k.END_STEP]) if sim.done[i] else last
         logs = None
         if record:
             logs = (poses[: end + 1, i], readings[:end, i], outputs[:end, i])
             logs += (motors_log[:end, i], resting[:end, i])
-        episodes.append(
-            _episode(concrete[i], finals, i, end, sim.events[i], logs, seeds[i], nets[i])
-        )
+        metrics = _metrics(sf[i], si[i], wi[i], end)
+        episodes.append(_episode(concrete[i], metrics, end, sim.events[i], logs, seeds[i], nets[i]))
     return episodes
 
 

@@ -66,6 +66,11 @@ class Scene:
         """Static geometry and world rules as the compiled kernels take them."""
         return world_arrays(self)
 
+    @cached_property
+    def starts(self) -> F64:
+        """Start poses (x, y, heading), (B, 3)."""
+        return np.array([w.start for w in self.worlds], dtype=float).reshape(-1, 3)
+
     @property
     def size(self) -> int:
         """Number of worlds in the batch."""
@@ -92,7 +97,11 @@ class Scene:
         return cls._stack(unique)._repeat(np.array([first[id(w)] for w in worlds]), worlds)
 
     def _repeat(self, rows: NDArray[np.intp], worlds: Sequence[World]) -> Scene:
-        """The scene whose world i is this scene's world rows[i]."""
+        """The scene whose world i is this scene's world rows[i].
+
+        The kernels' arrays and the start poses are packed for the distinct worlds only and
+        repeated too, which keeps large batches of a few layouts quick to set up.
+        """
         fields = {
             f.name: getattr(self, f.name)[rows]
             for f in dataclasses.fields(self)
@@ -102,7 +111,11 @@ class Scene:
             DiscArrays(*(getattr(d, f.name)[rows] for f in dataclasses.fields(d)))
             for d in (self.discs, self.targets)
         )
-        return Scene(worlds=tuple(worlds), discs=discs, targets=targets, **fields)
+        out = Scene(worlds=tuple(worlds), discs=discs, targets=targets, **fields)
+        # cached_property stores in the instance dict, which a frozen dataclass allows.
+        out.__dict__["arrays"] = WorldArrays(*(a[rows] for a in self.arrays))
+        out.__dict__["starts"] = self.starts[rows]
+        return out
 
     @classmethod
     def _stack(cls, worlds: list[World]) -> Scene:

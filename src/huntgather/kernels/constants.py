@@ -45,9 +45,14 @@ W_END_ON_COLLISION, W_TOUCH, W_REPLACE, W_DISCS_MOVE, W_TARGETS_MOVE = range(7, 
 N_WORLD_INTS = 12
 
 #: Columns of the sensor table (layout.sensor_table): mount, right and left beam edges as unit
-#: vectors in the robot frame, range, kind, output.
+#: vectors in the robot frame, range, kind, output; then the right and left edges of a wedge
+#: around every sensor of its group (consecutive sensors with its mount and kind), and the
+#: slack of that wedge's test (infinite when the group spans more than half a turn).
 S_MX, S_MY, S_RX, S_RY, S_LX, S_LY, S_RANGE, S_KIND, S_OUTPUT = range(9)
-N_SENSOR_COLUMNS = 9
+S_GRX, S_GRY, S_GLX, S_GLY, S_SLACK = range(9, 14)
+N_SENSOR_COLUMNS = 14
+#: Slack (m) of the group wedge's test, so that near-ties go to the exact per-sensor tests.
+WEDGE_SLACK = 1e-9
 
 #: Entries of the body table (layout.body_table).
 B_RADIUS, B_OFFSET, B_REACH, B_WHEEL_BASE, B_MAX_SPEED, B_ALPHA, B_IDEAL, B_STENCIL = range(8)

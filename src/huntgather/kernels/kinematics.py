@@ -53,8 +53,10 @@ def arc(
     v = 0.5 * (left + right)
     w = (right - left) / wheel_base
     half = 0.5 * w * dt
-    sin_half, cos_half = math.sin(half), math.cos(half)
-    chord = v * dt * (sin_half / half if half != 0.0 else 1.0)
+    sin_half, cos_half, chord = 0.0, 1.0, v * dt  # straight on: no trigonometry
+    if half != 0.0:
+        sin_half, cos_half = math.sin(half), math.cos(half)
+        chord = v * dt * (sin_half / half)
     mid = th + half
     cos_mid, sin_mid = math.cos(mid), math.sin(mid)
     cos_th = cos_mid * cos_half - sin_mid * sin_half

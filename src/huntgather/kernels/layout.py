@@ -11,6 +11,7 @@ Axis 0 of every per-world array is the world (the robot) in the batch.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -19,6 +20,7 @@ from numpy.typing import NDArray
 from huntgather.kernels import constants as k
 
 if TYPE_CHECKING:
+    from huntgather.config import SensorConfig
     from huntgather.motion import DiscArrays
     from huntgather.robot import Robot
     from huntgather.scene import Scene
@@ -129,9 +131,14 @@ def disc_set(d: DiscArrays) -> DiscSet:
 
 def sensor_table(robot: Robot) -> F64:
     """A robot's sensors, one row each, columns S_* (robot frame)."""
+    sensors = robot.config.sensors
     rows = []
-    for s in robot.config.sensors:
+    for i, s in enumerate(sensors):
         right, left = s.direction - s.beam / 2.0, s.direction + s.beam / 2.0
+        lo, hi = _group_run(sensors, i)
+        g_right, g_span = group_wedge([(t.direction, t.beam) for t in sensors[lo:hi]])
+        slack = k.WEDGE_SLACK if g_span < math.pi - 1e-6 else math.inf
+        g_left = g_right + g_span
         rows.append(
             [
                 s.mount[0],
@@ -143,9 +150,40 @@ def sensor_table(robot: Robot) -> F64:
                 s.range,
                 k.TARGET if s.kind == "target" else k.OBSTACLE,
                 k.PRESENCE if s.output == "presence" else k.PROXIMITY,
+                math.cos(g_right),
+                math.sin(g_right),
+                math.cos(g_left),
+                math.sin(g_left),
+                slack,
             ]
         )
     return np.array(rows, dtype=float).reshape(-1, k.N_SENSOR_COLUMNS)
+
+
+def _group_run(sensors: Sequence[SensorConfig], i: int) -> tuple[int, int]:
+    """The run of consecutive sensors around sensor i that share its mount and kind."""
+    key = (sensors[i].mount, sensors[i].kind)
+    lo, hi = i, i + 1
+    while lo > 0 and (sensors[lo - 1].mount, sensors[lo - 1].kind) == key:
+        lo -= 1
+    while hi < len(sensors) and (sensors[hi].mount, sensors[hi].kind) == key:
+        hi += 1
+    return lo, hi
+
+
+def group_wedge(beams: Sequence[tuple[float, float]]) -> tuple[float, float]:
+    """The narrowest wedge holding every (direction, beam) sector: its right edge and span.
+
+    The sensing kernel skips objects wholly outside a group's wedge (when it is convex) before
+    the per-sensor tests.
+    """
+    best = (0.0, math.inf)
+    for d, b in beams:
+        start = d - b / 2.0
+        span = max(((e - f / 2.0 - start) % math.tau) + f for e, f in beams)
+        if span < best[1]:
+            best = (start, span)
+    return best
 
 
 def body_table(robot: Robot, dt: float) -> F64:

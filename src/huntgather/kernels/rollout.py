@@ -29,6 +29,8 @@ from huntgather.kernels.constants import (
     S_RANGE,
     SIN,
     TH,
+    W_CELLS_X,
+    W_CELLS_Y,
     W_DISCS_MOVE,
     W_TARGETS_MOVE,
     X,
@@ -149,6 +151,7 @@ class Scratch(NamedTuple):
     near_d: I64  # objects close enough to matter (sensing.sense_robot)
     near_s: I64
     ev: I64  # a step's events
+    visited: NDArray[np.bool_]  # coverage cells of the robot being run
 
 
 @helper
@@ -161,6 +164,15 @@ def copy_row(table: np.ndarray, b: int, row: np.ndarray, out: bool) -> None:
             table[b, i] = row[i]
 
 
+@helper
+def max_cells(wi: np.ndarray, lo: int, hi: int, column: int) -> int:
+    """The most coverage cells along one axis (W_CELLS_X or W_CELLS_Y) of worlds lo .. hi - 1."""
+    most = 0
+    for b in range(lo, hi):
+        most = max(most, wi[b, column])
+    return most
+
+
 @nogil
 def episodes(
     lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
@@ -170,7 +182,8 @@ def episodes(
     """The whole episodes of robots lo .. hi - 1, from their starts, for up to `steps` steps.
 
     Runs without the GIL, so that threads can share a batch. Allocates the working arrays and
-    leaves the steps to `drive`, which needs no reference counting.
+    leaves the steps to `drive`, which needs no reference counting. Coverage is marked in one
+    grid per thread, cleared for each robot (st.visited is not used: only the count is kept).
     """
     n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
     work = Scratch(
@@ -179,6 +192,8 @@ def episodes(
         np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2), np.empty(max(n_d, n_t), dtype=np.int64),
         np.empty(w.seg.shape[1], dtype=np.int64), np.empty(4, dtype=np.int64),
+        np.empty((max_cells(w.wi, lo, hi, W_CELLS_X), max_cells(w.wi, lo, hi, W_CELLS_Y)),
+                 dtype=np.bool_),
     )  # fmt: skip
     drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work)
 
@@ -206,7 +221,8 @@ def drive(
         copy_row(st.si, b, si, True)
         copy_row(st.present, b, present, True)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
-        visited = st.visited[b]
+        visited = work.visited
+        visited[:, :] = False
         width, height = w.wf[b, 0], w.wf[b, 1]
         locate(discs, b, 0.0, width, height, dxs, dys)
         locate(targets, b, 0.0, width, height, txs, tys)

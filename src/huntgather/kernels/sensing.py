@@ -17,12 +17,17 @@ objects close enough to matter, made in a first, branch-free pass over the world
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from huntgather.kernels.constants import (
     OBSTACLE,
     PRESENCE,
+    S_GLX,
+    S_GLY,
+    S_GRX,
+    S_GRY,
     S_KIND,
     S_LX,
     S_LY,
@@ -32,6 +37,7 @@ from huntgather.kernels.constants import (
     S_RANGE,
     S_RX,
     S_RY,
+    S_SLACK,
     W_DISCS,
     W_POLYS,
     W_SEGS,
@@ -152,43 +158,72 @@ def buried(px: float, py: float, row: WorldRow) -> bool:
     return False
 
 
+class Wedge(NamedTuple):
+    """A sensor group's wedge in the world frame: apex p, right and left edge vectors, slack."""
+
+    px: float
+    py: float
+    rx: float
+    ry: float
+    lx: float
+    ly: float
+    slack: float
+
+
+@helper
+def in_wedge(g: Wedge, ox: float, oy: float, r: float) -> bool:
+    """Whether a disc (centre p + o, radius r) may reach into a group's wedge (or holds p).
+
+    Discs wholly beyond one edge line by more than the slack are out: no sensor of the group
+    sees them. With infinite slack every disc is in.
+    """
+    reach = r + g.slack
+    cross_r = g.rx * oy - g.ry * ox
+    cross_l = g.lx * oy - g.ly * ox
+    return (cross_r >= -reach) & (cross_l <= reach) | (ox * ox + oy * oy <= r * r)
+
+
 @helper
 def near_discs(
-    px: float, py: float, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int,
-    out: np.ndarray,
-) -> int:  # fmt: skip
-    """Indices (into out) of the first n discs that may come within cut of p; how many."""
+    g: Wedge, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int, out: np.ndarray
+) -> int:
+    """Indices (into out) of the first n discs that may come within cut of the group's apex
+    inside its wedge; how many."""
     m = 0
     for j in range(n):
-        ox, oy, lim = xs[j] - px, ys[j] - py, cut + rs[j]
+        ox, oy, lim = xs[j] - g.px, ys[j] - g.py, cut + rs[j]
         out[m] = j
-        m += ox * ox + oy * oy <= lim * lim
+        m += (ox * ox + oy * oy <= lim * lim) & in_wedge(g, ox, oy, rs[j])
     return m
 
 
 @inlined
-def near_targets(px: float, py: float, cut: float, row: WorldRow, out: np.ndarray) -> int:
-    """Indices (into out) of the present targets that may come within cut of p; how many."""
+def near_targets(g: Wedge, cut: float, row: WorldRow, out: np.ndarray) -> int:
+    """Indices (into out) of the present targets that may come within cut of the group's apex
+    inside its wedge; how many."""
     m = 0
     for j in range(row.wi[W_TARGETS]):
-        ox, oy, lim = row.txs[j] - px, row.tys[j] - py, cut + row.tr[j]
+        ox, oy, lim = row.txs[j] - g.px, row.tys[j] - g.py, cut + row.tr[j]
         out[m] = j
-        m += (ox * ox + oy * oy <= lim * lim) & row.present[j]
+        m += (ox * ox + oy * oy <= lim * lim) & row.present[j] & in_wedge(g, ox, oy, row.tr[j])
     return m
 
 
 @helper
-def near_segments(
-    px: float, py: float, cut: float, seg: np.ndarray, n: int, out: np.ndarray
-) -> int:
-    """Indices (into out) of the first n segments whose bounding boxes come within cut of p."""
+def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray) -> int:
+    """Indices (into out) of the first n segments whose bounding boxes come within cut of the
+    group's apex, and which do not lie wholly beyond one edge line of its wedge."""
     m = 0
-    for g in range(n):
-        ax, ay, bx, by = seg[g, 0], seg[g, 1], seg[g, 2], seg[g, 3]
-        far = max(ax, bx) < px - cut or min(ax, bx) > px + cut
-        far = far or max(ay, by) < py - cut or min(ay, by) > py + cut
-        out[m] = g
-        m += not far
+    px, py, slack = g.px, g.py, g.slack
+    for i in range(n):
+        ax, ay, bx, by = seg[i, 0], seg[i, 1], seg[i, 2], seg[i, 3]
+        far = (max(ax, bx) < px - cut) | (min(ax, bx) > px + cut)
+        far = far | (max(ay, by) < py - cut) | (min(ay, by) > py + cut)
+        qx, qy, ex, ey = ax - px, ay - py, bx - px, by - py
+        right = max(g.rx * qy - g.ry * qx, g.rx * ey - g.ry * ex) < -slack
+        left = min(g.lx * qy - g.ly * qx, g.lx * ey - g.ly * ex) > slack
+        out[m] = i
+        m += not (far | right | left)
     return m
 
 
@@ -218,12 +253,17 @@ def sense_robot(
         kind, cut = sens[k, S_KIND], cuts[k]
         if not (px == last_x and py == last_y and kind == last_kind and cut == last_cut):
             last_x, last_y, last_kind, last_cut = px, py, kind, cut
+            g = Wedge(
+                px, py, c * sens[k, S_GRX] - s * sens[k, S_GRY],
+                s * sens[k, S_GRX] + c * sens[k, S_GRY], c * sens[k, S_GLX] - s * sens[k, S_GLY],
+                s * sens[k, S_GLX] + c * sens[k, S_GLY], sens[k, S_SLACK],
+            )  # fmt: skip
             if kind == OBSTACLE:
                 inside = buried(px, py, row)
-                n_d = near_discs(px, py, cut, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d)
-                n_s = near_segments(px, py, cut, row.seg, row.wi[W_SEGS], near_s)
+                n_d = near_discs(g, cut, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d)
+                n_s = near_segments(g, cut, row.seg, row.wi[W_SEGS], near_s)
             else:
-                n_d = near_targets(px, py, cut, row, near_d)
+                n_d = near_targets(g, cut, row, near_d)
         best = INF
         if kind == OBSTACLE:
             if inside:

@@ -1,0 +1,84 @@
+"""The episodes of a batch, each made the first time it is looked at.
+
+A fused batch of thousands of robots runs in a few microseconds per robot, about what building
+one Episode object (its metrics, events and time axis) costs in Python. So run_batch returns
+this list-like sequence: it holds the batch's arrays and builds episode i on first access (and
+keeps it), and it can give every robot's metrics without building any Episode
+(`metrics_list`), which is all an evaluation needs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Iterator, MutableSequence
+from typing import Any, overload
+
+from huntgather.episode import Episode
+
+
+class LazyEpisodes(MutableSequence[Episode]):
+    """A mutable sequence of episodes, built on demand by index from a batch's arrays.
+
+    Behaves as a list of Episode objects (indexing, slices, iteration, assignment, unpacking,
+    equality with lists); only the building is deferred.
+    """
+
+    def __init__(
+        self, n: int, build: Callable[[int], Episode], metrics: Callable[[int], dict[str, Any]]
+    ) -> None:
+        """n episodes; build(i) makes episode i of the batch, metrics(i) its metrics alone."""
+        self._slots: list[Episode | int] = list(range(n))
+        self._build = build
+        self._metrics = metrics
+
+    def _get(self, i: int) -> Episode:
+        slot = self._slots[i]
+        if isinstance(slot, int):
+            slot = self._build(slot)
+            self._slots[i] = slot
+        return slot
+
+    def __len__(self) -> int:
+        return len(self._slots)
+
+    @overload
+    def __getitem__(self, i: int) -> Episode: ...
+
+    @overload
+    def __getitem__(self, i: slice) -> list[Episode]: ...
+
+    def __getitem__(self, i: int | slice) -> Episode | list[Episode]:
+        if isinstance(i, slice):
+            return [self._get(j) for j in range(*i.indices(len(self)))]
+        return self._get(i)
+
+    def __setitem__(self, i: Any, value: Any) -> None:
+        self._slots[i] = list(value) if isinstance(i, slice) else value
+
+    def __delitem__(self, i: int | slice) -> None:
+        del self._slots[i]
+
+    def insert(self, index: int, value: Episode) -> None:
+        """Insert an episode before index."""
+        self._slots.insert(index, value)
+
+    def __iter__(self) -> Iterator[Episode]:
+        return (self._get(i) for i in range(len(self)))
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, LazyEpisodes | list):
+            return list(self) == list(other)
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, like a list
+
+    def __repr__(self) -> str:
+        built = sum(not isinstance(s, int) for s in self._slots)
+        return f"<{len(self)} episodes, {built} built>"
+
+    def metrics_list(self) -> list[dict[str, Any]]:
+        """Every episode's metrics, in order, without building the episodes not yet built."""
+        return [s.metrics if isinstance(s, Episode) else self._metrics(s) for s in self._slots]
+
+    def extend(self, values: Iterable[Episode]) -> None:
+        """Append episodes."""
+        self._slots.extend(values)
