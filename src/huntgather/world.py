@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from huntgather.config import (
     DiscObstacle,
@@ -20,10 +21,13 @@ from huntgather.config import (
     load_world_config,
 )
 from huntgather.geometry import point_segment_distance
+from huntgather.kernels import placer
 
 #: Radius of the robot's body used to keep random objects clear of the start pose.
 START_CLEARANCE_RADIUS = 0.25
 MAX_PLACEMENT_TRIES = 2000
+#: Draws handed to the compiled placer at first (a layout of 16 objects takes about 400).
+_FIRST_DRAWS = 1024
 
 
 class PlacementError(ValueError):
@@ -62,14 +66,33 @@ class World:
         return r is None or (r.obstacles == 0 and r.targets == 0)
 
     def populate(self, rng: np.random.Generator) -> World:
-        """Place the random objects this world asks for, drawing from rng."""
+        """Place the random objects this world asks for, drawing from rng.
+
+        Disc obstacles and targets are placed by the compiled placer (`random_discs`), which
+        gives the Python placer's layouts; random polygons by the Python placer.
+        """
         if self.concrete:
             return self
-        placer = _Placer(self.config, rng)
         spec = self.config.random
         assert spec is not None
-        obstacles = [placer.obstacle(spec) for _ in range(spec.obstacles)]
-        targets = [placer.target(spec) for _ in range(spec.targets)]
+        if not spec.polygons and isinstance(rng, np.random.Generator):
+            return self.with_discs(random_discs(self.config, rng))
+        sampler = _Placer(self.config, rng)
+        obstacles = [sampler.obstacle(spec) for _ in range(spec.obstacles)]
+        targets = [sampler.target(spec) for _ in range(spec.targets)]
+        return self._with(obstacles, targets)
+
+    def with_discs(self, placed: NDArray[np.float64]) -> World:
+        """This world with its random disc obstacles, then targets, at placed (n, 3): x, y, r."""
+        spec = self.config.random
+        assert spec is not None
+        rows = placed.tolist()
+        obstacles = [DiscObstacle(shape="disc", x=x, y=y, radius=r) for x, y, r in rows]
+        targets = [TargetConfig(x=x, y=y, radius=r) for x, y, r in rows[spec.obstacles :]]
+        return self._with(obstacles[: spec.obstacles], targets)
+
+    def _with(self, obstacles: list, targets: list[TargetConfig]) -> World:
+        """This world with random objects added after its fixed ones."""
         cfg = self.config.model_copy(
             update={
                 "obstacles": [*self.config.obstacles, *obstacles],
@@ -94,6 +117,50 @@ def load_world(source: str | os.PathLike[str] | Mapping[str, Any] | World) -> Wo
     if isinstance(source, World):
         return source
     return World(load_world_config(source))
+
+
+def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float64]:
+    """Centres and radii (n, 3) of a world's random disc obstacles, then its random targets.
+
+    The compiled placer (kernels.placer) works on draws made beforehand; rng is then left just
+    past the draws the layout used, as the Python placer would leave it.
+
+    Raises:
+        PlacementError: as the Python placer would, with the same message.
+    """
+    spec = cfg.random
+    assert spec is not None
+    base = _Placer(cfg, rng)
+    fixed = np.array(base.taken, dtype=float).reshape(-1, 3)
+    segs = np.array(base.segments, dtype=float).reshape(-1, 4)
+    out = np.zeros((spec.obstacles + spec.targets, 3))
+    lo, hi = spec.obstacle_radius
+    state = rng.bit_generator.state
+    draws = rng.random(_FIRST_DRAWS)
+    while True:
+        outcome, used, obj = placer.place(
+            draws, float(cfg.arena.width), float(cfg.arena.height), fixed, segs,
+            spec.obstacles, float(lo), float(hi), spec.targets, float(spec.target_radius),
+            float(spec.clearance), MAX_PLACEMENT_TRIES, out,
+        )  # fmt: skip
+        if outcome != placer.MORE_DRAWS:
+            break
+        draws = np.concatenate([draws, rng.random(draws.size)])
+    rng.bit_generator.state = state
+    rng.random(used)
+    radius = float(out[obj, 2]) if obj >= 0 else 0.0
+    if outcome == placer.TOO_BIG:
+        raise PlacementError(f"a disc of radius {radius} m does not fit in the arena")
+    if outcome == placer.NO_ROOM:
+        raise PlacementError(_no_room(radius))
+    return out
+
+
+def _no_room(radius: float) -> str:
+    return (
+        f"could not place a disc of radius {radius} m without overlaps after "
+        f"{MAX_PLACEMENT_TRIES} tries; ask for fewer or smaller random objects"
+    )
 
 
 class _Placer:
@@ -135,10 +202,7 @@ class _Placer:
             ):
                 self.taken.append((x, y, radius))
                 return x, y
-        raise PlacementError(
-            f"could not place a disc of radius {radius} m without overlaps after "
-            f"{MAX_PLACEMENT_TRIES} tries; ask for fewer or smaller random objects"
-        )
+        raise PlacementError(_no_room(radius))
 
     def obstacle(self, spec: RandomConfig) -> DiscObstacle | PolygonObstacle:
         """One random obstacle: a disc, or (if asked for) sometimes a convex polygon."""

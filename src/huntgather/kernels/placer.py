@@ -1,0 +1,92 @@
+"""Random disc obstacles and targets by rejection sampling, compiled (world.World.populate).
+
+The kernel is the Python placer's algorithm step for step, fed with the generator's draws made
+beforehand: a uniform draw on [lo, hi) is lo + (hi - lo) * u for the next double u, exactly as
+numpy's Generator.uniform computes it, so the same seed gives the same layout bit for bit.
+Distances go through hypot, as the Python placer's do. The caller does not know how many draws
+a layout takes; a kernel that runs out says so, and is called again with more.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from huntgather.kernels.jit import helper, kernel
+
+#: Outcomes of `place`.
+PLACED, MORE_DRAWS, NO_ROOM, TOO_BIG = 0, 1, 2, 3
+
+
+@helper
+def clear(
+    x: float, y: float, radius: float, gap: float, taken: np.ndarray, n_taken: int,
+    segs: np.ndarray,
+) -> bool:  # fmt: skip
+    """Whether a disc at (x, y) keeps the gap from the first n_taken discs and every segment."""
+    for i in range(n_taken):
+        if not math.hypot(x - taken[i, 0], y - taken[i, 1]) >= taken[i, 2] + radius + gap:
+            return False
+    for i in range(segs.shape[0]):
+        ax, ay, bx, by = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
+        ex, ey = bx - ax, by - ay
+        t = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey)
+        t = min(max(t, 0.0), 1.0)
+        if not math.hypot(ax + t * ex - x, ay + t * ey - y) >= radius + gap:
+            return False
+    return True
+
+
+@kernel
+def place(
+    draws: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
+    n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
+    tries: int, out: np.ndarray,
+) -> tuple[int, int, int]:  # fmt: skip
+    """Place n_obstacles discs (radii uniform in [r_lo, r_hi)), then n_targets targets.
+
+    Args:
+        draws: the generator's next doubles, uniform on [0, 1).
+        fixed: discs already there (x, y, radius): the start's clearance, fixed objects.
+        segs: segment obstacles (ax, ay, bx, by).
+        tries: attempts per object before giving up.
+        out: (n_obstacles + n_targets, 3): centres and radii, filled in order (the radius of
+            an object that cannot be placed too).
+
+    Returns:
+        (outcome, draws used, index of the object that failed): outcome PLACED, MORE_DRAWS
+        (call again with more draws), NO_ROOM (no place found in tries) or TOO_BIG (the disc
+        cannot fit in the arena).
+    """
+    n_fixed = fixed.shape[0]
+    taken = np.empty((n_fixed + out.shape[0], 3))
+    taken[:n_fixed] = fixed
+    used = 0
+    for obj in range(n_obstacles + n_targets):
+        if obj < n_obstacles:
+            if used >= draws.shape[0]:
+                return MORE_DRAWS, used, obj
+            radius = r_lo + (r_hi - r_lo) * draws[used]
+            used += 1
+        else:
+            radius = r_target
+        margin = radius + gap
+        out[obj, 2] = radius
+        if 2 * margin >= min(width, height):
+            return TOO_BIG, used, obj
+        found = False
+        for _ in range(tries):
+            if used + 2 > draws.shape[0]:
+                return MORE_DRAWS, used, obj
+            x = margin + ((width - margin) - margin) * draws[used]
+            y = margin + ((height - margin) - margin) * draws[used + 1]
+            used += 2
+            if clear(x, y, radius, gap, taken, n_fixed + obj, segs):
+                taken[n_fixed + obj] = x, y, radius
+                out[obj] = x, y, radius
+                found = True
+                break
+        if not found:
+            return NO_ROOM, used, obj
+    return PLACED, used, -1
