@@ -1,12 +1,26 @@
-"""The compiled arena placer lays out exactly what the Python placer does, seed for seed."""
+"""The compiled arena placer lays out exactly what the Python placer does, seed for seed, and
+its layouts run as arrays (Scene.from_layouts, evaluation) as the populated worlds do."""
 
 from __future__ import annotations
+
+import contextlib
+import dataclasses
 
 import numpy as np
 import pytest
 
-from huntgather.evaluation import random_world
-from huntgather.world import PlacementError, World, _Placer, load_world
+from huntgather import load_controller, load_robot, run_batch
+from huntgather.evaluation import random_world, run_seeds
+from huntgather.motion import DiscArrays
+from huntgather.scene import Scene
+from huntgather.world import (
+    PlacementError,
+    World,
+    _Placer,
+    load_world,
+    random_discs,
+    random_discs_of_seeds,
+)
 
 
 def python_populate(world: World, rng: np.random.Generator) -> World:
@@ -60,8 +74,55 @@ def test_compiled_placer_matches_the_python_placer(name):
         assert outcome(World.populate, world, seed) == outcome(python_populate, world, seed)
 
 
+@pytest.mark.parametrize("name", ["bench", "crowded", "fixed objects"])
+def test_layouts_of_many_seeds_at_once(name):
+    world = WORLDS[name]
+    layouts, fits = random_discs_of_seeds(world.config, list(range(100)))
+    for seed, (placed, ok) in enumerate(zip(layouts, fits, strict=True)):
+        want = outcome(python_populate, world, seed)[0]
+        assert ok == (not isinstance(want, str))
+        if ok:
+            assert world.with_discs(placed).config.model_dump() == want
+
+
 def test_some_seeds_cannot_be_laid_out():
     crowded = [outcome(World.populate, WORLDS["crowded"], s)[0] for s in range(60)]
     small = [outcome(World.populate, WORLDS["too small"], s)[0] for s in range(20)]
     assert any(isinstance(m, str) and "could not place" in m for m in crowded)
     assert any(isinstance(m, str) and "does not fit" in m for m in small)
+
+
+def test_scene_from_layouts_equals_the_scene_of_the_worlds():
+    """Layout arrays packed straight into a scene give the arrays of the populated worlds."""
+    world = WORLDS["fixed objects"]
+    placed = [random_discs(world.config, np.random.default_rng(s)) for s in (1, 2, 5)]
+    direct = Scene.from_layouts(world, np.stack(placed))
+    worlds = Scene.from_worlds([world.with_discs(p) for p in placed])
+    for got, want in zip(direct.arrays, worlds.arrays, strict=True):
+        np.testing.assert_array_equal(got, want)
+    for name in ("discs", "targets"):
+        for field in dataclasses.fields(DiscArrays):
+            got, want = (
+                getattr(getattr(direct, name), field.name),
+                getattr(getattr(worlds, name), field.name),
+            )
+            np.testing.assert_array_equal(got, want, err_msg=f"{name}.{field.name}")
+    np.testing.assert_array_equal(direct.starts, worlds.starts)
+
+
+def test_evaluation_rows_from_layouts_equal_run_batch():
+    """run_seeds' array path gives the rows of run_batch on populated worlds, unplaced kept."""
+    robot, net = load_robot(), load_controller("paper-fig2")
+    world = random_world(14, 4)
+    seeds = list(range(30))
+    rows = run_seeds(world, robot, net, 2.0, seeds)
+    placed = []
+    for s in seeds:
+        with contextlib.suppress(PlacementError):
+            placed.append((s, world.populate(np.random.default_rng(s))))
+    assert 0 < len(placed) < len(seeds)
+    eps = run_batch([w for _, w in placed], robot, net, 2.0, [s for s, _ in placed])
+    want = dict(zip([s for s, _ in placed], [e.metrics for e in eps], strict=True))
+    assert [r["seed"] for r in rows] == seeds
+    assert [r["placed"] for r in rows] == [s in want for s in seeds]
+    assert all(r["metrics"] == want.get(r["seed"]) for r in rows)

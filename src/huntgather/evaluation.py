@@ -9,6 +9,7 @@ which changes nothing but speed. Aggregates are means with a two-sided Student-t
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import math
 import os
@@ -23,8 +24,8 @@ from huntgather import __version__
 from huntgather.episode import Episode
 from huntgather.network import Network
 from huntgather.robot import Robot
-from huntgather.runner import run_batch
-from huntgather.world import PlacementError, World, load_world
+from huntgather.runner import fusable, run_batch, run_layouts
+from huntgather.world import PlacementError, World, load_world, random_discs_of_seeds
 
 #: Version of the evaluation JSON layout; bump when a field changes meaning.
 EVALUATION_SCHEMA_VERSION = 1
@@ -103,8 +104,10 @@ def _tail_and_centre(t: float, df: float) -> tuple[float, float]:
     return tail, 0.5 - tail
 
 
+@functools.lru_cache(maxsize=256)
 def t_quantile(p: float, df: float) -> float:
-    """The p-quantile of Student's t with df > 0 degrees of freedom (bisection).
+    """The p-quantile of Student's t with df > 0 degrees of freedom (bisection; remembered,
+    since a summary asks for the same one for every metric).
 
     Central quantiles are solved on P(0 < T < t) = p − 1/2 and outer ones on P(T > t) = 1 − p,
     so that neither loses digits to cancellation.
@@ -211,6 +214,9 @@ def run_seeds(
     as a row without metrics rather than ending the whole evaluation.
     """
     seeds = [int(s) for s in seeds]
+    spec = world.config.random
+    if spec is not None and not spec.polygons and fusable([world], robot):
+        return _run_layouts(world, robot, controller, seconds, seeds)
     try:
         episodes = run_batch([world] * len(seeds), robot, controller, seconds, seeds, record=False)
     except PlacementError:
@@ -219,6 +225,20 @@ def run_seeds(
         by_seed = dict(zip(placed, found, strict=True))
         return [_row(s, by_seed.get(s)) for s in seeds]
     return [_row(s, e) for s, e in zip(seeds, episodes, strict=True)]
+
+
+def _run_layouts(
+    world: World, robot: Robot, controller: Network, seconds: float, seeds: list[int]
+) -> list[dict[str, Any]]:
+    """`run_seeds` for a world of random discs: the layouts go to the kernels as arrays, and
+    the rows take the episodes' metrics without any World or Episode object being made."""
+    layouts, fits = random_discs_of_seeds(world.config, seeds)
+    ok = [s for s, f in zip(seeds, fits.tolist(), strict=True) if f]
+    if not ok:
+        return [_row(s, None) for s in seeds]
+    episodes = run_layouts(world, layouts[fits], robot, controller, seconds, ok)
+    found = dict(zip(ok, episodes.metrics_list(), strict=True))
+    return [{"seed": s, "placed": s in found, "metrics": found.get(s)} for s in seeds]
 
 
 def with_threads(threads: int, fn: Callable[..., T], *args: Any) -> T:

@@ -12,17 +12,14 @@ Set the number of threads with huntgather.kernels.set_threads.
 from __future__ import annotations
 
 from collections.abc import MutableSequence, Sequence
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.engine import Event, Simulator, due, schedule
-from huntgather.episode import Episode, metrics_dict
+from huntgather.engine import Simulator, due
+from huntgather.episode import Episode
+from huntgather.fused import ControllerBank, episode_from, fused_episodes, metrics_from
 from huntgather.kernels import constants as k
-from huntgather.kernels import control, rollout
-from huntgather.kernels.constants import EVENT_NAMES
-from huntgather.kernels.layout import new_state
 from huntgather.lazy_episodes import LazyEpisodes
 from huntgather.network import Network
 from huntgather.robot import DT, Robot
@@ -31,55 +28,7 @@ from huntgather.sensors import frame, sense_scene
 from huntgather.world import World
 
 F64 = NDArray[np.float64]
-#: What an episode run without recording holds for its logs (empty, shared, read-only).
-_NONE1, _NONE2 = np.empty(0), np.empty((0, 0))
-_NONE1.flags.writeable = _NONE2.flags.writeable = False
-
-
-class ControllerBank:
-    """Networks for a batch, stacked so that one kernel call serves every robot.
-
-    All networks in a bank share recurrence and shape; weights and unit type may differ.
-    """
-
-    def __init__(self, networks: Sequence[Network], robot: Robot) -> None:
-        first = networks[0]
-        for net in {id(n): n for n in networks}.values():
-            if (net.recurrent, net.weights.shape, net.motors.shape) != (
-                first.recurrent,
-                first.weights.shape,
-                first.motors.shape,
-            ):
-                raise ValueError("every network in a batch must have the same shape and units")
-        unknown = [n for n in first.inputs if n not in robot.names]
-        if unknown:
-            raise ValueError(
-                f"controller input {unknown[0]!r} is not a sensor of this robot "
-                f"(its sensors: {', '.join(robot.names)})"
-            )
-        self.index = np.array([robot.names.index(n) for n in first.inputs], dtype=np.int64)
-        self.weights = _stack([n.weights for n in networks])
-        self.bias = _stack([n.bias for n in networks])
-        self.motors = _stack([n.motors for n in networks])
-        self.threshold = np.array([n.threshold for n in networks], dtype=bool)
-        self.recurrent = bool(first.recurrent)
-        self.previous = np.zeros(self.bias.shape)
-        self.arrays = control.Controllers(
-            self.weights, self.bias, self.motors, self.threshold, self.index, self.recurrent
-        )
-
-    def act(self, readings: F64) -> tuple[F64, F64]:
-        """Unit outputs (B, U) and motor commands (B, 2) for sensor readings (B, S)."""
-        return control.act_batch(self.arrays, np.ascontiguousarray(readings), self.previous)
-
-
-def _stack(arrays: list[F64]) -> F64:
-    """Stack per-network arrays (cheaply when the batch repeats one network) into a new,
-    writable array: the kernels are compiled for writable arrays, and a read-only one would
-    need a second compilation."""
-    if all(a is arrays[0] for a in arrays):
-        return np.repeat(np.asarray(arrays[0], dtype=float)[None], len(arrays), axis=0)
-    return np.stack(arrays).astype(float, copy=False)
+__all__ = ["ControllerBank", "fusable", "run", "run_batch", "run_layouts", "sense"]
 
 
 def fusable(worlds: Sequence[World], robot: Robot) -> bool:
@@ -136,130 +85,31 @@ def _fused(
     record: bool,
     cap: int | None = None,
 ) -> LazyEpisodes:
-    """Whole episodes in the fused kernel; robots with more events than cap run again.
-
-    The episodes are built when first looked at (see lazy_episodes).
-    """
+    """Whole episodes of concrete worlds in the fused kernel (see fused.fused_episodes)."""
     scene = Scene.from_worlds(concrete)
-    bank = ControllerBank(nets, robot)
-    body = robot.body_table(DT)
-    pose = scene.starts
-    front = np.stack(robot.front(pose), 1)
-    st = new_state(pose, scene.targets.on, front, (0, 0))  # coverage: per thread
-    rates = [s.rate_hz for s in robot.config.sensors]
-    due_sensors = np.ascontiguousarray(np.stack([schedule(steps, r) for r in rates], axis=1))
-    timing = rollout.Schedule(
-        due_sensors, due_sensors.any(axis=1), schedule(steps, robot.config.controller_rate_hz)
-    )
-    b, s, u = scene.size, robot.n_sensors, bank.bias.shape[1]
-    rec = rollout.new_record(record, b, steps, s, u)
-    cap = 16 + steps // 64 if cap is None else cap
-    log = rollout.new_events(b, cap)
-    rollout.rollout(
-        scene.arrays,
-        scene.discs.arrays,
-        scene.targets.arrays,
-        robot.sensor_table,
-        body,
-        bank.arrays,
-        timing,
-        st,
-        rec,
-        log,
-        steps,
-        DT,
-    )
-    over = np.flatnonzero(log.count > cap)
-    again: dict[int, Episode] = {}
-    if over.size:
-        redo = _fused(
-            [concrete[i] for i in over],
-            robot,
-            [nets[i] for i in over],
-            steps,
-            [seeds[i] for i in over],
-            record,
-            int(log.count.max()),
-        )
-        again = dict(zip(over.tolist(), redo, strict=True))
-    end_step = st.si[:, k.END_STEP]
-    last = steps if np.any(end_step < 0) else int(end_step.max(initial=0))
-    ends = np.where(end_step >= 0, end_step, last)
-    wi = scene.arrays.wi
-
-    def metrics(i: int) -> dict[str, Any]:
-        if i in again:
-            return again[i].metrics
-        return _metrics(st.sf[i].tolist(), st.si[i].tolist(), wi[i].tolist(), int(ends[i]))
-
-    def build(i: int) -> Episode:
-        if i in again:
-            return again[i]
-        end, count = int(ends[i]), int(log.count[i])
-        events = [
-            Event(round(step * DT, 9), EVENT_NAMES[kind], x, y, index)
-            for kind, step, index, (x, y) in zip(
-                log.kind[i, :count].tolist(),
-                log.step[i, :count].tolist(),
-                log.index[i, :count].tolist(),
-                log.xy[i, :count].tolist(),
-                strict=True,
-            )
-        ]
-        logs = None
-        if record:
-            logs = (rec.poses[i, : end + 1], rec.readings[i, :end], rec.outputs[i, :end])
-            logs += (rec.motors[i, :end], rec.rest[i, :end])
-        return _episode(concrete[i], metrics(i), end, events, logs, seeds[i], nets[i])
-
-    return LazyEpisodes(b, build, metrics)
+    return fused_episodes(scene, concrete.__getitem__, robot, nets, steps, seeds, record, cap)
 
 
-def _metrics(sf: list[float], si: list[int], wi: list[int], end: int) -> dict[str, Any]:
-    """The metrics of a robot whose episode ended at step end, from its final state rows."""
-    return metrics_dict(
-        end * DT,
-        si[k.GATHERED],
-        wi[k.W_TARGETS],
-        sf[k.FIRST_GATHER],
-        si[k.COLLISIONS],
-        sf[k.CONTACT],
-        sf[k.DIST],
-        si[k.VISITED] / (wi[k.W_CELLS_X] * wi[k.W_CELLS_Y]),
-        sf[k.STALL],
-    )
-
-
-def _episode(
+def run_layouts(
     world: World,
-    metrics: dict[str, Any],
-    end: int,
-    events: list[Event],
-    logs: tuple[F64, ...] | None,
-    seed: int,
-    net: Network,
-) -> Episode:
-    """An episode that ended at step end.
+    placed: NDArray[np.float64],
+    robot: Robot,
+    controller: Network,
+    seconds: float,
+    seeds: Sequence[int],
+) -> LazyEpisodes:
+    """run_batch of one random-disc world laid out by seeds, from its layouts' arrays.
 
-    logs: poses, readings, outputs, motors and rest times, or None when not recorded.
+    placed (B, n, 3) holds each seed's random discs, then targets (world.random_discs); the
+    episodes are those run_batch gives for the same seeds, without recording, but no World
+    object is made until an episode is looked at. The robot must be fusable.
     """
-    if logs is None:
-        poses, readings, outputs, motors, rest = _NONE2, _NONE2, _NONE2, _NONE2, _NONE1
-    else:
-        poses, readings, outputs, motors, rest = (np.array(a) for a in logs)
-    return Episode(
-        world=world,
-        times=np.arange(end + 1) * DT,
-        poses=poses,
-        readings=readings,
-        outputs=outputs,
-        motors=motors,
-        rest_time=rest,
-        events=events,
-        metrics=metrics,
-        seed=int(seed),
-        controller=net.name,
-    )
+    scene = Scene.from_layouts(world, placed)
+    nets = [controller] * len(seeds)
+    return fused_episodes(
+        scene, lambda i: world.with_discs(placed[i]), robot, nets, round(seconds / DT), seeds,
+        False,
+    )  # fmt: skip
 
 
 def _stepwise(
@@ -307,8 +157,10 @@ def _stepwise(
         if record:
             logs = (poses[: end + 1, i], readings[:end, i], outputs[:end, i])
             logs += (motors_log[:end, i], resting[:end, i])
-        metrics = _metrics(sf[i], si[i], wi[i], end)
-        episodes.append(_episode(concrete[i], metrics, end, sim.events[i], logs, seeds[i], nets[i]))
+        metrics = metrics_from(sf[i], si[i], wi[i], end)
+        episodes.append(
+            episode_from(concrete[i], metrics, end, sim.events[i], logs, seeds[i], nets[i])
+        )
     return episodes
 
 

@@ -96,6 +96,29 @@ class Scene:
             return cls._stack(list(worlds))
         return cls._stack(unique)._repeat(np.array([first[id(w)] for w in worlds]), worlds)
 
+    @classmethod
+    def from_layouts(cls, world: World, placed: F64) -> Scene:
+        """The scene of a random-disc world laid out B times, without making the B worlds.
+
+        placed (B, n, 3): each layout's random disc obstacles, then targets, as x, y, radius
+        (world.random_discs). The arrays equal those of
+        ``from_worlds([world.with_discs(p) for p in placed])``; `worlds` holds the world's
+        fixed part (its objects without the random ones) for every layout.
+        """
+        spec = world.config.random
+        if spec is None or spec.polygons:
+            raise ValueError("from_layouts takes a world of random discs and targets")
+        fixed = world.with_discs(np.zeros((0, 3)))
+        b = len(placed)
+        base = cls._stack([fixed])._repeat(np.zeros(b, dtype=np.intp), [fixed] * b)
+        n_obs = spec.obstacles
+        discs = _append_static(base.discs, placed[:, :n_obs])
+        targets = _append_static(base.targets, placed[:, n_obs:])
+        fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)}
+        out = Scene(**(fields | {"discs": discs, "targets": targets}))
+        out.__dict__["starts"] = base.starts
+        return out
+
     def _repeat(self, rows: NDArray[np.intp], worlds: Sequence[World]) -> Scene:
         """The scene whose world i is this scene's world rows[i].
 
@@ -175,6 +198,29 @@ def _polygon_arrays(polys: list[list[PolygonObstacle]]):
             pv[b, i, : len(pts)] = True
             pon[b, i] = True
     return px, py, pv, pon
+
+
+def _append_static(d: DiscArrays, placed: F64) -> DiscArrays:
+    """Discs d (the same in every world) followed by static discs placed (B, n, 3) per world,
+    padded as disc_arrays pads them."""
+    b, n = placed.shape[:2]
+    real = int(d.on[0].sum())
+    total = max(1, real + n)
+
+    def grow(a: np.ndarray, fill: float) -> np.ndarray:
+        out = np.full((b, total, *a.shape[2:]), fill, dtype=a.dtype)
+        out[:, :real] = a[:, :real]
+        return out
+
+    x0, y0, r, on = grow(d.x0, 0.0), grow(d.y0, 0.0), grow(d.r, 1.0), grow(d.on, False)
+    x0[:, real : real + n], y0[:, real : real + n] = placed[..., 0], placed[..., 1]
+    r[:, real : real + n], on[:, real : real + n] = placed[..., 2], True
+    wp = grow(d.wp, 0.0)
+    wp[:, real : real + n] = np.stack([x0, y0], axis=-1)[:, real : real + n, None, :]
+    return DiscArrays(
+        x0, y0, r, on, grow(d.kind, STATIC), grow(d.vx, 0.0), grow(d.vy, 0.0), wp,
+        grow(d.wp_cum, 0.0), grow(d.speed, 0.0),
+    )  # fmt: skip
 
 
 def disc_arrays(per_world: Sequence[Sequence]) -> DiscArrays:

@@ -27,7 +27,9 @@ from huntgather.kernels import placer
 START_CLEARANCE_RADIUS = 0.25
 MAX_PLACEMENT_TRIES = 2000
 #: Draws handed to the compiled placer at first (a layout of 16 objects takes about 400).
-_FIRST_DRAWS = 1024
+_FIRST_DRAWS = 2048
+#: Draws per seed for many layouts at once (most need fewer; the rest get more one by one).
+_BATCH_DRAWS = 1024
 
 
 class PlacementError(ValueError):
@@ -130,22 +132,9 @@ def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float
     """
     spec = cfg.random
     assert spec is not None
-    base = _Placer(cfg, rng)
-    fixed = np.array(base.taken, dtype=float).reshape(-1, 3)
-    segs = np.array(base.segments, dtype=float).reshape(-1, 4)
     out = np.zeros((spec.obstacles + spec.targets, 3))
-    lo, hi = spec.obstacle_radius
     state = rng.bit_generator.state
-    draws = rng.random(_FIRST_DRAWS)
-    while True:
-        outcome, used, obj = placer.place(
-            draws, float(cfg.arena.width), float(cfg.arena.height), fixed, segs,
-            spec.obstacles, float(lo), float(hi), spec.targets, float(spec.target_radius),
-            float(spec.clearance), MAX_PLACEMENT_TRIES, out,
-        )  # fmt: skip
-        if outcome != placer.MORE_DRAWS:
-            break
-        draws = np.concatenate([draws, rng.random(draws.size)])
+    outcome, used, obj = _place(cfg, rng, rng.random(_FIRST_DRAWS), out)
     rng.bit_generator.state = state
     rng.random(used)
     radius = float(out[obj, 2]) if obj >= 0 else 0.0
@@ -154,6 +143,54 @@ def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float
     if outcome == placer.NO_ROOM:
         raise PlacementError(_no_room(radius))
     return out
+
+
+def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, NDArray]:
+    """`random_discs` for the generators default_rng(seed) of many seeds, at once.
+
+    Returns the layouts (B, n, 3) and whether each seed's fits (B,); a seed's layout is the one
+    World.populate(np.random.default_rng(seed)) makes. The generators are thrown away after,
+    so their draws need not be rewound.
+    """
+    spec = cfg.random
+    assert spec is not None
+    if not seeds:
+        return np.zeros((0, spec.obstacles + spec.targets, 3)), np.zeros(0, dtype=bool)
+    rngs = [np.random.default_rng(s) for s in seeds]
+    draws = np.stack([g.random(_BATCH_DRAWS) for g in rngs]).reshape(len(seeds), _BATCH_DRAWS)
+    out = np.zeros((len(seeds), spec.obstacles + spec.targets, 3))
+    outcome = np.zeros(len(seeds), dtype=np.int64)
+    fixed, segs, args = _placer_args(cfg, rngs[0])
+    placer.place_many(draws, *args[:2], fixed, segs, *args[2:], out, outcome)
+    for b in np.flatnonzero(outcome == placer.MORE_DRAWS).tolist():
+        more = np.concatenate([draws[b], rngs[b].random(_FIRST_DRAWS)])
+        outcome[b] = _place(cfg, rngs[b], more, out[b])[0]
+    return out, outcome == placer.PLACED
+
+
+def _placer_args(cfg: WorldConfig, rng: np.random.Generator) -> tuple[NDArray, NDArray, tuple]:
+    """The fixed discs, segments and the scalar arguments of the compiled placer."""
+    spec = cfg.random
+    assert spec is not None
+    base = _Placer(cfg, rng)  # for what it takes from cfg; it draws nothing
+    fixed = np.array(base.taken, dtype=float).reshape(-1, 3)
+    segs = np.array(base.segments, dtype=float).reshape(-1, 4)
+    lo, hi = spec.obstacle_radius
+    args = (float(cfg.arena.width), float(cfg.arena.height), spec.obstacles, float(lo))
+    args += (float(hi), spec.targets, float(spec.target_radius), float(spec.clearance))
+    return fixed, segs, (*args, MAX_PLACEMENT_TRIES)
+
+
+def _place(
+    cfg: WorldConfig, rng: np.random.Generator, draws: NDArray, out: NDArray
+) -> tuple[int, int, int]:
+    """Run the compiled placer, drawing more from rng as long as it asks for more."""
+    fixed, segs, args = _placer_args(cfg, rng)
+    while True:
+        outcome, used, obj = placer.place(draws, *args[:2], fixed, segs, *args[2:], out)
+        if outcome != placer.MORE_DRAWS:
+            return outcome, used, obj
+        draws = np.concatenate([draws, rng.random(draws.size)])
 
 
 def _no_room(radius: float) -> str:

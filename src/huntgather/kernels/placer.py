@@ -15,6 +15,8 @@ import numpy as np
 
 from huntgather.kernels.jit import helper, kernel
 
+#: Relative band around a squared limit inside which distances are taken with hypot.
+TIE = 1e-9
 #: Outcomes of `place`.
 PLACED, MORE_DRAWS, NO_ROOM, TOO_BIG = 0, 1, 2, 3
 
@@ -24,9 +26,16 @@ def clear(
     x: float, y: float, radius: float, gap: float, taken: np.ndarray, n_taken: int,
     segs: np.ndarray,
 ) -> bool:  # fmt: skip
-    """Whether a disc at (x, y) keeps the gap from the first n_taken discs and every segment."""
+    """Whether a disc at (x, y) keeps the gap from the first n_taken discs and every segment.
+
+    Squared distances settle all but near-ties, which hypot (as in the Python placer) decides.
+    """
     for i in range(n_taken):
-        if not math.hypot(x - taken[i, 0], y - taken[i, 1]) >= taken[i, 2] + radius + gap:
+        dx, dy, lim = x - taken[i, 0], y - taken[i, 1], taken[i, 2] + radius + gap
+        d2, lim2 = dx * dx + dy * dy, lim * lim
+        if d2 < lim2 * (1.0 - TIE):
+            return False
+        if d2 <= lim2 * (1.0 + TIE) and not math.hypot(dx, dy) >= lim:
             return False
     for i in range(segs.shape[0]):
         ax, ay, bx, by = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
@@ -59,9 +68,38 @@ def place(
         (call again with more draws), NO_ROOM (no place found in tries) or TOO_BIG (the disc
         cannot fit in the arena).
     """
+    taken = np.empty((fixed.shape[0] + out.shape[0], 3))
+    return place_one(
+        draws, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target, gap,
+        tries, out, taken,
+    )  # fmt: skip
+
+
+@kernel
+def place_many(
+    draws: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
+    n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
+    tries: int, out: np.ndarray, outcome: np.ndarray,
+) -> None:  # fmt: skip
+    """`place` for many layouts: draws (B, D), out (B, n, 3), outcomes into outcome (B,)."""
+    taken = np.empty((fixed.shape[0] + out.shape[1], 3))
+    for b in range(draws.shape[0]):
+        outcome[b] = place_one(
+            draws[b], width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target,
+            gap, tries, out[b], taken,
+        )[0]  # fmt: skip
+
+
+@helper
+def place_one(
+    draws: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
+    n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
+    tries: int, out: np.ndarray, taken: np.ndarray,
+) -> tuple[int, int, int]:  # fmt: skip
+    """The layout of `place`, with a scratch array for the discs taken so far."""
     n_fixed = fixed.shape[0]
-    taken = np.empty((n_fixed + out.shape[0], 3))
-    taken[:n_fixed] = fixed
+    for i in range(n_fixed):
+        taken[i, 0], taken[i, 1], taken[i, 2] = fixed[i, 0], fixed[i, 1], fixed[i, 2]
     used = 0
     for obj in range(n_obstacles + n_targets):
         if obj < n_obstacles:
@@ -83,8 +121,9 @@ def place(
             y = margin + ((height - margin) - margin) * draws[used + 1]
             used += 2
             if clear(x, y, radius, gap, taken, n_fixed + obj, segs):
-                taken[n_fixed + obj] = x, y, radius
-                out[obj] = x, y, radius
+                taken[n_fixed + obj, 0], taken[n_fixed + obj, 1] = x, y
+                taken[n_fixed + obj, 2] = radius
+                out[obj, 0], out[obj, 1] = x, y
                 found = True
                 break
         if not found:
