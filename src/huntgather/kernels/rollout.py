@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.kernels import chunks, pool
+from huntgather.kernels.bodies import within
 from huntgather.kernels.constants import (
     COS,
     DONE,
@@ -28,6 +29,10 @@ from huntgather.kernels.constants import (
     S_OUTPUT,
     S_RANGE,
     SIN,
+    TARG_GAP,
+    TARG_X,
+    TARG_Y,
+    TARGET,
     TH,
     W_CELLS_X,
     W_CELLS_Y,
@@ -40,8 +45,8 @@ from huntgather.kernels.control import Controllers, act
 from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.sensing import reading, sense_robot, world_row
-from huntgather.kernels.step import cover_body, move, settle
+from huntgather.kernels.sensing import reading, sense_robot, sensor_reach, world_row
+from huntgather.kernels.step import cover_body, move, settle, target_bound
 
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
@@ -106,6 +111,8 @@ def log_events(log: EventLog, b: int, ev: np.ndarray, step: int, x: float, y: fl
 
     Events beyond the log's capacity are dropped but counted.
     """
+    if ev[0] == 0 and ev[1] == 0 and ev[2] < 0 and ev[3] == 0:
+        return
     for code in range(4):
         happened = ev[code] >= 0 if code == EV_GATHER else ev[code] != 0
         if happened:
@@ -216,6 +223,7 @@ def drive(
     n_s = sens.shape[0]
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
     index, recurrent = ctl.index, ctl.recurrent
+    reach = sensor_reach(sens, ranges, TARGET)
     for b in range(lo, hi):
         copy_row(st.sf, b, sf, True)
         copy_row(st.si, b, si, True)
@@ -236,9 +244,14 @@ def drive(
             if si[DONE]:
                 break
             if any_due[k]:
+                no_targets = False
+                if not t_move:
+                    target_bound(sf, row)
+                    no_targets = within(sf[X], sf[Y], sf[TARG_X], sf[TARG_Y], sf[TARG_GAP] - reach)
                 sense_robot(
-                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, fresh, near_d, near_s
-                )
+                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, fresh, near_d, near_s,
+                    no_targets,
+                )  # fmt: skip
                 for i in range(n_s):
                     if sens_due[k, i]:
                         readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))

@@ -11,7 +11,8 @@ distance 0 (reads 1); target sensors see only present targets and are not occlud
 Every search takes a cutoff: objects that cannot come closer than it are skipped. Readings use
 the sensor's range (anything further reads 0 anyway); raw distances use infinity. Sensors that
 share a mount point, kind and range (the usual left and right pair) share one list of the
-objects close enough to matter, made in a first, branch-free pass over the world's objects.
+objects close enough to matter, made in a first, branch-free pass over the world's objects
+(segments wholly beyond an edge line of the group's wedge are left out too).
 """
 
 from __future__ import annotations
@@ -171,41 +172,28 @@ class Wedge(NamedTuple):
 
 
 @helper
-def in_wedge(g: Wedge, ox: float, oy: float, r: float) -> bool:
-    """Whether a disc (centre p + o, radius r) may reach into a group's wedge (or holds p).
-
-    Discs wholly beyond one edge line by more than the slack are out: no sensor of the group
-    sees them. With infinite slack every disc is in.
-    """
-    reach = r + g.slack
-    cross_r = g.rx * oy - g.ry * ox
-    cross_l = g.lx * oy - g.ly * ox
-    return (cross_r >= -reach) & (cross_l <= reach) | (ox * ox + oy * oy <= r * r)
-
-
-@helper
 def near_discs(
     g: Wedge, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int, out: np.ndarray
 ) -> int:
-    """Indices (into out) of the first n discs that may come within cut of the group's apex
-    inside its wedge; how many."""
+    """Indices (into out) of the first n discs that may come within cut of the group's apex;
+    how many. (A test against the group's wedge here costs more than it saves.)"""
     m = 0
     for j in range(n):
         ox, oy, lim = xs[j] - g.px, ys[j] - g.py, cut + rs[j]
         out[m] = j
-        m += (ox * ox + oy * oy <= lim * lim) & in_wedge(g, ox, oy, rs[j])
+        m += ox * ox + oy * oy <= lim * lim
     return m
 
 
 @inlined
 def near_targets(g: Wedge, cut: float, row: WorldRow, out: np.ndarray) -> int:
-    """Indices (into out) of the present targets that may come within cut of the group's apex
-    inside its wedge; how many."""
+    """Indices (into out) of the present targets that may come within cut of the group's apex;
+    how many."""
     m = 0
     for j in range(row.wi[W_TARGETS]):
         ox, oy, lim = row.txs[j] - g.px, row.tys[j] - g.py, cut + row.tr[j]
         out[m] = j
-        m += (ox * ox + oy * oy <= lim * lim) & row.present[j] & in_wedge(g, ox, oy, row.tr[j])
+        m += (ox * ox + oy * oy <= lim * lim) & row.present[j]
     return m
 
 
@@ -230,14 +218,15 @@ def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray
 @inlined
 def sense_robot(
     x: float, y: float, c: float, s: float, sens: np.ndarray, row: WorldRow, cuts: np.ndarray,
-    out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
+    out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray, no_targets: bool,
 ) -> None:  # fmt: skip
     """What every sensor of one robot at (x, y), heading cosine c and sine s, sees: out (S,).
 
     sens: the sensor table (S, N_SENSOR_COLUMNS). out gets the distance to the closest object
     inside each sector, or inf when none is within the sensor's cutoff (cuts, (S,): the ranges,
     for readings, or inf). near_d (N or T,) and near_s (G,): scratch for the lists of objects
-    close enough.
+    close enough. no_targets: the caller knows that no target is within reach of any target
+    sensor (step.target_bound), so they see nothing.
     """
     last_x, last_y, last_kind, last_cut = math.nan, math.nan, -1.0, math.nan
     n_d = n_s = 0
@@ -251,6 +240,9 @@ def sense_robot(
         ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
         uly = s * sens[k, S_LX] + c * sens[k, S_LY]
         kind, cut = sens[k, S_KIND], cuts[k]
+        if no_targets and kind != OBSTACLE:
+            out[k] = INF
+            continue
         if not (px == last_x and py == last_y and kind == last_kind and cut == last_cut):
             last_x, last_y, last_kind, last_cut = px, py, kind, cut
             g = Wedge(
@@ -291,6 +283,16 @@ def sense_robot(
                 )
                 best = min(best, d)
         out[k] = best
+
+
+@helper
+def sensor_reach(sens: np.ndarray, cuts: np.ndarray, kind: float) -> float:
+    """How far from the axle the sensors of a kind can see: mount distance plus cutoff."""
+    reach = 0.0
+    for k in range(sens.shape[0]):
+        if sens[k, S_KIND] == kind:
+            reach = max(reach, math.hypot(sens[k, S_MX], sens[k, S_MY]) * (1.0 + 1e-12) + cuts[k])
+    return reach
 
 
 @helper
@@ -341,7 +343,7 @@ def sense_rows(
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        sense_robot(x, y, c, s, sens, row, cuts, out[b], near_d, near_s)
+        sense_robot(x, y, c, s, sens, row, cuts, out[b], near_d, near_s, False)
 
 
 @kernel
