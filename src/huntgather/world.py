@@ -159,9 +159,10 @@ def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, 
     rngs = [np.random.default_rng(s) for s in seeds]
     draws = np.stack([g.random(_BATCH_DRAWS) for g in rngs]).reshape(len(seeds), _BATCH_DRAWS)
     out = np.zeros((len(seeds), spec.obstacles + spec.targets, 3))
-    outcome = np.zeros(len(seeds), dtype=np.int64)
+    result = np.zeros((len(seeds), 3), dtype=np.int64)
     fixed, segs, args = _placer_args(cfg, rngs[0])
-    placer.place_many(draws, *args[:2], fixed, segs, *args[2:], out, outcome)
+    placer.place(draws, *args[:2], fixed, segs, *args[2:], out, result)
+    outcome = result[:, 0]
     for b in np.flatnonzero(outcome == placer.MORE_DRAWS).tolist():
         more = np.concatenate([draws[b], rngs[b].random(_FIRST_DRAWS)])
         outcome[b] = _place(cfg, rngs[b], more, out[b])[0]
@@ -186,8 +187,10 @@ def _place(
 ) -> tuple[int, int, int]:
     """Run the compiled placer, drawing more from rng as long as it asks for more."""
     fixed, segs, args = _placer_args(cfg, rng)
+    result = np.zeros((1, 3), dtype=np.int64)
     while True:
-        outcome, used, obj = placer.place(draws, *args[:2], fixed, segs, *args[2:], out)
+        placer.place(draws[None], *args[:2], fixed, segs, *args[2:], out[None], result)
+        outcome, used, obj = result[0].tolist()
         if outcome != placer.MORE_DRAWS:
             return outcome, used, obj
         draws = np.concatenate([draws, rng.random(draws.size)])

@@ -15,7 +15,6 @@ import numpy as np
 from huntgather.kernels.constants import (
     CLEARANCE,
     COVERAGE_CELL,
-    GAP_MARGIN,
     REST_RADIUS,
     SCAN_X,
     SCAN_Y,
@@ -54,48 +53,6 @@ def body_overlaps(cx: float, cy: float, rb: float, row: WorldRow) -> bool:
     for p in range(row.wi[W_POLYS]):
         hit = hit or inside_polygon(row.poly, row.poly_c, p, cx, cy)
     return hit
-
-
-@inlined
-def obstacle_clearance(cx: float, cy: float, rb: float, row: WorldRow) -> float:
-    """A lower bound on how far a body disc (centre c, radius rb) is from every obstacle and
-    wall: while its centre stays closer than this to c, it overlaps nothing (bodies move by
-    less than a step's travel, so the bound saves body_overlaps most steps)."""
-    best = INF
-    for j in range(row.wi[W_DISCS]):
-        ox, oy = row.dxs[j] - cx, row.dys[j] - cy
-        best = min(best, math.sqrt(ox * ox + oy * oy) - row.dr[j])
-    seg = row.seg
-    for g in range(row.wi[W_SEGS]):
-        ax, ay, bx, by = seg[g, 0], seg[g, 1], seg[g, 2], seg[g, 3]
-        ex, ey = bx - ax, by - ay
-        t = min(max(((cx - ax) * ex + (cy - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
-        hx, hy = ax + t * ex - cx, ay + t * ey - cy
-        best = min(best, math.sqrt(hx * hx + hy * hy))
-    for p in range(row.wi[W_POLYS]):
-        if inside_polygon(row.poly, row.poly_c, p, cx, cy):
-            return -INF
-    return best - rb
-
-
-@inlined
-def target_clearance(px: float, py: float, row: WorldRow) -> float:
-    """A lower bound on the distance from point p to every present target's edge."""
-    best = INF
-    for j in range(row.wi[W_TARGETS]):
-        if row.present[j]:
-            ox, oy = row.txs[j] - px, row.tys[j] - py
-            best = min(best, math.sqrt(ox * ox + oy * oy) - row.tr[j])
-    return best
-
-
-@helper
-def within(x: float, y: float, ax: float, ay: float, gap: float) -> bool:
-    """Whether (x, y) is closer than gap - GAP_MARGIN to (ax, ay): a bound taken at a still
-    holds at (x, y) with that much to spare."""
-    room = gap - GAP_MARGIN
-    ox, oy = x - ax, y - ay
-    return room > 0.0 and ox * ox + oy * oy < room * room
 
 
 @inlined

@@ -34,17 +34,7 @@ EVENT_NAMES = ("collision", "end:collision", "gather", "end:all-gathered")
 #: wheel speeds, clocks and distance, and where coverage was last looked at (bodies.cover).
 X, Y, TH, COS, SIN, WL, WR, CONTACT, REST, ANCHOR_X, ANCHOR_Y = range(11)
 STALL, FIRST_GATHER, DIST, SCAN_X, SCAN_Y, CLEARANCE = range(11, 17)
-#: ... and lower bounds on the gaps to obstacles (from the body centre, less the body) and to
-#: present targets (from the axle), with the points they were taken at (bodies.*_clearance).
-OBST_X, OBST_Y, OBST_GAP, TARG_X, TARG_Y, TARG_GAP = range(17, 23)
-N_FLOAT_STATE = 23
-#: Margin (m) kept by the clearance bounds, far above the rounding of the distances.
-GAP_MARGIN = 1e-9
-#: A target bound is taken afresh once the axle has moved this far (m) from where it was.
-TARGET_REFRESH = 0.05
-#: An obstacle bound that ran out is taken afresh only this far (m) from the last one (a body
-#: grazing an obstacle would otherwise take it at every step).
-OBSTACLE_REFRESH = 0.01
+N_FLOAT_STATE = 17
 #: Columns of a robot's integer state (layout.State.si).
 IN_CONTACT, COLLISIONS, GATHERED, DONE, END_STEP, VISITED = range(6)
 N_INT_STATE = 6

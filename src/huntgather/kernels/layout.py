@@ -218,7 +218,6 @@ def new_state(starts: F64, present: Bool, front: F64, grid: tuple[int, int]) -> 
     sf[:, k.COS], sf[:, k.SIN] = np.cos(sf[:, k.TH]), np.sin(sf[:, k.TH])
     sf[:, k.ANCHOR_X : k.ANCHOR_Y + 1] = front
     sf[:, k.FIRST_GATHER] = np.nan
-    sf[:, [k.OBST_GAP, k.TARG_GAP]] = -np.inf  # no bounds yet
     si = np.zeros((b, k.N_INT_STATE), dtype=np.int64)
     si[:, k.END_STEP] = -1
     return State(sf, si, np.array(present, dtype=bool), np.zeros((b, *grid), dtype=bool))

@@ -17,7 +17,7 @@ from huntgather.kernels.jit import helper, kernel
 
 #: Relative band around a squared limit inside which distances are taken with hypot.
 TIE = 1e-9
-#: Outcomes of `place`.
+#: Outcomes of `place` (one kernel serves one arena and many, to keep compilation short).
 PLACED, MORE_DRAWS, NO_ROOM, TOO_BIG = 0, 1, 2, 3
 
 
@@ -51,43 +51,27 @@ def clear(
 def place(
     draws: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
     n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
-    tries: int, out: np.ndarray,
-) -> tuple[int, int, int]:  # fmt: skip
-    """Place n_obstacles discs (radii uniform in [r_lo, r_hi)), then n_targets targets.
+    tries: int, out: np.ndarray, result: np.ndarray,
+) -> None:  # fmt: skip
+    """Lay out B arenas: n_obstacles discs (radii uniform in [r_lo, r_hi)), then n_targets.
 
     Args:
-        draws: the generator's next doubles, uniform on [0, 1).
+        draws: (B, D): each arena's generator's next doubles, uniform on [0, 1).
         fixed: discs already there (x, y, radius): the start's clearance, fixed objects.
         segs: segment obstacles (ax, ay, bx, by).
         tries: attempts per object before giving up.
-        out: (n_obstacles + n_targets, 3): centres and radii, filled in order (the radius of
-            an object that cannot be placed too).
-
-    Returns:
-        (outcome, draws used, index of the object that failed): outcome PLACED, MORE_DRAWS
-        (call again with more draws), NO_ROOM (no place found in tries) or TOO_BIG (the disc
-        cannot fit in the arena).
+        out: (B, n_obstacles + n_targets, 3): centres and radii, filled in order (the radius
+            of an object that cannot be placed too).
+        result: (B, 3): outcome, draws used and the index of the object that failed; outcome
+            PLACED, MORE_DRAWS (call again with more draws), NO_ROOM (no place found in tries)
+            or TOO_BIG (the disc cannot fit in the arena).
     """
-    taken = np.empty((fixed.shape[0] + out.shape[0], 3))
-    return place_one(
-        draws, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target, gap,
-        tries, out, taken,
-    )  # fmt: skip
-
-
-@kernel
-def place_many(
-    draws: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
-    n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
-    tries: int, out: np.ndarray, outcome: np.ndarray,
-) -> None:  # fmt: skip
-    """`place` for many layouts: draws (B, D), out (B, n, 3), outcomes into outcome (B,)."""
     taken = np.empty((fixed.shape[0] + out.shape[1], 3))
     for b in range(draws.shape[0]):
-        outcome[b] = place_one(
+        result[b, 0], result[b, 1], result[b, 2] = place_one(
             draws[b], width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target,
             gap, tries, out[b], taken,
-        )[0]  # fmt: skip
+        )  # fmt: skip
 
 
 @helper
@@ -96,7 +80,7 @@ def place_one(
     n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
     tries: int, out: np.ndarray, taken: np.ndarray,
 ) -> tuple[int, int, int]:  # fmt: skip
-    """The layout of `place`, with a scratch array for the discs taken so far."""
+    """One arena of `place`, with a scratch array for the discs taken so far."""
     n_fixed = fixed.shape[0]
     for i in range(n_fixed):
         taken[i, 0], taken[i, 1], taken[i, 2] = fixed[i, 0], fixed[i, 1], fixed[i, 2]

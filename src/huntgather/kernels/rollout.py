@@ -20,7 +20,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.kernels import chunks, pool
-from huntgather.kernels.bodies import within
 from huntgather.kernels.constants import (
     COS,
     DONE,
@@ -29,10 +28,6 @@ from huntgather.kernels.constants import (
     S_OUTPUT,
     S_RANGE,
     SIN,
-    TARG_GAP,
-    TARG_X,
-    TARG_Y,
-    TARGET,
     TH,
     W_CELLS_X,
     W_CELLS_Y,
@@ -45,8 +40,8 @@ from huntgather.kernels.control import Controllers, act
 from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.sensing import reading, sense_robot, sensor_reach, world_row
-from huntgather.kernels.step import cover_body, move, settle, target_bound
+from huntgather.kernels.sensing import reading, sense_robot, world_row
+from huntgather.kernels.step import cover_body, move, settle
 
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
@@ -171,26 +166,18 @@ def copy_row(table: np.ndarray, b: int, row: np.ndarray, out: bool) -> None:
             table[b, i] = row[i]
 
 
-@helper
-def max_cells(wi: np.ndarray, lo: int, hi: int, column: int) -> int:
-    """The most coverage cells along one axis (W_CELLS_X or W_CELLS_Y) of worlds lo .. hi - 1."""
-    most = 0
-    for b in range(lo, hi):
-        most = max(most, wi[b, column])
-    return most
-
-
 @nogil
 def episodes(
     lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
     bp: np.ndarray, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
-    steps: int, dt: float,
+    steps: int, dt: float, cells_x: int, cells_y: int,
 ) -> None:  # fmt: skip
     """The whole episodes of robots lo .. hi - 1, from their starts, for up to `steps` steps.
 
     Runs without the GIL, so that threads can share a batch. Allocates the working arrays and
     leaves the steps to `drive`, which needs no reference counting. Coverage is marked in one
-    grid per thread, cleared for each robot (st.visited is not used: only the count is kept).
+    grid per thread of cells_x by cells_y cells, cleared for each robot (st.visited is not
+    used: only the count is kept).
     """
     n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
     work = Scratch(
@@ -199,8 +186,7 @@ def episodes(
         np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2), np.empty(max(n_d, n_t), dtype=np.int64),
         np.empty(w.seg.shape[1], dtype=np.int64), np.empty(4, dtype=np.int64),
-        np.empty((max_cells(w.wi, lo, hi, W_CELLS_X), max_cells(w.wi, lo, hi, W_CELLS_Y)),
-                 dtype=np.bool_),
+        np.empty((cells_x, cells_y), dtype=np.bool_),
     )  # fmt: skip
     drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work)
 
@@ -223,7 +209,6 @@ def drive(
     n_s = sens.shape[0]
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
     index, recurrent = ctl.index, ctl.recurrent
-    reach = sensor_reach(sens, ranges, TARGET)
     for b in range(lo, hi):
         copy_row(st.sf, b, sf, True)
         copy_row(st.si, b, si, True)
@@ -244,14 +229,9 @@ def drive(
             if si[DONE]:
                 break
             if any_due[k]:
-                no_targets = False
-                if not t_move:
-                    target_bound(sf, row)
-                    no_targets = within(sf[X], sf[Y], sf[TARG_X], sf[TARG_Y], sf[TARG_GAP] - reach)
                 sense_robot(
-                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, fresh, near_d, near_s,
-                    no_targets,
-                )  # fmt: skip
+                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, fresh, near_d, near_s
+                )
                 for i in range(n_s):
                     if sens_due[k, i]:
                         readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
@@ -281,7 +261,8 @@ def rollout(
 
     Robots are independent, so each gets the same result whichever thread runs it.
     """
-    args = (w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt)
+    cells = int(w.wi[:, W_CELLS_X].max(initial=0)), int(w.wi[:, W_CELLS_Y].max(initial=0))
+    args = (w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, *cells)
     parts = chunks(st.sf.shape[0])
     if len(parts) == 1:
         episodes(*parts[0], *args)

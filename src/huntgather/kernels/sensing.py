@@ -218,15 +218,14 @@ def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray
 @inlined
 def sense_robot(
     x: float, y: float, c: float, s: float, sens: np.ndarray, row: WorldRow, cuts: np.ndarray,
-    out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray, no_targets: bool,
+    out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
 ) -> None:  # fmt: skip
     """What every sensor of one robot at (x, y), heading cosine c and sine s, sees: out (S,).
 
     sens: the sensor table (S, N_SENSOR_COLUMNS). out gets the distance to the closest object
     inside each sector, or inf when none is within the sensor's cutoff (cuts, (S,): the ranges,
     for readings, or inf). near_d (N or T,) and near_s (G,): scratch for the lists of objects
-    close enough. no_targets: the caller knows that no target is within reach of any target
-    sensor (step.target_bound), so they see nothing.
+    close enough.
     """
     last_x, last_y, last_kind, last_cut = math.nan, math.nan, -1.0, math.nan
     n_d = n_s = 0
@@ -240,9 +239,6 @@ def sense_robot(
         ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
         uly = s * sens[k, S_LX] + c * sens[k, S_LY]
         kind, cut = sens[k, S_KIND], cuts[k]
-        if no_targets and kind != OBSTACLE:
-            out[k] = INF
-            continue
         if not (px == last_x and py == last_y and kind == last_kind and cut == last_cut):
             last_x, last_y, last_kind, last_cut = px, py, kind, cut
             g = Wedge(
@@ -283,16 +279,6 @@ def sense_robot(
                 )
                 best = min(best, d)
         out[k] = best
-
-
-@helper
-def sensor_reach(sens: np.ndarray, cuts: np.ndarray, kind: float) -> float:
-    """How far from the axle the sensors of a kind can see: mount distance plus cutoff."""
-    reach = 0.0
-    for k in range(sens.shape[0]):
-        if sens[k, S_KIND] == kind:
-            reach = max(reach, math.hypot(sens[k, S_MX], sens[k, S_MY]) * (1.0 + 1e-12) + cuts[k])
-    return reach
 
 
 @helper
@@ -343,7 +329,7 @@ def sense_rows(
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        sense_robot(x, y, c, s, sens, row, cuts, out[b], near_d, near_s, False)
+        sense_robot(x, y, c, s, sens, row, cuts, out[b], near_d, near_s)
 
 
 @kernel

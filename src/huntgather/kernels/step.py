@@ -13,15 +13,7 @@ import math
 
 import numpy as np
 
-from huntgather.kernels.bodies import (
-    body_overlaps,
-    cover,
-    nearest_gap,
-    obstacle_clearance,
-    rest_step,
-    target_clearance,
-    within,
-)
+from huntgather.kernels.bodies import body_overlaps, cover, nearest_gap, rest_step
 from huntgather.kernels.constants import (
     ANCHOR_X,
     ANCHOR_Y,
@@ -40,25 +32,15 @@ from huntgather.kernels.constants import (
     GATHER_DISTANCE,
     GATHERED,
     IN_CONTACT,
-    OBST_GAP,
-    OBST_X,
-    OBST_Y,
-    OBSTACLE_REFRESH,
     REST,
     REST_SPEED,
     REST_TIME,
     SIN,
     STALL,
-    TARG_GAP,
-    TARG_X,
-    TARG_Y,
-    TARGET_REFRESH,
     W_CELLS_X,
     W_CELLS_Y,
-    W_DISCS_MOVE,
     W_END_ON_COLLISION,
     W_REPLACE,
-    W_TARGETS_MOVE,
     W_TOUCH,
     WL,
     WR,
@@ -117,7 +99,7 @@ def settle(
     wi, rb = row.wi, bp[B_RADIUS]
     x, y = sf[X], sf[Y]
     cx, cy = x + bp[B_OFFSET] * c, y + bp[B_OFFSET] * s
-    overlap = live and touches(sf, cx, cy, rb, row)
+    overlap = live and body_overlaps(cx, cy, rb, row)
     if overlap:
         sf[CONTACT] += dt
     if overlap and not si[IN_CONTACT]:
@@ -133,20 +115,14 @@ def settle(
         slow, fx, fy, sf[ANCHOR_X], sf[ANCHOR_Y], sf[REST], dt
     )
     rest = rest if live else 0.0
-    # Targets that do not move cannot have come near while the axle is well within the bound.
-    t_static = wi[W_TARGETS_MOVE] == 0
-    room = sf[TARG_GAP] - bp[B_REACH] - GATHER_DISTANCE
-    near, nearest = False, 0
-    if not (t_static and within(x, y, sf[TARG_X], sf[TARG_Y], room)):
-        gap, nearest = nearest_gap(fx, fy, 0.0, row)
-        near = gap <= GATHER_DISTANCE
+    gap, nearest = nearest_gap(fx, fy, 0.0, row)
+    near = gap <= GATHER_DISTANCE
     resting = rest >= REST_TIME - EPS
     if resting and live and not near:
         sf[STALL] = max(sf[STALL], rest)
     sf[REST] = rest
     gather = -1
-    room = sf[TARG_GAP] - bp[B_OFFSET] - rb
-    if live and wi[W_TOUCH] and not (t_static and within(x, y, sf[TARG_X], sf[TARG_Y], room)):
+    if live and wi[W_TOUCH]:
         touch, hit = nearest_gap(cx, cy, rb, row)
         if touch <= 0.0:
             gather = hit
@@ -164,33 +140,6 @@ def settle(
                 ev[3] = 1
     if not si[DONE]:
         cover_body(sf, si, visited, wi, bp)
-
-
-@inlined
-def touches(sf: np.ndarray, cx: float, cy: float, rb: float, row: WorldRow) -> bool:
-    """body_overlaps, skipped while the obstacle bound in sf (OBST_*) keeps the body clear.
-
-    In a world whose discs do not move, the bound is taken afresh when it runs out (unless it
-    was taken less than OBSTACLE_REFRESH ago); the answer is body_overlaps' in every case.
-    """
-    static = row.wi[W_DISCS_MOVE] == 0
-    if static and within(cx, cy, sf[OBST_X], sf[OBST_Y], sf[OBST_GAP]):
-        return False
-    hit = body_overlaps(cx, cy, rb, row)
-    ox, oy = cx - sf[OBST_X], cy - sf[OBST_Y]
-    stale = sf[OBST_GAP] == -math.inf or ox * ox + oy * oy >= OBSTACLE_REFRESH**2
-    if static and stale:
-        sf[OBST_X], sf[OBST_Y], sf[OBST_GAP] = cx, cy, obstacle_clearance(cx, cy, rb, row)
-    return hit
-
-
-@inlined
-def target_bound(sf: np.ndarray, row: WorldRow) -> None:
-    """Take the target bound (TARG_*) afresh at the axle if it is TARGET_REFRESH old."""
-    ox, oy = sf[X] - sf[TARG_X], sf[Y] - sf[TARG_Y]
-    if sf[TARG_GAP] == -math.inf or ox * ox + oy * oy >= TARGET_REFRESH**2:
-        sf[TARG_X], sf[TARG_Y] = sf[X], sf[Y]
-        sf[TARG_GAP] = target_clearance(sf[X], sf[Y], row)
 
 
 @kernel
