@@ -26,6 +26,7 @@ def test_lazy_episodes_behave_as_a_list():
     assert len(eps) == 3 and eps[1].metrics == metrics[2]
     eps.append(alone)
     assert eps[-1] is alone and eps == list(eps)
+    assert eps._build is None  # every episode built: the batch arrays are let go
 
 
 def test_group_wedge_is_the_narrowest_around_every_beam():

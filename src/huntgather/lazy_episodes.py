@@ -25,16 +25,33 @@ class LazyEpisodes(MutableSequence[Episode]):
     def __init__(
         self, n: int, build: Callable[[int], Episode], metrics: Callable[[int], dict[str, Any]]
     ) -> None:
-        """n episodes; build(i) makes episode i of the batch, metrics(i) its metrics alone."""
+        """n episodes; build(i) makes episode i of the batch, metrics(i) its metrics alone.
+
+        Once every episode is built, build and metrics (and the batch arrays they hold) are let
+        go.
+        """
         self._slots: list[Episode | int] = list(range(n))
-        self._build = build
-        self._metrics = metrics
+        self._build: Callable[[int], Episode] | None = build
+        self._metrics: Callable[[int], dict[str, Any]] | None = metrics
+        self._unbuilt = n
+        self._release()
+
+    def _release(self) -> None:
+        if self._unbuilt == 0:
+            self._build = self._metrics = None
+
+    def _recount(self) -> None:
+        self._unbuilt = sum(isinstance(s, int) for s in self._slots)
+        self._release()
 
     def _get(self, i: int) -> Episode:
         slot = self._slots[i]
         if isinstance(slot, int):
+            assert self._build is not None
             slot = self._build(slot)
             self._slots[i] = slot
+            self._unbuilt -= 1
+            self._release()
         return slot
 
     def __len__(self) -> int:
@@ -53,9 +70,11 @@ class LazyEpisodes(MutableSequence[Episode]):
 
     def __setitem__(self, i: Any, value: Any) -> None:
         self._slots[i] = list(value) if isinstance(i, slice) else value
+        self._recount()
 
     def __delitem__(self, i: int | slice) -> None:
         del self._slots[i]
+        self._recount()
 
     def insert(self, index: int, value: Episode) -> None:
         """Insert an episode before index."""
@@ -77,7 +96,9 @@ class LazyEpisodes(MutableSequence[Episode]):
 
     def metrics_list(self) -> list[dict[str, Any]]:
         """Every episode's metrics, in order, without building the episodes not yet built."""
-        return [s.metrics if isinstance(s, Episode) else self._metrics(s) for s in self._slots]
+        metrics = self._metrics
+        return [s.metrics if metrics is None or not isinstance(s, int) else metrics(s)
+                for s in self._slots]  # fmt: skip
 
     def extend(self, values: Iterable[Episode]) -> None:
         """Append episodes."""
