@@ -40,7 +40,8 @@ class ControllerBank:
 
     def __init__(self, networks: Sequence[Network], robot: Robot) -> None:
         first = networks[0]
-        for net in {id(n): n for n in networks}.values():
+        same = all(n is first for n in networks)
+        for net in [first] if same else networks:
             if (net.recurrent, net.weights.shape, net.motors.shape) != (
                 first.recurrent,
                 first.weights.shape,
@@ -54,10 +55,12 @@ class ControllerBank:
                 f"(its sensors: {', '.join(robot.names)})"
             )
         self.index = np.array([robot.names.index(n) for n in first.inputs], dtype=np.int64)
-        self.weights = _stack([n.weights for n in networks])
-        self.bias = _stack([n.bias for n in networks])
-        self.motors = _stack([n.motors for n in networks])
-        self.threshold = np.array([n.threshold for n in networks], dtype=bool)
+        nets = [first] if same else list(networks)
+        b = len(networks)
+        self.weights = _stack([n.weights for n in nets], b)
+        self.bias = _stack([n.bias for n in nets], b)
+        self.motors = _stack([n.motors for n in nets], b)
+        self.threshold = np.resize(np.array([n.threshold for n in nets], dtype=bool), b)
         self.recurrent = bool(first.recurrent)
         self.previous = np.zeros(self.bias.shape)
         self.arrays = control.Controllers(
@@ -69,12 +72,12 @@ class ControllerBank:
         return control.act_batch(self.arrays, np.ascontiguousarray(readings), self.previous)
 
 
-def _stack(arrays: list[F64]) -> F64:
-    """Stack per-network arrays (cheaply when the batch repeats one network) into a new,
-    writable array: the kernels are compiled for writable arrays, and a read-only one would
-    need a second compilation."""
-    if all(a is arrays[0] for a in arrays):
-        return np.repeat(np.asarray(arrays[0], dtype=float)[None], len(arrays), axis=0)
+def _stack(arrays: list[F64], b: int) -> F64:
+    """Stack per-network arrays into a new, writable array for b networks (one array: the
+    batch repeats one network): the kernels are compiled for writable arrays, and a read-only
+    one would need a second compilation."""
+    if len(arrays) == 1:
+        return np.repeat(np.asarray(arrays[0], dtype=float)[None], b, axis=0)
     return np.stack(arrays).astype(float, copy=False)
 
 

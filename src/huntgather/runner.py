@@ -61,7 +61,8 @@ def run_batch(
     nets = [controllers] * len(worlds) if isinstance(controllers, Network) else list(controllers)
     if len(nets) != len(worlds):
         raise ValueError(f"one controller per world is needed: {len(nets)} for {len(worlds)}")
-    can = fusable(worlds, robot)
+    distinct = list({id(w): w for w in worlds}.values())  # batches often repeat a few worlds
+    can = fusable(distinct, robot)
     if fused and not can:
         raise ValueError("noisy sensors and on_gather: replace need the stepwise engine")
     steps = round(seconds / DT)
@@ -69,8 +70,9 @@ def run_batch(
         rngs = [np.random.default_rng(int(s)) for s in seeds]
         concrete = [w.populate(g) for w, g in zip(worlds, rngs, strict=True)]
         return _stepwise(concrete, robot, nets, steps, seeds, record, rngs)
+    abstract = {id(w) for w in distinct if not w.concrete}
     concrete = [
-        w if w.concrete else w.populate(np.random.default_rng(int(s)))
+        w.populate(np.random.default_rng(int(s))) if id(w) in abstract else w
         for w, s in zip(worlds, seeds, strict=True)
     ]
     return _fused(concrete, robot, nets, steps, seeds, record)
