@@ -90,24 +90,28 @@ def fused_episodes(
     seeds: Sequence[int],
     record: bool,
     cap: int | None = None,
+    rows: NDArray[np.intp] | None = None,
 ) -> LazyEpisodes:
-    """Whole episodes of a scene's worlds in the fused kernel, up to `steps` steps.
+    """Whole episodes of robots in a scene's worlds in the fused kernel, up to `steps` steps.
 
-    world_of(i) gives world i of the scene as a concrete World (for its episode, and to run it
-    again). Robots with more events than cap (default: 16 + steps / 64) run again with room for
-    them all. The episodes are built when first looked at (see lazy_episodes).
+    Robot i runs in world rows[i] of the scene (default: world i), so a batch of a few layouts
+    packs each once; world_of(i) gives robot i's world as a concrete World (for its episode,
+    and to run it again). Robots with more events than cap (default: 16 + steps / 64) run
+    again with room for them all. The episodes are built when first looked at (see
+    lazy_episodes).
     """
+    rows = np.arange(scene.size) if rows is None else rows
     bank = ControllerBank(nets, robot)
     body = robot.body_table(DT)
-    pose = scene.starts
+    pose = scene.starts[rows]
     front = np.stack(robot.front(pose), 1)
-    st = new_state(pose, scene.targets.on, front, (0, 0))  # coverage: per thread
+    st = new_state(pose, scene.targets.on[rows], front, (0, 0))  # coverage: per thread
     rates = [s.rate_hz for s in robot.config.sensors]
     due_sensors = np.ascontiguousarray(np.stack([schedule(steps, r) for r in rates], axis=1))
     timing = rollout.Schedule(
         due_sensors, due_sensors.any(axis=1), schedule(steps, robot.config.controller_rate_hz)
     )
-    b, s, u = scene.size, robot.n_sensors, bank.bias.shape[1]
+    b, s, u = len(rows), robot.n_sensors, bank.bias.shape[1]
     rec = rollout.new_record(record, b, steps, s, u)
     cap = 16 + steps // 64 if cap is None else cap
     log = rollout.new_events(b, cap)
@@ -124,13 +128,15 @@ def fused_episodes(
         log,
         steps,
         DT,
+        rows,
     )
     over = np.flatnonzero(log.count > cap)
     again: dict[int, Episode] = {}
     if over.size:
         worlds = [world_of(i) for i in over]
+        again_scene, again_rows = Scene.distinct(worlds)
         redo = fused_episodes(
-            Scene.from_worlds(worlds),
+            again_scene,
             worlds.__getitem__,
             robot,
             [nets[i] for i in over],
@@ -138,6 +144,7 @@ def fused_episodes(
             [seeds[i] for i in over],
             record,
             int(log.count.max()),
+            again_rows,
         )
         again = dict(zip(over.tolist(), redo, strict=True))
     end_step = st.si[:, k.END_STEP]
@@ -148,7 +155,8 @@ def fused_episodes(
     def metrics(i: int) -> dict[str, Any]:
         if i in again:
             return again[i].metrics
-        return metrics_from(st.sf[i].tolist(), st.si[i].tolist(), wi[i].tolist(), int(ends[i]))
+        world_row = wi[rows[i]].tolist()
+        return metrics_from(st.sf[i].tolist(), st.si[i].tolist(), world_row, int(ends[i]))
 
     def build(i: int) -> Episode:
         if i in again:

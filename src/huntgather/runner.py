@@ -88,8 +88,8 @@ def _fused(
     cap: int | None = None,
 ) -> LazyEpisodes:
     """Whole episodes of concrete worlds in the fused kernel (see fused.fused_episodes)."""
-    scene = Scene.from_worlds(concrete)
-    return fused_episodes(scene, concrete.__getitem__, robot, nets, steps, seeds, record, cap)
+    scene, rows = Scene.distinct(concrete)
+    return fused_episodes(scene, concrete.__getitem__, robot, nets, steps, seeds, record, cap, rows)
 
 
 def run_layouts(

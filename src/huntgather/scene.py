@@ -82,6 +82,14 @@ class Scene:
 
         A world that appears several times (the same object) is packed once and repeated.
         """
+        scene, rows = cls.distinct(worlds)
+        if scene.size == len(worlds):
+            return scene
+        return scene._repeat(rows, worlds)
+
+    @classmethod
+    def distinct(cls, worlds: Sequence[World]) -> tuple[Scene, NDArray[np.intp]]:
+        """The scene of the distinct worlds (objects) among worlds, and the row of each."""
         if not worlds:
             raise ValueError("a scene needs at least one world")
         first: dict[int, int] = {}
@@ -93,8 +101,8 @@ class Scene:
                 first[id(w)] = len(unique)
                 unique.append(w)
         if len(unique) == len(worlds):
-            return cls._stack(list(worlds))
-        return cls._stack(unique)._repeat(np.array([first[id(w)] for w in worlds]), worlds)
+            return cls._stack(list(worlds)), np.arange(len(worlds))
+        return cls._stack(unique), np.array([first[id(w)] for w in worlds])
 
     @classmethod
     def from_layouts(cls, world: World, placed: F64) -> Scene:

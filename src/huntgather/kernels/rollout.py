@@ -170,14 +170,15 @@ def copy_row(table: np.ndarray, b: int, row: np.ndarray, out: bool) -> None:
 def episodes(
     lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
     bp: np.ndarray, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
-    steps: int, dt: float, cells_x: int, cells_y: int,
+    steps: int, dt: float, cells_x: int, cells_y: int, worlds: np.ndarray,
 ) -> None:  # fmt: skip
     """The whole episodes of robots lo .. hi - 1, from their starts, for up to `steps` steps.
 
     Runs without the GIL, so that threads can share a batch. Allocates the working arrays and
     leaves the steps to `drive`, which needs no reference counting. Coverage is marked in one
     grid per thread of cells_x by cells_y cells, cleared for each robot (st.visited is not
-    used: only the count is kept).
+    used: only the count is kept). Robot b runs in world worlds[b] (a row of the world, disc
+    and target arrays, which a batch of a few layouts holds once).
     """
     n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
     work = Scratch(
@@ -188,14 +189,14 @@ def episodes(
         np.empty(w.seg.shape[1], dtype=np.int64), np.empty(4, dtype=np.int64),
         np.empty((cells_x, cells_y), dtype=np.bool_),
     )  # fmt: skip
-    drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work)
+    drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work, worlds)
 
 
 @helper
 def drive(
     lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
     bp: np.ndarray, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
-    steps: int, dt: float, work: Scratch,
+    steps: int, dt: float, work: Scratch, worlds: np.ndarray,
 ) -> None:  # fmt: skip
     """The episodes of robots lo .. hi - 1, one after the other (see `episodes`).
 
@@ -216,11 +217,12 @@ def drive(
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
         visited = work.visited
         visited[:, :] = False
-        width, height = w.wf[b, 0], w.wf[b, 1]
-        locate(discs, b, 0.0, width, height, dxs, dys)
-        locate(targets, b, 0.0, width, height, txs, tys)
-        row = world_row(w, b, dxs, dys, discs.r[b], txs, tys, targets.r[b], present)
-        d_move, t_move = w.wi[b, W_DISCS_MOVE] != 0, w.wi[b, W_TARGETS_MOVE] != 0
+        r = worlds[b]  # the robot's world: its row of the world arrays
+        width, height = w.wf[r, 0], w.wf[r, 1]
+        locate(discs, r, 0.0, width, height, dxs, dys)
+        locate(targets, r, 0.0, width, height, txs, tys)
+        row = world_row(w, r, dxs, dys, discs.r[r], txs, tys, targets.r[r], present)
+        d_move, t_move = w.wi[r, W_DISCS_MOVE] != 0, w.wi[r, W_TARGETS_MOVE] != 0
         weights, bias, mm, threshold = ctl.weights[b], ctl.bias[b], ctl.motors[b], ctl.threshold[b]
         cover_body(sf, si, visited, row.wi, bp)
         if rec.on:
@@ -240,9 +242,9 @@ def drive(
             live = si[DONE] == 0
             move(sf, si, motors[0], motors[1], bp, dt)
             if d_move:
-                locate(discs, b, (k + 1) * dt, width, height, dxs, dys)
+                locate(discs, r, (k + 1) * dt, width, height, dxs, dys)
             if t_move:
-                locate(targets, b, (k + 1) * dt, width, height, txs, tys)
+                locate(targets, r, (k + 1) * dt, width, height, txs, tys)
             settle(sf, si, visited, row, bp, live, k + 1, dt, sf[COS], sf[SIN], work.ev)
             log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
             if rec.on:
@@ -255,14 +257,16 @@ def drive(
 def rollout(
     w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray, bp: np.ndarray,
     ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog, steps: int,
-    dt: float,
+    dt: float, worlds: np.ndarray | None = None,
 ) -> None:  # fmt: skip
     """Every robot's episode, in parallel over robots (kernels.set_threads sets how many).
 
+    Robot b runs in row worlds[b] of the world arrays w, discs and targets (default: row b).
     Robots are independent, so each gets the same result whichever thread runs it.
     """
     cells = int(w.wi[:, W_CELLS_X].max(initial=0)), int(w.wi[:, W_CELLS_Y].max(initial=0))
-    args = (w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, *cells)
+    rows = np.arange(st.sf.shape[0]) if worlds is None else np.asarray(worlds, dtype=np.int64)
+    args = (w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, *cells, rows)
     parts = chunks(st.sf.shape[0])
     if len(parts) == 1:
         episodes(*parts[0], *args)
