@@ -8,6 +8,7 @@ from huntgather import load_controller, load_robot, run_batch
 from huntgather.bench import layouts
 from huntgather.kernels.layout import group_wedge
 from huntgather.lazy_episodes import LazyEpisodes
+from huntgather.world import World
 
 
 def test_lazy_episodes_behave_as_a_list():
@@ -37,3 +38,15 @@ def test_group_wedge_is_the_narrowest_around_every_beam():
     assert math.isclose(right % math.tau, deg(160)) and math.isclose(span, deg(40))
     _, span = group_wedge([(0.0, deg(60)), (deg(120), deg(60)), (deg(240), deg(60))])
     assert span > math.pi  # too wide: the kernel tests every object
+
+
+def test_repeated_worlds_run_as_their_copies():
+    """A batch that repeats world objects (packed once, indexed) gives what copies give."""
+    robot, net = load_robot(), load_controller("paper-fig2")
+    a, b = layouts(2)
+    repeated = run_batch([a, b, a, b, a], robot, net, 3.0, [0, 1, 2, 3, 4], record=False)
+    copies = [World(w.config) for w in (a, b, a, b, a)]
+    separate = run_batch(copies, robot, net, 3.0, [0, 1, 2, 3, 4], record=False)
+    assert [e.metrics for e in repeated] == [e.metrics for e in separate]
+    assert [e.events for e in repeated] == [e.events for e in separate]
+    assert [e.world for e in repeated] == [a, b, a, b, a]
