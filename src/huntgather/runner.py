@@ -11,17 +11,16 @@ Set the number of threads with huntgather.kernels.set_threads.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import MutableSequence, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.engine import Event, Simulator, due, schedule
-from huntgather.episode import Episode, metrics_dict
+from huntgather.engine import Simulator, due
+from huntgather.episode import Episode
+from huntgather.fused import ControllerBank, episode_from, fused_episodes, metrics_from
 from huntgather.kernels import constants as k
-from huntgather.kernels import control, rollout
-from huntgather.kernels.constants import EVENT_NAMES
-from huntgather.kernels.layout import State, coverage_grid, new_state
+from huntgather.lazy_episodes import LazyEpisodes
 from huntgather.network import Network
 from huntgather.robot import DT, Robot
 from huntgather.scene import Scene
@@ -29,55 +28,7 @@ from huntgather.sensors import frame, sense_scene
 from huntgather.world import World
 
 F64 = NDArray[np.float64]
-#: What an episode run without recording holds for its logs (empty, shared, read-only).
-_NONE1, _NONE2 = np.empty(0), np.empty((0, 0))
-_NONE1.flags.writeable = _NONE2.flags.writeable = False
-
-
-class ControllerBank:
-    """Networks for a batch, stacked so that one kernel call serves every robot.
-
-    All networks in a bank share recurrence and shape; weights and unit type may differ.
-    """
-
-    def __init__(self, networks: Sequence[Network], robot: Robot) -> None:
-        first = networks[0]
-        for net in networks:
-            if (net.recurrent, net.weights.shape, net.motors.shape) != (
-                first.recurrent,
-                first.weights.shape,
-                first.motors.shape,
-            ):
-                raise ValueError("every network in a batch must have the same shape and units")
-        unknown = [n for n in first.inputs if n not in robot.names]
-        if unknown:
-            raise ValueError(
-                f"controller input {unknown[0]!r} is not a sensor of this robot "
-                f"(its sensors: {', '.join(robot.names)})"
-            )
-        self.index = np.array([robot.names.index(n) for n in first.inputs], dtype=np.int64)
-        self.weights = _stack([n.weights for n in networks])
-        self.bias = _stack([n.bias for n in networks])
-        self.motors = _stack([n.motors for n in networks])
-        self.threshold = np.array([n.threshold for n in networks], dtype=bool)
-        self.recurrent = bool(first.recurrent)
-        self.previous = np.zeros(self.bias.shape)
-        self.arrays = control.Controllers(
-            self.weights, self.bias, self.motors, self.threshold, self.index, self.recurrent
-        )
-
-    def act(self, readings: F64) -> tuple[F64, F64]:
-        """Unit outputs (B, U) and motor commands (B, 2) for sensor readings (B, S)."""
-        return control.act_batch(self.arrays, np.ascontiguousarray(readings), self.previous)
-
-
-def _stack(arrays: list[F64]) -> F64:
-    """Stack per-network arrays (cheaply when the batch repeats one network) into a new,
-    writable array: the kernels are compiled for writable arrays, and a read-only one would
-    need a second compilation."""
-    if all(a is arrays[0] for a in arrays):
-        return np.repeat(np.asarray(arrays[0], dtype=float)[None], len(arrays), axis=0)
-    return np.stack(arrays).astype(float, copy=False)
+__all__ = ["ControllerBank", "fusable", "run", "run_batch", "run_layouts", "sense"]
 
 
 def fusable(worlds: Sequence[World], robot: Robot) -> bool:
@@ -94,11 +45,12 @@ def run_batch(
     seeds: Sequence[int],
     record: bool = True,
     fused: bool | None = None,
-) -> list[Episode]:
+) -> MutableSequence[Episode]:
     """Run one robot per world, each with its own seed, all stepped together.
 
     World i with seed i gives the same episode whichever other worlds share the batch, and
-    whichever path runs it.
+    whichever path runs it. The result behaves as a list; the fused path's is a LazyEpisodes,
+    which builds each Episode when first looked at and gives metrics without building any.
 
     Args:
         fused: True to require the fused kernel, False to step the Simulator, None (default)
@@ -109,7 +61,8 @@ def run_batch(
     nets = [controllers] * len(worlds) if isinstance(controllers, Network) else list(controllers)
     if len(nets) != len(worlds):
         raise ValueError(f"one controller per world is needed: {len(nets)} for {len(worlds)}")
-    can = fusable(worlds, robot)
+    distinct = list({id(w): w for w in worlds}.values())  # batches often repeat a few worlds
+    can = fusable(distinct, robot)
     if fused and not can:
         raise ValueError("noisy sensors and on_gather: replace need the stepwise engine")
     steps = round(seconds / DT)
@@ -117,8 +70,9 @@ def run_batch(
         rngs = [np.random.default_rng(int(s)) for s in seeds]
         concrete = [w.populate(g) for w, g in zip(worlds, rngs, strict=True)]
         return _stepwise(concrete, robot, nets, steps, seeds, record, rngs)
+    abstract = {id(w) for w in distinct if not w.concrete}
     concrete = [
-        w if w.concrete else w.populate(np.random.default_rng(int(s)))
+        w.populate(np.random.default_rng(int(s))) if id(w) in abstract else w
         for w, s in zip(worlds, seeds, strict=True)
     ]
     return _fused(concrete, robot, nets, steps, seeds, record)
@@ -132,124 +86,32 @@ def _fused(
     seeds: Sequence[int],
     record: bool,
     cap: int | None = None,
-) -> list[Episode]:
-    """Whole episodes in the fused kernel; robots with more events than cap run again."""
-    scene = Scene.from_worlds(concrete)
-    bank = ControllerBank(nets, robot)
-    body = robot.body_table(DT)
-    pose = np.array([w.start for w in concrete], dtype=float)
-    front = np.stack(robot.front(pose), 1)
-    st = new_state(pose, scene.targets.on, front, coverage_grid(scene))
-    rates = [s.rate_hz for s in robot.config.sensors]
-    due_sensors = np.ascontiguousarray(np.stack([schedule(steps, r) for r in rates], axis=1))
-    timing = rollout.Schedule(
-        due_sensors, due_sensors.any(axis=1), schedule(steps, robot.config.controller_rate_hz)
-    )
-    b, s, u = scene.size, robot.n_sensors, bank.bias.shape[1]
-    rec = rollout.new_record(record, b, steps, s, u)
-    cap = 16 + steps // 64 if cap is None else cap
-    log = rollout.new_events(b, cap)
-    rollout.rollout(
-        scene.arrays,
-        scene.discs.arrays,
-        scene.targets.arrays,
-        robot.sensor_table,
-        body,
-        bank.arrays,
-        timing,
-        st,
-        rec,
-        log,
-        steps,
-        DT,
-    )
-    over = np.flatnonzero(log.count > cap)
-    again: dict[int, Episode] = {}
-    if over.size:
-        redo = _fused(
-            [concrete[i] for i in over],
-            robot,
-            [nets[i] for i in over],
-            steps,
-            [seeds[i] for i in over],
-            record,
-            int(log.count.max()),
-        )
-        again = dict(zip(over.tolist(), redo, strict=True))
-    end_step = st.si[:, k.END_STEP]
-    last = steps if np.any(end_step < 0) else int(end_step.max(initial=0))
-    episodes, finals = [], _finals(scene, st)
-    for i, (count, ended) in enumerate(zip(log.count.tolist(), end_step.tolist(), strict=True)):
-        if i in again:
-            episodes.append(again[i])
-            continue
-        end = ended if ended >= 0 else last
-        events = [
-            Event(round(step * DT, 9), EVENT_NAMES[kind], x, y, index)
-            for kind, step, index, (x, y) in zip(
-                log.kind[i, :count].tolist(),
-                log.step[i, :count].tolist(),
-                log.index[i, :count].tolist(),
-                log.xy[i, :count].tolist(),
-                strict=True,
-            )
-        ]
-        logs = None
-        if record:
-            logs = (rec.poses[i, : end + 1], rec.readings[i, :end], rec.outputs[i, :end])
-            logs += (rec.motors[i, :end], rec.rest[i, :end])
-        episodes.append(_episode(concrete[i], finals, i, end, events, logs, seeds[i], nets[i]))
-    return episodes
+) -> LazyEpisodes:
+    """Whole episodes of concrete worlds in the fused kernel (see fused.fused_episodes)."""
+    scene, rows = Scene.distinct(concrete)
+    return fused_episodes(scene, concrete.__getitem__, robot, nets, steps, seeds, record, cap, rows)
 
 
-def _finals(scene: Scene, st: State) -> tuple[list, list, list]:
-    """The final state rows and world facts of a batch as Python lists (quick to index)."""
-    return st.sf.tolist(), st.si.tolist(), scene.arrays.wi.tolist()
-
-
-def _episode(
+def run_layouts(
     world: World,
-    finals: tuple[list, list, list],
-    i: int,
-    end: int,
-    events: list[Event],
-    logs: tuple[F64, ...] | None,
-    seed: int,
-    net: Network,
-) -> Episode:
-    """Episode i of a batch from the final state (see _finals).
+    placed: NDArray[np.float64],
+    robot: Robot,
+    controller: Network,
+    seconds: float,
+    seeds: Sequence[int],
+) -> LazyEpisodes:
+    """run_batch of one random-disc world laid out by seeds, from its layouts' arrays.
 
-    logs: poses, readings, outputs, motors and rest times, or None when not recorded.
+    placed (B, n, 3) holds each seed's random discs, then targets (world.random_discs); the
+    episodes are those run_batch gives for the same seeds, without recording, but no World
+    object is made until an episode is looked at. The robot must be fusable.
     """
-    sf, si, wi = finals[0][i], finals[1][i], finals[2][i]
-    metrics = metrics_dict(
-        end * DT,
-        si[k.GATHERED],
-        wi[k.W_TARGETS],
-        sf[k.FIRST_GATHER],
-        si[k.COLLISIONS],
-        sf[k.CONTACT],
-        sf[k.DIST],
-        si[k.VISITED] / (wi[k.W_CELLS_X] * wi[k.W_CELLS_Y]),
-        sf[k.STALL],
-    )
-    if logs is None:
-        poses, readings, outputs, motors, rest = _NONE2, _NONE2, _NONE2, _NONE2, _NONE1
-    else:
-        poses, readings, outputs, motors, rest = (np.array(a) for a in logs)
-    return Episode(
-        world=world,
-        times=np.arange(end + 1) * DT,
-        poses=poses,
-        readings=readings,
-        outputs=outputs,
-        motors=motors,
-        rest_time=rest,
-        events=events,
-        metrics=metrics,
-        seed=int(seed),
-        controller=net.name,
-    )
+    scene = Scene.from_layouts(world, placed)
+    nets = [controller] * len(seeds)
+    return fused_episodes(
+        scene, lambda i: world.with_discs(placed[i]), robot, nets, round(seconds / DT), seeds,
+        False,
+    )  # fmt: skip
 
 
 def _stepwise(
@@ -289,15 +151,17 @@ def _stepwise(
             resting[n] = sim.rest_time
         if sim.done.all():
             break
-    episodes, finals = [], _finals(scene, sim.state)
+    episodes = []
+    sf, si, wi = sim.state.sf.tolist(), sim.state.si.tolist(), scene.arrays.wi.tolist()
     for i in range(b):
         end = int(sim.state.si[i, k.END_STEP]) if sim.done[i] else last
         logs = None
         if record:
             logs = (poses[: end + 1, i], readings[:end, i], outputs[:end, i])
             logs += (motors_log[:end, i], resting[:end, i])
+        metrics = metrics_from(sf[i], si[i], wi[i], end)
         episodes.append(
-            _episode(concrete[i], finals, i, end, sim.events[i], logs, seeds[i], nets[i])
+            episode_from(concrete[i], metrics, end, sim.events[i], logs, seeds[i], nets[i])
         )
     return episodes
 

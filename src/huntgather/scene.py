@@ -66,6 +66,11 @@ class Scene:
         """Static geometry and world rules as the compiled kernels take them."""
         return world_arrays(self)
 
+    @cached_property
+    def starts(self) -> F64:
+        """Start poses (x, y, heading), (B, 3)."""
+        return np.array([w.start for w in self.worlds], dtype=float).reshape(-1, 3)
+
     @property
     def size(self) -> int:
         """Number of worlds in the batch."""
@@ -77,6 +82,14 @@ class Scene:
 
         A world that appears several times (the same object) is packed once and repeated.
         """
+        scene, rows = cls.distinct(worlds)
+        if scene.size == len(worlds):
+            return scene
+        return scene._repeat(rows, worlds)
+
+    @classmethod
+    def distinct(cls, worlds: Sequence[World]) -> tuple[Scene, NDArray[np.intp]]:
+        """The scene of the distinct worlds (objects) among worlds, and the row of each."""
         if not worlds:
             raise ValueError("a scene needs at least one world")
         first: dict[int, int] = {}
@@ -88,11 +101,38 @@ class Scene:
                 first[id(w)] = len(unique)
                 unique.append(w)
         if len(unique) == len(worlds):
-            return cls._stack(list(worlds))
-        return cls._stack(unique)._repeat(np.array([first[id(w)] for w in worlds]), worlds)
+            return cls._stack(list(worlds)), np.arange(len(worlds))
+        return cls._stack(unique), np.array([first[id(w)] for w in worlds])
+
+    @classmethod
+    def from_layouts(cls, world: World, placed: F64) -> Scene:
+        """The scene of a random-disc world laid out B times, without making the B worlds.
+
+        placed (B, n, 3): each layout's random disc obstacles, then targets, as x, y, radius
+        (world.random_discs). The arrays equal those of
+        ``from_worlds([world.with_discs(p) for p in placed])``; `worlds` holds the world's
+        fixed part (its objects without the random ones) for every layout.
+        """
+        spec = world.config.random
+        if spec is None or spec.polygons:
+            raise ValueError("from_layouts takes a world of random discs and targets")
+        fixed = world.with_discs(np.zeros((0, 3)))
+        b = len(placed)
+        base = cls._stack([fixed])._repeat(np.zeros(b, dtype=np.intp), [fixed] * b)
+        n_obs = spec.obstacles
+        discs = _append_static(base.discs, placed[:, :n_obs])
+        targets = _append_static(base.targets, placed[:, n_obs:])
+        fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)}
+        out = Scene(**(fields | {"discs": discs, "targets": targets}))
+        out.__dict__["starts"] = base.starts
+        return out
 
     def _repeat(self, rows: NDArray[np.intp], worlds: Sequence[World]) -> Scene:
-        """The scene whose world i is this scene's world rows[i]."""
+        """The scene whose world i is this scene's world rows[i].
+
+        The kernels' arrays and the start poses are packed for the distinct worlds only and
+        repeated too, which keeps large batches of a few layouts quick to set up.
+        """
         fields = {
             f.name: getattr(self, f.name)[rows]
             for f in dataclasses.fields(self)
@@ -102,7 +142,11 @@ class Scene:
             DiscArrays(*(getattr(d, f.name)[rows] for f in dataclasses.fields(d)))
             for d in (self.discs, self.targets)
         )
-        return Scene(worlds=tuple(worlds), discs=discs, targets=targets, **fields)
+        out = Scene(worlds=tuple(worlds), discs=discs, targets=targets, **fields)
+        # cached_property stores in the instance dict, which a frozen dataclass allows.
+        out.__dict__["arrays"] = WorldArrays(*(a[rows] for a in self.arrays))
+        out.__dict__["starts"] = self.starts[rows]
+        return out
 
     @classmethod
     def _stack(cls, worlds: list[World]) -> Scene:
@@ -162,6 +206,29 @@ def _polygon_arrays(polys: list[list[PolygonObstacle]]):
             pv[b, i, : len(pts)] = True
             pon[b, i] = True
     return px, py, pv, pon
+
+
+def _append_static(d: DiscArrays, placed: F64) -> DiscArrays:
+    """Discs d (the same in every world) followed by static discs placed (B, n, 3) per world,
+    padded as disc_arrays pads them."""
+    b, n = placed.shape[:2]
+    real = int(d.on[0].sum())
+    total = max(1, real + n)
+
+    def grow(a: np.ndarray, fill: float) -> np.ndarray:
+        out = np.full((b, total, *a.shape[2:]), fill, dtype=a.dtype)
+        out[:, :real] = a[:, :real]
+        return out
+
+    x0, y0, r, on = grow(d.x0, 0.0), grow(d.y0, 0.0), grow(d.r, 1.0), grow(d.on, False)
+    x0[:, real : real + n], y0[:, real : real + n] = placed[..., 0], placed[..., 1]
+    r[:, real : real + n], on[:, real : real + n] = placed[..., 2], True
+    wp = grow(d.wp, 0.0)
+    wp[:, real : real + n] = np.stack([x0, y0], axis=-1)[:, real : real + n, None, :]
+    return DiscArrays(
+        x0, y0, r, on, grow(d.kind, STATIC), grow(d.vx, 0.0), grow(d.vy, 0.0), wp,
+        grow(d.wp_cum, 0.0), grow(d.speed, 0.0),
+    )  # fmt: skip
 
 
 def disc_arrays(per_world: Sequence[Sequence]) -> DiscArrays:

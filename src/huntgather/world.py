@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from huntgather.config import (
     DiscObstacle,
@@ -20,10 +21,15 @@ from huntgather.config import (
     load_world_config,
 )
 from huntgather.geometry import point_segment_distance
+from huntgather.kernels import placer
 
 #: Radius of the robot's body used to keep random objects clear of the start pose.
 START_CLEARANCE_RADIUS = 0.25
 MAX_PLACEMENT_TRIES = 2000
+#: Draws handed to the compiled placer at first (a layout of 16 objects takes about 400).
+_FIRST_DRAWS = 2048
+#: Draws per seed for many layouts at once (most need fewer; the rest get more one by one).
+_BATCH_DRAWS = 1024
 
 
 class PlacementError(ValueError):
@@ -62,14 +68,33 @@ class World:
         return r is None or (r.obstacles == 0 and r.targets == 0)
 
     def populate(self, rng: np.random.Generator) -> World:
-        """Place the random objects this world asks for, drawing from rng."""
+        """Place the random objects this world asks for, drawing from rng.
+
+        Disc obstacles and targets are placed by the compiled placer (`random_discs`), which
+        gives the Python placer's layouts; random polygons by the Python placer.
+        """
         if self.concrete:
             return self
-        placer = _Placer(self.config, rng)
         spec = self.config.random
         assert spec is not None
-        obstacles = [placer.obstacle(spec) for _ in range(spec.obstacles)]
-        targets = [placer.target(spec) for _ in range(spec.targets)]
+        if not spec.polygons and isinstance(rng, np.random.Generator):
+            return self.with_discs(random_discs(self.config, rng))
+        sampler = _Placer(self.config, rng)
+        obstacles = [sampler.obstacle(spec) for _ in range(spec.obstacles)]
+        targets = [sampler.target(spec) for _ in range(spec.targets)]
+        return self._with(obstacles, targets)
+
+    def with_discs(self, placed: NDArray[np.float64]) -> World:
+        """This world with its random disc obstacles, then targets, at placed (n, 3): x, y, r."""
+        spec = self.config.random
+        assert spec is not None
+        rows = placed.tolist()
+        obstacles = [DiscObstacle(shape="disc", x=x, y=y, radius=r) for x, y, r in rows]
+        targets = [TargetConfig(x=x, y=y, radius=r) for x, y, r in rows[spec.obstacles :]]
+        return self._with(obstacles[: spec.obstacles], targets)
+
+    def _with(self, obstacles: list, targets: list[TargetConfig]) -> World:
+        """This world with random objects added after its fixed ones."""
         cfg = self.config.model_copy(
             update={
                 "obstacles": [*self.config.obstacles, *obstacles],
@@ -94,6 +119,88 @@ def load_world(source: str | os.PathLike[str] | Mapping[str, Any] | World) -> Wo
     if isinstance(source, World):
         return source
     return World(load_world_config(source))
+
+
+def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float64]:
+    """Centres and radii (n, 3) of a world's random disc obstacles, then its random targets.
+
+    The compiled placer (kernels.placer) works on draws made beforehand; rng is then left just
+    past the draws the layout used, as the Python placer would leave it.
+
+    Raises:
+        PlacementError: as the Python placer would, with the same message.
+    """
+    spec = cfg.random
+    assert spec is not None
+    out = np.zeros((spec.obstacles + spec.targets, 3))
+    state = rng.bit_generator.state
+    outcome, used, obj = _place(cfg, rng, rng.random(_FIRST_DRAWS), out)
+    rng.bit_generator.state = state
+    rng.random(used)
+    radius = float(out[obj, 2]) if obj >= 0 else 0.0
+    if outcome == placer.TOO_BIG:
+        raise PlacementError(f"a disc of radius {radius} m does not fit in the arena")
+    if outcome == placer.NO_ROOM:
+        raise PlacementError(_no_room(radius))
+    return out
+
+
+def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, NDArray]:
+    """`random_discs` for the generators default_rng(seed) of many seeds, at once.
+
+    Returns the layouts (B, n, 3) and whether each seed's fits (B,); a seed's layout is the one
+    World.populate(np.random.default_rng(seed)) makes. The generators are thrown away after,
+    so their draws need not be rewound.
+    """
+    spec = cfg.random
+    assert spec is not None
+    if not seeds:
+        return np.zeros((0, spec.obstacles + spec.targets, 3)), np.zeros(0, dtype=bool)
+    rngs = [np.random.default_rng(s) for s in seeds]
+    draws = np.stack([g.random(_BATCH_DRAWS) for g in rngs]).reshape(len(seeds), _BATCH_DRAWS)
+    out = np.zeros((len(seeds), spec.obstacles + spec.targets, 3))
+    result = np.zeros((len(seeds), 3), dtype=np.int64)
+    fixed, segs, args = _placer_args(cfg, rngs[0])
+    placer.place(draws, *args[:2], fixed, segs, *args[2:], out, result)
+    outcome = result[:, 0]
+    for b in np.flatnonzero(outcome == placer.MORE_DRAWS).tolist():
+        more = np.concatenate([draws[b], rngs[b].random(_FIRST_DRAWS)])
+        outcome[b] = _place(cfg, rngs[b], more, out[b])[0]
+    return out, outcome == placer.PLACED
+
+
+def _placer_args(cfg: WorldConfig, rng: np.random.Generator) -> tuple[NDArray, NDArray, tuple]:
+    """The fixed discs, segments and the scalar arguments of the compiled placer."""
+    spec = cfg.random
+    assert spec is not None
+    base = _Placer(cfg, rng)  # for what it takes from cfg; it draws nothing
+    fixed = np.array(base.taken, dtype=float).reshape(-1, 3)
+    segs = np.array(base.segments, dtype=float).reshape(-1, 4)
+    lo, hi = spec.obstacle_radius
+    args = (float(cfg.arena.width), float(cfg.arena.height), spec.obstacles, float(lo))
+    args += (float(hi), spec.targets, float(spec.target_radius), float(spec.clearance))
+    return fixed, segs, (*args, MAX_PLACEMENT_TRIES)
+
+
+def _place(
+    cfg: WorldConfig, rng: np.random.Generator, draws: NDArray, out: NDArray
+) -> tuple[int, int, int]:
+    """Run the compiled placer, drawing more from rng as long as it asks for more."""
+    fixed, segs, args = _placer_args(cfg, rng)
+    result = np.zeros((1, 3), dtype=np.int64)
+    while True:
+        placer.place(draws[None], *args[:2], fixed, segs, *args[2:], out[None], result)
+        outcome, used, obj = result[0].tolist()
+        if outcome != placer.MORE_DRAWS:
+            return outcome, used, obj
+        draws = np.concatenate([draws, rng.random(draws.size)])
+
+
+def _no_room(radius: float) -> str:
+    return (
+        f"could not place a disc of radius {radius} m without overlaps after "
+        f"{MAX_PLACEMENT_TRIES} tries; ask for fewer or smaller random objects"
+    )
 
 
 class _Placer:
@@ -135,10 +242,7 @@ class _Placer:
             ):
                 self.taken.append((x, y, radius))
                 return x, y
-        raise PlacementError(
-            f"could not place a disc of radius {radius} m without overlaps after "
-            f"{MAX_PLACEMENT_TRIES} tries; ask for fewer or smaller random objects"
-        )
+        raise PlacementError(_no_room(radius))
 
     def obstacle(self, spec: RandomConfig) -> DiscObstacle | PolygonObstacle:
         """One random obstacle: a disc, or (if asked for) sometimes a convex polygon."""

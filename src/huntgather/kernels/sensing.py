@@ -11,18 +11,24 @@ distance 0 (reads 1); target sensors see only present targets and are not occlud
 Every search takes a cutoff: objects that cannot come closer than it are skipped. Readings use
 the sensor's range (anything further reads 0 anyway); raw distances use infinity. Sensors that
 share a mount point, kind and range (the usual left and right pair) share one list of the
-objects close enough to matter, made in a first, branch-free pass over the world's objects.
+objects close enough to matter, made in a first, branch-free pass over the world's objects
+(segments wholly beyond an edge line of the group's wedge are left out too).
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from huntgather.kernels.constants import (
     OBSTACLE,
     PRESENCE,
+    S_GLX,
+    S_GLY,
+    S_GRX,
+    S_GRY,
     S_KIND,
     S_LX,
     S_LY,
@@ -32,6 +38,7 @@ from huntgather.kernels.constants import (
     S_RANGE,
     S_RX,
     S_RY,
+    S_SLACK,
     W_DISCS,
     W_POLYS,
     W_SEGS,
@@ -152,43 +159,59 @@ def buried(px: float, py: float, row: WorldRow) -> bool:
     return False
 
 
+class Wedge(NamedTuple):
+    """A sensor group's wedge in the world frame: apex p, right and left edge vectors, slack."""
+
+    px: float
+    py: float
+    rx: float
+    ry: float
+    lx: float
+    ly: float
+    slack: float
+
+
 @helper
 def near_discs(
-    px: float, py: float, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int,
-    out: np.ndarray,
-) -> int:  # fmt: skip
-    """Indices (into out) of the first n discs that may come within cut of p; how many."""
+    g: Wedge, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int, out: np.ndarray
+) -> int:
+    """Indices (into out) of the first n discs that may come within cut of the group's apex;
+    how many. (A test against the group's wedge here costs more than it saves.)"""
     m = 0
     for j in range(n):
-        ox, oy, lim = xs[j] - px, ys[j] - py, cut + rs[j]
+        ox, oy, lim = xs[j] - g.px, ys[j] - g.py, cut + rs[j]
         out[m] = j
         m += ox * ox + oy * oy <= lim * lim
     return m
 
 
 @inlined
-def near_targets(px: float, py: float, cut: float, row: WorldRow, out: np.ndarray) -> int:
-    """Indices (into out) of the present targets that may come within cut of p; how many."""
+def near_targets(g: Wedge, cut: float, row: WorldRow, out: np.ndarray) -> int:
+    """Indices (into out) of the present targets that may come within cut of the group's apex;
+    how many."""
     m = 0
     for j in range(row.wi[W_TARGETS]):
-        ox, oy, lim = row.txs[j] - px, row.tys[j] - py, cut + row.tr[j]
+        ox, oy, lim = row.txs[j] - g.px, row.tys[j] - g.py, cut + row.tr[j]
         out[m] = j
         m += (ox * ox + oy * oy <= lim * lim) & row.present[j]
     return m
 
 
 @helper
-def near_segments(
-    px: float, py: float, cut: float, seg: np.ndarray, n: int, out: np.ndarray
-) -> int:
-    """Indices (into out) of the first n segments whose bounding boxes come within cut of p."""
+def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray) -> int:
+    """Indices (into out) of the first n segments whose bounding boxes come within cut of the
+    group's apex, and which do not lie wholly beyond one edge line of its wedge."""
     m = 0
-    for g in range(n):
-        ax, ay, bx, by = seg[g, 0], seg[g, 1], seg[g, 2], seg[g, 3]
-        far = max(ax, bx) < px - cut or min(ax, bx) > px + cut
-        far = far or max(ay, by) < py - cut or min(ay, by) > py + cut
-        out[m] = g
-        m += not far
+    px, py, slack = g.px, g.py, g.slack
+    for i in range(n):
+        ax, ay, bx, by = seg[i, 0], seg[i, 1], seg[i, 2], seg[i, 3]
+        far = (max(ax, bx) < px - cut) | (min(ax, bx) > px + cut)
+        far = far | (max(ay, by) < py - cut) | (min(ay, by) > py + cut)
+        qx, qy, ex, ey = ax - px, ay - py, bx - px, by - py
+        right = max(g.rx * qy - g.ry * qx, g.rx * ey - g.ry * ex) < -slack
+        left = min(g.lx * qy - g.ly * qx, g.lx * ey - g.ly * ex) > slack
+        out[m] = i
+        m += not (far | right | left)
     return m
 
 
@@ -218,12 +241,17 @@ def sense_robot(
         kind, cut = sens[k, S_KIND], cuts[k]
         if not (px == last_x and py == last_y and kind == last_kind and cut == last_cut):
             last_x, last_y, last_kind, last_cut = px, py, kind, cut
+            g = Wedge(
+                px, py, c * sens[k, S_GRX] - s * sens[k, S_GRY],
+                s * sens[k, S_GRX] + c * sens[k, S_GRY], c * sens[k, S_GLX] - s * sens[k, S_GLY],
+                s * sens[k, S_GLX] + c * sens[k, S_GLY], sens[k, S_SLACK],
+            )  # fmt: skip
             if kind == OBSTACLE:
                 inside = buried(px, py, row)
-                n_d = near_discs(px, py, cut, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d)
-                n_s = near_segments(px, py, cut, row.seg, row.wi[W_SEGS], near_s)
+                n_d = near_discs(g, cut, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d)
+                n_s = near_segments(g, cut, row.seg, row.wi[W_SEGS], near_s)
             else:
-                n_d = near_targets(px, py, cut, row, near_d)
+                n_d = near_targets(g, cut, row, near_d)
         best = INF
         if kind == OBSTACLE:
             if inside:
