@@ -5,7 +5,16 @@ pydantic model; anything wrong raises :class:`ConfigError` with a one-line messa
 naming the file, the field and what was expected.
 """
 
-from huntgather.config.base import (
+from huntgather.config.base import ConfigModel, read_yaml, validate
+from huntgather.config.controller import (
+    DEFAULT_INPUTS,
+    SCHEMA_VERSION,
+    ControllerConfig,
+    controller_to_yaml,
+    dump_controller_config,
+    load_controller_config,
+)
+from huntgather.config.errors import (
     DID_YOU_MEAN,
     DUPLICATE_KEY,
     MAPPING_SOURCE,
@@ -17,18 +26,7 @@ from huntgather.config.base import (
     NOT_YAML,
     UNKNOWN_KEY,
     ConfigError,
-    ConfigModel,
     FieldProblem,
-    read_yaml,
-    validate,
-)
-from huntgather.config.controller import (
-    DEFAULT_INPUTS,
-    SCHEMA_VERSION,
-    ControllerConfig,
-    controller_to_yaml,
-    dump_controller_config,
-    load_controller_config,
 )
 from huntgather.config.robot import (
     DEFAULT_SENSORS,

@@ -1,7 +1,7 @@
 """Reading and validating the YAML files a user writes.
 
 Everything that goes wrong while loading a configuration surfaces as one
-:class:`ConfigError` (from ``huntgather.config.errors``, re-exported here), whose message
+:class:`ConfigError` (``huntgather.config.errors``), whose message
 is a single line naming the file, the field and what was expected, e.g.::
 
     worlds/x.yaml: obstacles[2].radius: expected a number > 0, got -1
@@ -20,36 +20,20 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from huntgather.config.errors import (
-    DID_YOU_MEAN,
     DUPLICATE_KEY,
     MAPPING_SOURCE,
-    MISSING_FIELD,
     NO_SUCH_FILE,
     NOT_A_FILE,
     NOT_A_MAPPING,
     NOT_READABLE,
     NOT_YAML,
-    UNKNOWN_KEY,
     ConfigError,
-    FieldProblem,
     kind_of,
 )
 from huntgather.config.explain import explain
 
 __all__ = [
-    "DID_YOU_MEAN",
-    "DUPLICATE_KEY",
-    "MAPPING_SOURCE",
-    "MISSING_FIELD",
-    "NOT_A_FILE",
-    "NOT_A_MAPPING",
-    "NOT_READABLE",
-    "NOT_YAML",
-    "NO_SUCH_FILE",
-    "UNKNOWN_KEY",
-    "ConfigError",
     "ConfigModel",
-    "FieldProblem",
     "NonNegativeNumber",
     "Number",
     "Point",

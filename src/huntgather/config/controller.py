@@ -19,13 +19,12 @@ import yaml
 from pydantic import BeforeValidator, Field, field_validator, model_validator
 
 from huntgather.config.base import (
-    MISSING_FIELD,
     ConfigModel,
-    FieldProblem,
     Number,
     read_yaml,
     validate,
 )
+from huntgather.config.errors import MISSING_FIELD, FieldProblem
 
 __all__ = [
     "DEFAULT_INPUTS",

@@ -16,13 +16,13 @@ from pydantic import Field, model_validator
 
 from huntgather.config.base import (
     ConfigModel,
-    FieldProblem,
     Number,
     Point,
     PositiveNumber,
     read_yaml,
     validate,
 )
+from huntgather.config.errors import FieldProblem
 
 __all__ = [
     "DEFAULT_SENSORS",

@@ -19,7 +19,6 @@ from pydantic import ConfigDict, Field, field_validator, model_validator
 
 from huntgather.config.base import (
     ConfigModel,
-    FieldProblem,
     NonNegativeNumber,
     Number,
     Point,
@@ -27,6 +26,7 @@ from huntgather.config.base import (
     read_yaml,
     validate,
 )
+from huntgather.config.errors import FieldProblem
 
 __all__ = [
     "ArenaConfig",
