@@ -256,11 +256,32 @@ def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
                 rows,
             ),
             "",
+            _summary(curves, bar),
+            "",
             _ppo_note(s, curves),
         ]
     )
     metrics = {"bar": bar, "curves": curves}
     return body, ["experience.png"], metrics
+
+
+def _summary(curves: dict, bar: float) -> str:
+    """One sentence per method: its mean best score, the experience it took, and the bar."""
+    parts = []
+    for name, runs in curves.items():
+        bests = [max(curve, key=lambda c: c["score"]) for curve in runs]
+        hits = [h for h in (_reached(curve, bar) for curve in runs) if h is not None]
+        reached = (
+            f"reached the bar in {len(hits)} of {len(runs)} seeds (first after "
+            f"{min(h['steps'] for h in hits):,.0f} steps)"
+            if hits
+            else f"did not reach the bar in any of {len(runs)} seeds"
+        )
+        parts.append(
+            f"{name}: best score {np.mean([b['score'] for b in bests]):.2f} on average, after "
+            f"{np.mean([b['steps'] for b in bests]):,.0f} steps; {reached}."
+        )
+    return "**What the runs show.** " + " ".join(parts)
 
 
 def _ppo_note(s: Settings, curves: dict) -> str:
