@@ -92,6 +92,13 @@ def test_replay_with_recorded_rule_is_exact(taught, tmp_path, cli) -> None:
     assert np.array_equal(replayed.weights, original.weights)
 
 
+def test_replay_several_passes_skips_the_check_and_says_so(taught, cli) -> None:
+    (recording,) = taught.glob("teaching-*.jsonl")
+    code, out, _ = cli(["replay", str(recording), "--passes", "3"])
+    assert code == 0
+    assert "3 passes" in out and "no exactness check" in out
+
+
 def test_replay_with_another_eta_skips_the_check(taught, cli) -> None:
     (recording,) = taught.glob("teaching-*.jsonl")
     code, out, _ = cli(["replay", str(recording), "--eta", "0.01"])
@@ -204,6 +211,7 @@ def test_replay_bad_recording_is_one_line(case, taught, tmp_path, cli) -> None:
         (["--rule", "perceptrn"], "did you mean 'perceptron'"),
         (["--eta", "nan"], "--eta must be a finite number > 0"),
         (["--eta", "0"], "--eta must be a finite number > 0"),
+        (["--passes", "0"], "--passes must be at least 1"),
     ],
 )
 def test_replay_bad_options_are_one_line(extra, expected, taught, cli) -> None:

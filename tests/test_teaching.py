@@ -111,6 +111,31 @@ def test_a_recording_replays_to_the_recorded_weights_exactly(tmp_path, rule, uni
     assert not np.array_equal(other.network.weights, s.network.weights)
 
 
+def test_replaying_several_passes_is_scikit_learns_sgd_over_the_samples_in_turn(tmp_path):
+    from sklearn.linear_model import SGDRegressor
+
+    path = tmp_path / "session.jsonl"
+    world = hg.load_world("worlds/paper-arena.yaml")
+    teach(world, ROBOT, blank("linear"), Demonstrator(ROBOT), "widrow-hoff", 0.02, 300, record=path)
+    rec = load_recording(path)
+    three = replay(rec, passes=3)
+    assert len(three.errors) == 3 * len(rec) and len(three.weights) == 3 * len(rec) + 1
+    np.testing.assert_array_equal(three.weights[: len(rec) + 1], replay(rec).weights)
+    # SGDRegressor.partial_fit starts from zeros, as this session did.
+    assert not np.any(rec.header["initial_weights"]) and not np.any(rec.header["initial_bias"])
+    for unit in range(2):
+        sgd = SGDRegressor(
+            loss="squared_error", penalty=None, learning_rate="constant", eta0=0.02, shuffle=False
+        )
+        for _ in range(3):
+            for x, z in zip(rec.x, rec.zeta[:, unit], strict=True):
+                sgd.partial_fit(x[None], [z])
+        np.testing.assert_allclose(three.network.weights[unit], sgd.coef_, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(three.network.bias[unit], sgd.intercept_[0], rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match="passes must be a whole number >= 1"):
+        replay(rec, passes=0)
+
+
 def test_a_teaching_session_killed_midway_leaves_a_loadable_recording(tmp_path):
     path = tmp_path / "killed.jsonl"
     script = (  # noqa: UP031 - the script's own braces make str.format awkward

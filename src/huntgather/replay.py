@@ -1,5 +1,6 @@
 """Re-learning from a recording without the simulator, so one demonstration can be compared
-across rules and learning rates (and checked: the same rule and rate give the same weights)."""
+across rules, learning rates and numbers of passes (and checked: the same rule and rate, in one
+pass, give the same weights)."""
 
 from __future__ import annotations
 
@@ -51,13 +52,17 @@ def template(recording: Recording, rule: str) -> Network:
     )
 
 
-def replay(recording: Recording, rule: str | None = None, eta: float | None = None) -> Replay:
+def replay(
+    recording: Recording, rule: str | None = None, eta: float | None = None, passes: int = 1
+) -> Replay:
     """Apply a rule online to a recording's samples, in order, from its initial weights.
 
     Args:
         recording: a loaded teaching recording.
         rule: "widrow-hoff", "perceptron" or "perceptron-literal"; default: the recorded one.
         eta: learning rate (> 0); default: the recorded one.
+        passes: how many times to go through the samples (epochs), in the same order each time;
+            the session itself made one.
     """
     rule = recording.header["rule"] if rule is None else rule
     eta = float(recording.header["eta"]) if eta is None else eta
@@ -65,6 +70,8 @@ def replay(recording: Recording, rule: str | None = None, eta: float | None = No
         raise ValueError(f"unknown rule {rule!r}; known rules: {', '.join(RULES)}")
     if not np.isfinite(eta) or eta <= 0:
         raise ValueError(f"eta must be a finite number > 0, got {eta}")
+    if isinstance(passes, bool) or not isinstance(passes, int) or passes < 1:
+        raise ValueError(f"passes must be a whole number >= 1, got {passes!r}")
     start = template(recording, rule)
     units, variant = RULES[rule]
     if units == "linear":
@@ -73,7 +80,8 @@ def replay(recording: Recording, rule: str | None = None, eta: float | None = No
         learner = Perceptron(eta=eta, init=start, mask=start.mask, rule=variant)
     weights, bias = [start.weights.copy()], [start.bias.copy()]
     learner.partial_fit(np.zeros((0, start.weights.shape[1])), np.zeros((0, start.n_units)))
-    for x, z in zip(recording.x, recording.zeta, strict=True):
+    xs, zs = np.tile(recording.x, (passes, 1)), np.tile(recording.zeta, (passes, 1))
+    for x, z in zip(xs, zs, strict=True):
         learner.partial_fit(x[None], z[None])
         weights.append(learner.coef_.copy())
         bias.append(learner.intercept_.copy())

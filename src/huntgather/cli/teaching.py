@@ -209,6 +209,9 @@ def replay_command(
     eta: Annotated[
         float | None, typer.Option("--eta", help="Learning rate; default: the recorded one.")
     ] = None,
+    passes: Annotated[
+        int, typer.Option("--passes", help="Times through the samples (epochs); the session: 1.")
+    ] = 1,
     out: Annotated[
         Path | None,
         typer.Option("--out", help="Write DIR/controller.yaml and DIR/learning.png here."),
@@ -216,7 +219,8 @@ def replay_command(
 ) -> None:
     """Re-learn a recorded session; with the recorded rule and eta, check the weights match.
 
-    Exit status 1 if the recorded rule and eta do not reproduce the recorded weights exactly.
+    Exit status 1 if the recorded rule and eta, in one pass, do not reproduce the recorded
+    weights exactly.
     """
     from huntgather.config import dump_controller_config
     from huntgather.plots.teaching import plot_learning
@@ -229,18 +233,23 @@ def replay_command(
         rule = _choice("--rule", rule, list(RULES))
     if eta is not None:
         _check_eta(eta)
+    if passes < 1:
+        raise ValueError(f"--passes must be at least 1, got {passes}")
     rec = load_recording(recording)
     recorded_rule, recorded_eta = rec.header["rule"], float(rec.header["eta"])
-    result = replay(rec, rule, eta)
+    result = replay(rec, rule, eta, passes)
     rule = recorded_rule if rule is None else rule
     eta = recorded_eta if eta is None else eta
     net = result.network
     console = _console()
     note = "" if rec.complete else " (its last line was cut off and dropped)"
-    console.print(f"{recording}: {len(rec)} samples{note}; replayed with {rule}, eta {eta:g}")
+    times = "" if passes == 1 else f", {passes} passes"
+    console.print(
+        f"{recording}: {len(rec)} samples{note}; replayed with {rule}, eta {eta:g}{times}"
+    )
     console.print(_weights_table(net, "replayed weights"))
     mismatch = False
-    if rule == recorded_rule and eta == recorded_eta:
+    if rule == recorded_rule and eta == recorded_eta and passes == 1:
         w_rec, b_rec = rec.weights_at(len(rec))
         same = np.array_equal(net.weights, w_rec) and np.array_equal(net.bias, b_rec)
         if same:
@@ -256,7 +265,9 @@ def replay_command(
             )
             mismatch = True
     else:
-        console.print(f"(recorded with {recorded_rule}, eta {recorded_eta:g}: no exactness check)")
+        console.print(
+            f"(recorded with {recorded_rule}, eta {recorded_eta:g}, one pass: no exactness check)"
+        )
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         controller_path = out / "controller.yaml"
@@ -266,7 +277,7 @@ def replay_command(
             result.weights,
             result.bias,
             input_names(net),
-            title=f"{recording.name} replayed with {rule}, η = {eta:g}",
+            title=f"{recording.name} replayed with {rule}, η = {eta:g}{times}",
             motors=net.motors,
         )
         png_path = save(fig, out / "learning.png")
