@@ -90,6 +90,16 @@ def sector_disc(
 
 
 @helper
+def clip_to_half_plane(t0: float, t1: float, const: float, slope: float) -> tuple[float, float]:
+    """The part of [t0, t1] where const + slope * t >= 0 (empty: t0 > t1)."""
+    if slope > 0.0:
+        return max(t0, -const / slope), t1
+    if slope < 0.0:
+        return t0, min(t1, -const / slope)
+    return (1.0, 0.0) if const < 0.0 else (t0, t1)
+
+
+@helper
 def sector_segment(
     px: float, py: float, urx: float, ury: float, ulx: float, uly: float, ax: float, ay: float,
     bx: float, by: float, cut: float,
@@ -109,25 +119,9 @@ def sector_segment(
         return INF
     ex, ey = bx - ax, by - ay
     qx, qy = ax - px, ay - py
-    t0, t1 = 0.0, 1.0
-    # Left of the right edge ray: const + slope * t >= 0.
-    const = qy * urx - qx * ury
-    slope = ey * urx - ex * ury
-    if slope > 0.0:
-        t0 = max(t0, -const / slope)
-    elif slope < 0.0:
-        t1 = min(t1, -const / slope)
-    elif const < 0.0:
-        return INF
-    # Right of the left edge ray.
-    const = qx * uly - qy * ulx
-    slope = ex * uly - ey * ulx
-    if slope > 0.0:
-        t0 = max(t0, -const / slope)
-    elif slope < 0.0:
-        t1 = min(t1, -const / slope)
-    elif const < 0.0:
-        return INF
+    # Left of the right edge ray, then right of the left one.
+    t0, t1 = clip_to_half_plane(0.0, 1.0, qy * urx - qx * ury, ey * urx - ex * ury)
+    t0, t1 = clip_to_half_plane(t0, t1, qx * uly - qy * ulx, ex * uly - ey * ulx)
     if t0 > t1:
         return INF
     t = min(max(-(qx * ex + qy * ey) / (ex * ex + ey * ey), t0), t1)
