@@ -121,6 +121,21 @@ def test_teach_perceptron_with_demonstrator_and_learning_rate(world_file, tmp_pa
     assert hg.load_controller(tmp_path / "controller.yaml").units == "threshold"
 
 
+def test_teach_by_tapping_in_rounds_writes_a_masked_controller(world_file, tmp_path, cli):
+    record = tmp_path / "session.jsonl"
+    argv = _teach(
+        world_file, tmp_path, "--teacher", "tapping", "--rounds", "1", "--record", str(record)
+    )
+    code, _, err = cli(argv)
+    assert code == 0, err
+    net = hg.load_controller(tmp_path / "controller.yaml")
+    assert net.mask.tolist() == [[True, True, True, False], [True, True, False, True]]
+    rec = load_recording(record)
+    steps = np.hypot(*np.diff(rec.pose[:, :2], axis=0).T)
+    assert np.sum(steps > 0.05) == 1  # 150 samples at 100 Hz: put down afresh once, at 1 s
+    assert json.loads((tmp_path / "session.json").read_text())["rounds"] == 1.0
+
+
 def test_teach_refuses_to_overwrite_a_recording(world_file, tmp_path, cli) -> None:
     record = tmp_path / "old.jsonl"
     record.write_text("precious\n")
@@ -144,6 +159,8 @@ BAD_TEACH = {
     "route-letters": (["--teacher", "route", "--route", "a,b"], "--route"),
     "route-outside": (["--teacher", "route", "--route", "1,1;9,9"], "outside the arena"),
     "bad-learn-hz": (["--learn-hz", "0"], "--learn-hz"),
+    "zero-rounds": (["--rounds", "0"], "--rounds must be a finite number of seconds > 0"),
+    "nan-rounds": (["--rounds", "nan"], "--rounds must be a finite number of seconds > 0"),
     "missing-robot": (["--robot", "nowhere.yaml"], "no such file"),
 }
 

@@ -267,18 +267,46 @@ class Simulator:
 
     def _replace(self, b: int, j: int) -> None:
         """Put gathered target j of world b somewhere free, drawn from the world's generator."""
-        world = self.scene.worlds[b]
         tx, ty = self.targets.positions(self.time, self.scene.width, self.scene.height)
         avoid = [
             (float(tx[b, m]), float(ty[b, m]), float(self.targets.r[b, m]))
             for m in np.flatnonzero(self.present[b])
             if m != j
         ]
+        self._place_target(b, j, avoid)
+
+    def _place_target(self, b: int, j: int, avoid: list[tuple[float, float, float]]) -> None:
+        """Target j of world b at a free place clear of `avoid` and of the robot, static."""
         cx, cy = self.robot.body_centre(self.pose[b])
-        avoid.append((float(cx), float(cy), 0.5))
-        x, y = world.random_target_position(self.rngs[b], float(self.targets.r[b, j]), avoid)
+        spot = [*avoid, (float(cx), float(cy), 0.5)]
+        world = self.scene.worlds[b]
+        x, y = world.random_target_position(self.rngs[b], float(self.targets.r[b, j]), spot)
         self.targets.x0[b, j], self.targets.y0[b, j] = x, y
         self.targets.kind[b, j] = k.STATIC
+
+    def put_down(self, b: int, pose: Sequence[float]) -> None:
+        """Lift robot b and set it down at pose (x, y, heading), wheels still, as a person would.
+
+        Its counts (collisions, gathered, coverage) carry on; its rest clock starts afresh.
+        """
+        x, y, th = (float(v) for v in pose)
+        sf = self.state.sf[b]
+        sf[k.X], sf[k.Y], sf[k.TH] = x, y, th
+        sf[k.COS], sf[k.SIN] = np.cos(th), np.sin(th)
+        sf[k.WL] = sf[k.WR] = 0.0
+        sf[k.REST] = 0.0
+        fx, fy = self.robot.front(self.pose[b])
+        sf[k.ANCHOR_X], sf[k.ANCHOR_Y] = float(fx), float(fy)
+
+    def scatter(self, b: int) -> None:
+        """Every target of world b back, each at a fresh free place (a person scattering balls)."""
+        avoid: list[tuple[float, float, float]] = []
+        for j in np.flatnonzero(self.scene.targets.on[b]):
+            self._place_target(b, int(j), avoid)
+            avoid.append(
+                (float(self.targets.x0[b, j]), float(self.targets.y0[b, j]), self.targets.r[b, j])
+            )
+            self.present[b, j] = True
 
     def _event(self, b: int, kind: str, index: int = -1) -> None:
         x, y = self.pose[b, 0], self.pose[b, 1]

@@ -266,6 +266,17 @@ class Lesson(Learning):
         self.path.append(sim.pose[0].copy())
         return learned
 
+    def new_round(self) -> None:
+        """Put the robot down at a random free pose and scatter the targets anew.
+
+        A person teaching in short rounds does this, so that one session shows the robot
+        many places and many approaches, not one loop through the room.
+        """
+        reach = self.robot.config.body_offset + self.robot.config.body_radius
+        x, y = self.world.random_target_position(self.rng, reach + 0.02, [])
+        self.sim.put_down(0, (x, y, float(self.rng.uniform(-np.pi, np.pi))))
+        self.sim.scatter(0)
+
     def session(self) -> TeachingSession:
         """Everything shown and learned so far."""
         cols, units = self.template.weights.shape[1], self.template.n_units
@@ -302,6 +313,7 @@ def teach(
     record: str | os.PathLike[str] | None = None,
     max_seconds: float | None = None,
     tag: str | None = None,
+    rounds: float | None = None,
 ) -> TeachingSession:
     """Drive the robot with a teacher for `samples` learning updates and learn online.
 
@@ -318,9 +330,13 @@ def teach(
         record: a recording file to write as the session happens (must not exist).
         max_seconds: stop after this much simulated time even if samples remain.
         tag: a label written with every sample (e.g. "retrain").
+        rounds: every this many simulated seconds, put the robot down somewhere else and
+            scatter the targets (`Lesson.new_round`); None: one round from the start pose.
     """
     if samples < 0:
         raise ValueError(f"samples must be >= 0, got {samples}")
+    if rounds is not None and not rounds > 0:
+        raise ValueError(f"rounds must be > 0 seconds, got {rounds}")
     lesson = Lesson(
         world,
         robot,
@@ -330,14 +346,17 @@ def teach(
         seed,
         init,
         record,
-        notes={"teacher": type(teacher).__name__, "samples": samples},
+        notes={"teacher": type(teacher).__name__, "samples": samples, "rounds": rounds},
     )
     teacher.reset(lesson.rng)
     limit = np.inf if max_seconds is None else max_seconds
+    every = 0 if rounds is None else max(1, round(rounds / DT))
     try:
         while len(lesson) < samples and not teacher.done and not lesson.sim.done[0]:
             if lesson.sim.time >= limit - 1e-9:
                 break
+            if every and lesson.sim.step_index and lesson.sim.step_index % every == 0:
+                lesson.new_round()
             lesson.step(teacher.command(lesson.sim), tag)
     finally:
         lesson.close()

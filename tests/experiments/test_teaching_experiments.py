@@ -67,8 +67,12 @@ def test_study_compares_taught_and_hand_wired_controllers(tmp_path):
         compare_at=200,
         compare_worlds=2,
         compare_seconds=8.0,
+        tapping_seeds=(0, 1),
     )
     section = study.run(tmp_path, settings=s)
     assert set(section.metrics["collision_swing"]) == {"widrow-hoff", "perceptron"}
-    assert "paper-fig2" in section.metrics["compare"]
+    compare = section.metrics["compare"]
+    assert {"paper-fig2", "tapping 0", "tapping 1", "tapping intent"} <= set(compare)
+    assert set(section.metrics["tapping"]["lessons"]) == {"0", "1"}
+    assert "taught by tapping, Widrow-Hoff (mean of 2 lessons)" in section.body
     assert len(section.figures) == 2

@@ -67,7 +67,7 @@ def _fail(message: str) -> None:
     sys.exit(EXIT_USER_ERROR)
 
 
-TEACHERS = ("demonstrator", "route")
+TEACHERS = ("demonstrator", "tapping", "route")
 DRIVE_MODES = ("teach", "watch")
 #: The paper's settings for each rule (§3.2): initial weights, learning rate.
 RULE_DEFAULTS = {

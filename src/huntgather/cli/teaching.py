@@ -41,7 +41,12 @@ def teach_command(
     world: WorldOption,
     robot: RobotOption = None,
     teacher: Annotated[
-        str, typer.Option("--teacher", help="demonstrator (drives like a careful person) or route.")
+        str,
+        typer.Option(
+            "--teacher",
+            help="demonstrator (drives like a careful person), tapping (means graded wheel "
+            "speeds and taps the keys to get them) or route.",
+        ),
     ] = "demonstrator",
     route: Annotated[
         str | None,
@@ -76,6 +81,14 @@ def teach_command(
         typer.Option("--learn-hz", help="Learning samples per second; default: every step."),
     ] = None,
     seed: Annotated[int, typer.Option("--seed", help="Seed for the world, weights, teacher.")] = 0,
+    rounds: Annotated[
+        float | None,
+        typer.Option(
+            "--rounds",
+            help="Every this many seconds, put the robot down somewhere else and scatter the "
+            "targets; default: one round from the start.",
+        ),
+    ] = None,
     record: Annotated[
         Path | None,
         typer.Option("--record", help="Recording to write; default DIR/teaching-<UTC time>.jsonl."),
@@ -90,6 +103,7 @@ def teach_command(
     from huntgather.config import dump_controller_config
     from huntgather.plots.teaching import plot_teaching
     from huntgather.plots.trajectory import save
+    from huntgather.tapping import TappingDemonstrator, taught_blank
     from huntgather.teachers import Demonstrator, RouteFollower
     from huntgather.teaching import INITS, session_seconds, teach
 
@@ -105,6 +119,8 @@ def teach_command(
         raise ValueError(f"--try-seconds must be a finite number > 0, got {try_seconds:g}")
     if learn_hz is not None and not (math.isfinite(learn_hz) and learn_hz > 0):
         raise ValueError(f"--learn-hz must be a finite number > 0, got {learn_hz:g}")
+    if rounds is not None and not (math.isfinite(rounds) and rounds > 0):
+        raise ValueError(f"--rounds must be a finite number of seconds > 0, got {rounds:g}")
     if route is not None and teacher != "route":
         raise ValueError("--route is only for --teacher route")
     waypoints = _parse_route(route) if route is not None else None
@@ -124,6 +140,8 @@ def teach_command(
             raise ValueError("--init network needs a starting network: give --controller")
         units = RULES[rule][0]
         net = Network(units, list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
+        if teacher == "tapping":
+            net = taught_blank(units)
         init = init or default_init
     missing = [n for n in net.inputs if n not in r.names]
     if missing:
@@ -140,12 +158,16 @@ def teach_command(
                 )
         # Driven over and over, so that the samples, not the route, end the session.
         guide = RouteFollower(points, loops=1_000_000)
+    elif teacher == "tapping":
+        guide = TappingDemonstrator(r)
     else:
         guide = Demonstrator(r)
 
     out.mkdir(parents=True, exist_ok=True)
     record.parent.mkdir(parents=True, exist_ok=True)
-    session = teach(w, r, net, guide, rule, eta, samples, seed=seed, init=init, record=record)
+    session = teach(
+        w, r, net, guide, rule, eta, samples, seed=seed, init=init, record=record, rounds=rounds
+    )
     trained = session.network
     # The trained network drives itself in the same world (same random objects) from the start.
     alone = World(session.world.config.model_copy(update={"on_gather": w.config.on_gather}))
@@ -167,6 +189,7 @@ def teach_command(
         "robot": None if robot is None else str(robot),
         "teacher": teacher,
         "route": None if teacher != "route" else [list(p) for p in guide.waypoints],
+        "rounds": rounds,
         "rule": rule,
         "eta": eta,
         "init": init,

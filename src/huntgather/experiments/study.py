@@ -20,13 +20,20 @@ from huntgather.experiments.taught import curve_figure, evaluate, random_worlds
 from huntgather.network import Network
 from huntgather.presets import INPUTS, load_controller
 from huntgather.robot import load_robot
+from huntgather.tapping import (
+    INTENT_BIAS,
+    INTENT_WEIGHTS,
+    TappingDemonstrator,
+    default_intent,
+    taught_blank,
+)
 from huntgather.teachers import Demonstrator
 from huntgather.teaching import teach
 from huntgather.world import load_world
 
 KEY = "study"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
-COST = 95
+COST = 200
 TITLE = "Study — training length, where training stops, and taught against hand-wired"
 PAPER = (
     "[Widrow-Hoff:] In the act of learning about the new region the changes made for the "
@@ -61,6 +68,11 @@ class Settings:
     compare_first_seed: int = 9000
     obstacles: int = 6
     targets: int = 3
+    #: The tapping demonstrator's lessons: one Widrow-Hoff pass over `samples` pairs each.
+    tapping_seeds: tuple[int, ...] = tuple(range(16))
+    tapping_hz: float = 5.0
+    tapping_eta: float = 0.05
+    tapping_rounds: float = 30.0
 
 
 def run(
@@ -100,6 +112,9 @@ def run(
         f"taught {rule} (demonstration {seed})": snapshots[rule, seed][k]
         for rule, seed in snapshots
     }
+    tapped = _tapping_lessons(s, room, say)
+    contenders |= {f"tapping {seed}": net for seed, net in tapped.items()}
+    contenders["tapping intent"] = default_intent()
     contenders |= {p: load_controller(p) for p in ("paper-fig2", "paper-fig4b")}
     cseeds = list(range(s.compare_first_seed, s.compare_first_seed + s.compare_worlds))
     compared = dict(
@@ -110,7 +125,47 @@ def run(
         )
     )
     _figures(s, per, out_dir)
-    return Section(KEY, TITLE, PAPER, *_report(s, per, compared, seeds, cseeds))
+    return Section(KEY, TITLE, PAPER, *_report(s, per, compared, seeds, cseeds, tapped))
+
+
+def _tapping_lessons(s: Settings, room, say) -> dict[int, Network]:
+    """One lesson per seed by the tapping demonstrator, in rounds; the networks at the end."""
+    robot = load_robot({"learning_rate_hz": s.tapping_hz})
+    out = {}
+    for seed in s.tapping_seeds:
+        say(f"tapping demonstrator: lesson {seed} ({s.samples} samples)")
+        session = teach(
+            room,
+            robot,
+            taught_blank(),
+            TappingDemonstrator(robot),
+            "widrow-hoff",
+            s.tapping_eta,
+            s.samples,
+            seed=seed,
+            init="random",
+            rounds=s.tapping_rounds,
+        )
+        out[seed] = session.network
+    return out
+
+
+def _shortfall(nets: dict[int, Network], good: set[int]) -> str:
+    """Why the lessons that fall short do: each unit's target weight against its bias."""
+    short = [seed for seed in nets if seed not in good]
+    if not short:
+        return ""
+    ratios = "; ".join(
+        f"lesson {seed}: {-nets[seed].weights[0, 2] / nets[seed].bias[0]:.2f} left, "
+        f"{-nets[seed].weights[1, 3] / nets[seed].bias[1]:.2f} right"
+        for seed in short
+    )
+    return (
+        " A unit's output reaches 0 in front of a ball only if its target weight is at least "
+        "its bias, and the robot is at rest only when both outputs are about 0 (the intent: "
+        f"{-INTENT_WEIGHTS[0][2] / INTENT_BIAS[0]:.2f}). In the lessons that fall short that "
+        f"ratio is {ratios}."
+    )
 
 
 def _figures(s: Settings, per: dict, out_dir: Path) -> None:
@@ -137,7 +192,14 @@ def _swing(values: list[float], stops: tuple[int, ...], after: int = 1000) -> fl
     return float(np.mean(np.abs(np.diff(late)))) if len(late) > 1 else 0.0
 
 
-def _report(s: Settings, per: dict, compared: dict, seeds: list[int], cseeds: list[int]):
+def _report(
+    s: Settings,
+    per: dict,
+    compared: dict,
+    seeds: list[int],
+    cseeds: list[int],
+    nets: dict[int, Network],
+):
     rows, metrics = [], {"stops": list(s.stops), "curves": {}, "compare": compared}
     for (rule, seed), scores in per.items():
         coll = [sc["collisions_per_minute"] for sc in scores]
@@ -167,21 +229,55 @@ def _report(s: Settings, per: dict, compared: dict, seeds: list[int], cseeds: li
     }
     metrics["collision_swing"] = {k: float(v) for k, v in swings.items()}
     best = compared["paper-fig2"]
+
+    def as_good(sc: dict) -> bool:
+        return (
+            sc["gathered_per_minute"] >= best["gathered_per_minute"]
+            and sc["collisions_per_minute"] <= best["collisions_per_minute"]
+        )
+
+    tapped = {k: v for k, v in compared.items() if k.startswith("tapping ") and k[8:].isdigit()}
+    shown = {k: v for k, v in compared.items() if k not in tapped}
+    mean_tapped = {
+        key: float(np.mean([sc[key] for sc in tapped.values()]))
+        for key in ("gathered_per_minute", "collisions_per_minute", "coverage")
+    }
+    label = f"taught by tapping, Widrow-Hoff (mean of {len(tapped)} lessons)"
+    shown = {label: mean_tapped, **shown}
     crow = [
         [
             name,
             f"{sc['gathered_per_minute']:.2f}",
             f"{sc['collisions_per_minute']:.2f}",
             f"{sc['coverage']:.1%}",
-            "yes"
-            if (
-                sc["gathered_per_minute"] >= best["gathered_per_minute"]
-                and sc["collisions_per_minute"] <= best["collisions_per_minute"]
-            )
-            else "no",
+            "yes" if as_good(sc) else "no",
         ]
-        for name, sc in compared.items()
+        for name, sc in shown.items()
     ]
+    good = [int(k[8:]) for k, sc in tapped.items() if as_good(sc)]
+    gath = [sc["gathered_per_minute"] for sc in tapped.values()]
+    coll = [sc["collisions_per_minute"] for sc in tapped.values()]
+    metrics["tapping"] = {
+        "lessons": {k[8:]: v for k, v in tapped.items()},
+        "as_good_as_paper_fig2": good,
+        "mean": mean_tapped,
+    }
+    tapping_text = (
+        f"**Taught by the tapping demonstrator** (`huntgather.tapping`): {len(tapped)} lessons "
+        f"in the furnished room, seeds {min(s.tapping_seeds)}–{max(s.tapping_seeds)}, each "
+        f"{s.samples} pairs at {s.tapping_hz:g} Hz ({s.samples / s.tapping_hz / 60:.0f} minutes) "
+        f"in rounds of {s.tapping_rounds:g} s (the robot put down elsewhere and the balls "
+        f"scattered again), one Widrow-Hoff pass at η = {s.tapping_eta:g} from small random "
+        "weights, on linear units with the uncrossed target connections of Fig 2a and all "
+        f"obstacle connections. **{len(good)} of {len(tapped)}** lessons give a controller as "
+        f"good as paper-fig2 on these worlds (gathered {min(gath):.2f}–{max(gath):.2f} a "
+        f"minute against {best['gathered_per_minute']:.2f}; collisions {min(coll):.2f}–"
+        f"{max(coll):.2f} against {best['collisions_per_minute']:.2f}). The demonstrator means "
+        "graded wheel speeds (the 'tapping intent' row, driving itself) and gets them by tapping "
+        "the four keys, so its keys average to a rule of the readings that one layer can learn. "
+        "The keyboard demonstrator's turns and stops are not such a rule, and what the paper's "
+        "settings learn from it falls short." + _shortfall(nets, set(good))
+    )
     body = "\n".join(
         [
             f"For each rule, {len(s.teaching_seeds)} demonstrations of {s.samples} samples "
@@ -223,6 +319,8 @@ def _report(s: Settings, per: dict, compared: dict, seeds: list[int], cseeds: li
                 ],
                 crow,
             ),
+            "",
+            tapping_text,
         ]
     )
     return body, [f"study_{n}.png" for n in ("collisions", "gathered")], metrics

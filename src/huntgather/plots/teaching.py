@@ -128,7 +128,7 @@ def draw_demonstration(
         raise ValueError(f"colour_by must be 'error', 'command' or None, got {colour_by!r}")
     draw_world(ax, session.world)
     handles: list = []
-    path = session.path
+    path = _broken_at_jumps(session.path)
     if len(path) > 1:
         ax.plot(path[:, 0], path[:, 1], color=PATH_COLOUR, lw=0.9, zorder=5, gid="path")
         handles.append(Line2D([], [], color=PATH_COLOUR, lw=1.2, label="demonstrated path"))
@@ -378,3 +378,11 @@ def plot_teaching(
     if title:
         fig.suptitle(title, fontsize=11)
     return fig
+
+
+def _broken_at_jumps(path: np.ndarray, jump: float = 0.05) -> np.ndarray:
+    """The path with a gap (NaN row) wherever the robot was lifted and put down elsewhere."""
+    if len(path) < 2:
+        return path
+    at = np.flatnonzero(np.hypot(*np.diff(path[:, :2], axis=0).T) > jump) + 1
+    return np.insert(path, at, np.nan, axis=0)
