@@ -7,18 +7,18 @@ import pytest
 from matplotlib.figure import Figure
 
 import huntgather as hg
+from huntgather.learning_loop import input_names
 from huntgather.network import Network
+from huntgather.plots.demonstration import draw_demonstration, plot_teaching
 from huntgather.plots.teaching import (
-    draw_demonstration,
     plot_error_trace,
     plot_learning,
-    plot_teaching,
     plot_weight_history,
     unit_names,
 )
 from huntgather.plots.trajectory import save
 from huntgather.teachers import RouteFollower
-from huntgather.teaching import input_names, teach
+from huntgather.teaching import teach
 
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
 WORLD = {
@@ -128,3 +128,27 @@ def test_plot_learning(session, tmp_path) -> None:
     )
     assert len(fig.axes) == 2
     assert save(fig, tmp_path / "learning.png").stat().st_size > 10_000
+
+
+def test_a_demonstration_taught_in_rounds_is_drawn_with_a_gap_at_each_put_down():
+    from huntgather.tapping import TappingDemonstrator, taught_blank
+
+    robot = hg.load_robot()
+    world = hg.load_world("worlds/paper-arena.yaml")
+    s = teach(
+        world,
+        robot,
+        taught_blank(),
+        TappingDemonstrator(robot),
+        "widrow-hoff",
+        0.05,
+        300,
+        rounds=1.0,
+    )
+    fig = Figure()
+    ax = fig.subplots()
+    draw_demonstration(ax, s, robot)
+    (line,) = [ln for ln in ax.get_lines() if ln.get_gid() == "path"]
+    xs = np.asarray(line.get_xdata(), dtype=float)
+    assert np.isnan(xs).sum() == 2  # put down afresh at 1 s and 2 s
+    assert np.nanmax(np.hypot(np.diff(xs), np.diff(np.asarray(line.get_ydata(), float)))) < 0.01

@@ -17,9 +17,9 @@ import numpy as np
 
 from huntgather.bridge.io import RobotIO
 from huntgather.commands import targets_for
+from huntgather.learning_loop import Learning
 from huntgather.network import Network
 from huntgather.robot import Robot
-from huntgather.teaching import Learning
 
 #: A command source: given the readings and the robot's time, the command to teach, or None.
 CommandSource = Callable[[np.ndarray, float], str | None]

@@ -143,8 +143,8 @@ def _metric_text(value: object) -> str:
 
 def _weights_table(net: Network, title: str = "trained weights") -> Table:
     """One row per input (and the bias), one column per unit."""
+    from huntgather.learning_loop import input_names
     from huntgather.plots.teaching import unit_names
-    from huntgather.teaching import input_names
 
     table = Table(title=title)
     table.add_column("input")

@@ -101,11 +101,12 @@ def teach_command(
 ) -> None:
     """Teach a network by driving it; write DIR/controller.yaml, teaching.png, session.json."""
     from huntgather.config import dump_controller_config
-    from huntgather.plots.teaching import plot_teaching
+    from huntgather.learning_loop import INITS
+    from huntgather.plots.demonstration import plot_teaching
     from huntgather.plots.trajectory import save
     from huntgather.tapping import TappingDemonstrator, taught_blank
     from huntgather.teachers import Demonstrator, RouteFollower
-    from huntgather.teaching import INITS, session_seconds, teach
+    from huntgather.teaching import session_seconds, teach
 
     rule = _choice("--rule", rule, list(RULES))
     teacher = _choice("--teacher", teacher, TEACHERS)
@@ -246,11 +247,11 @@ def replay_command(
     weights exactly.
     """
     from huntgather.config import dump_controller_config
+    from huntgather.learning_loop import input_names
     from huntgather.plots.teaching import plot_learning
     from huntgather.plots.trajectory import save
     from huntgather.recording import load_recording
     from huntgather.replay import replay
-    from huntgather.teaching import input_names
 
     if rule is not None:
         rule = _choice("--rule", rule, list(RULES))

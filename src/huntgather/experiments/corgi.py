@@ -29,7 +29,7 @@ from huntgather.experiments.corgi_measures import (
     turn_shares,
 )
 from huntgather.network import Network
-from huntgather.plots.teaching import draw_demonstration
+from huntgather.plots.demonstration import draw_demonstration
 from huntgather.plots.trajectory import draw_episode, save
 from huntgather.presets import load_controller
 from huntgather.robot import Robot, load_robot

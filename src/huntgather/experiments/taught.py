@@ -10,12 +10,14 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from huntgather.episode import Episode
+from huntgather.learning_loop import input_names
 from huntgather.network import Network
-from huntgather.plots.teaching import draw_demonstration, plot_error_trace, plot_weight_history
+from huntgather.plots.demonstration import draw_demonstration
+from huntgather.plots.teaching import plot_error_trace, plot_weight_history
 from huntgather.plots.trajectory import draw_episode, save
 from huntgather.robot import Robot
 from huntgather.runner import run_batch
-from huntgather.teaching import TeachingSession, input_names
+from huntgather.teaching import TeachingSession
 from huntgather.world import World, load_world
 
 

@@ -12,6 +12,7 @@ import numpy as np
 import pygame
 from numpy.typing import NDArray
 
+from huntgather.learning_loop import input_names
 from huntgather.live.palette import (
     ARENA_WIDTH,
     FLOOR,
@@ -27,7 +28,6 @@ from huntgather.live.palette import (
     WATCH_COLOUR,
     Colour,
 )
-from huntgather.teaching import input_names
 
 #: Glyphs pygame's default font lacks, spelled out.
 _SPELLED = str.maketrans({"↑": "Up", "↓": "Down", "←": "Left", "→": "Right"})

@@ -26,10 +26,10 @@ from numpy.typing import NDArray
 from huntgather.bridge.io import RobotIO
 from huntgather.bridge.protocol import SensorFrame
 from huntgather.bridge.teach import teach_tick
+from huntgather.learning_loop import Learning
 from huntgather.network import Network
 from huntgather.presets import load_controller as _load_network
 from huntgather.robot import Robot
-from huntgather.teaching import Learning
 
 from .session import ERROR_WINDOW, MAX_CATCH_UP, MODES, TAKEOVER_TAG, ModeSwitch, _numbered
 
@@ -40,7 +40,7 @@ _EPS = 1e-9
 
 
 class RobotSession(ModeSwitch):
-    """A live teaching session on a robot through a RobotIO, built on `teaching.Learning`.
+    """A live teaching session on a robot through a RobotIO, built on `learning_loop.Learning`.
 
     The io is not closed by `close`: whoever opened it owns it.
     """

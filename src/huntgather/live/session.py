@@ -26,10 +26,11 @@ from numpy.typing import NDArray
 
 from huntgather.commands import targets_for
 from huntgather.config import dump_controller_config
+from huntgather.learning_loop import Learning
 from huntgather.network import Network
 from huntgather.presets import load_controller as _load_network
 from huntgather.robot import DT, Robot
-from huntgather.teaching import Learning, Lesson
+from huntgather.teaching import Lesson
 from huntgather.world import World
 
 __all__ = [
