@@ -14,10 +14,8 @@ vector environment of `huntgather.envs.vector`, stepped by one engine.
 
 from __future__ import annotations
 
-from pathlib import Path
+from huntgather.files import shipped
 
-#: Where the world and robot files of the source tree live.
-ROOT = Path(__file__).resolve().parents[3]
 IDS = ("huntgather/HuntGather-v0", "huntgather/HuntGatherArena-v0", "huntgather/HuntGatherCorgi-v0")
 #: Fig 7: units [left forward, left reverse, right forward, right reverse] drive two motors.
 CORGI_MOTORS = [[1.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0]]
@@ -33,9 +31,9 @@ def register_envs() -> None:
     vector = "huntgather.envs.vector:HuntGatherVectorEnv"
     kwargs = {
         IDS[0]: {},
-        IDS[1]: {"world": str(ROOT / "worlds" / "paper-arena.yaml")},
+        IDS[1]: {"world": str(shipped("worlds", "paper-arena"))},
         IDS[2]: {
-            "robot": str(ROOT / "robots" / "corgi.yaml"),
+            "robot": str(shipped("robots", "corgi")),
             "action_type": "units",
             "motor_matrix": CORGI_MOTORS,
         },

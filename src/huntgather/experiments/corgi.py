@@ -28,6 +28,7 @@ from huntgather.experiments.corgi_measures import (
     symmetric_response,
     turn_shares,
 )
+from huntgather.files import shipped
 from huntgather.network import Network
 from huntgather.plots.demonstration import draw_demonstration
 from huntgather.plots.trajectory import draw_episode, save
@@ -59,10 +60,9 @@ PAPER = (
     "gather behaviour after only four minutes of training, which corresponds to about 2000 "
     "iterations through the learning cycle."
 )
-ROOT = Path(__file__).resolve().parents[3]
-ROBOT_FILE = ROOT / "robots" / "corgi.yaml"
-TRAINING = ROOT / "worlds" / "office-training.yaml"
-UNSEEN = tuple(ROOT / "worlds" / f"office-{i}.yaml" for i in range(1, 6))
+ROBOT_FILE = shipped("robots", "corgi")
+TRAINING = shipped("worlds", "office-training")
+UNSEEN = tuple(shipped("worlds", f"office-{i}") for i in range(1, 6))
 
 
 @dataclass(frozen=True)

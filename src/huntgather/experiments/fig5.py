@@ -23,6 +23,7 @@ from huntgather.experiments.taught import (
     panels,
     random_worlds,
 )
+from huntgather.files import shipped
 from huntgather.network import Network
 from huntgather.robot import load_robot
 from huntgather.runner import run_batch
@@ -46,7 +47,7 @@ PAPER = (
     "changes made for the previous region are corrupted. This feature of machine learning is "
     "sometimes described as the stability-plasticity dilemma."
 )
-ROOM = Path(__file__).resolve().parents[3] / "worlds" / "paper-arena.yaml"
+ROOM = shipped("worlds", "paper-arena")
 
 
 @dataclass(frozen=True)

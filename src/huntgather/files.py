@@ -1,0 +1,50 @@
+"""Where the shipped YAML files live: the worlds, robots and controllers users copy.
+
+In a checkout (and an editable install) they are the source tree's `worlds/`, `robots/` and
+`controllers/`. An installed wheel carries copies under `<prefix>/share/huntgather/`, so the
+experiments and the Gymnasium environments find them without the checkout.
+"""
+
+from __future__ import annotations
+
+import difflib
+import sys
+from pathlib import Path
+
+KINDS = ("worlds", "robots", "controllers")
+_HERE = Path(__file__).resolve().parent
+UNKNOWN_FILE = "no shipped {kind} file {name!r}{hint}; shipped: {known}"
+
+
+def shipped_dir(kind: str) -> Path:
+    """The directory of one kind of shipped file ("worlds", "robots" or "controllers").
+
+    Raises:
+        ValueError: for another kind.
+        FileNotFoundError: when neither the checkout nor an installed copy has it.
+    """
+    if kind not in KINDS:
+        raise ValueError(f"unknown kind {kind!r}; known: {', '.join(KINDS)}")
+    places = [_HERE.parents[1] / kind]
+    # An installed wheel: <prefix>/lib/pythonX.Y/site-packages/huntgather -> <prefix>/share.
+    prefixes = [_HERE.parents[3], Path(sys.prefix), Path(sys.base_prefix)]
+    places += [p / "share" / "huntgather" / kind for p in prefixes]
+    for place in places:
+        if place.is_dir() and any(place.glob("*.yaml")):
+            return place
+    raise FileNotFoundError(f"no {kind}/ directory found (looked in {', '.join(map(str, places))})")
+
+
+def shipped(kind: str, name: str) -> Path:
+    """One shipped file by name, with or without ".yaml" (e.g. shipped("worlds", "paper-arena"))."""
+    folder = shipped_dir(kind)
+    stem = name[:-5] if name.endswith(".yaml") else name
+    path = folder / f"{stem}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in folder.glob("*.yaml"))
+        close = difflib.get_close_matches(stem, known, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise FileNotFoundError(
+            UNKNOWN_FILE.format(kind=kind[:-1], name=name, hint=hint, known=", ".join(known))
+        )
+    return path
