@@ -25,11 +25,15 @@ def test_experience_compares_teaching_and_evolution_on_the_same_worlds(tmp_path)
     section = experience.run(tmp_path, settings=s)
     curves = section.metrics["curves"]
     ppo = {"reinforced, PPO"} if experience.rl_available() else set()
-    assert set(curves) == {"taught, Perceptron", "taught, Widrow-Hoff", "evolved, CMA-ES"} | ppo
+    taught_names = {"taught, Perceptron", "taught, Widrow-Hoff", "taught by tapping, Widrow-Hoff"}
+    assert set(curves) == taught_names | {"evolved, CMA-ES"} | ppo
     evolved = curves["evolved, CMA-ES"][0]
     assert [c["steps"] for c in evolved] == [4 * 2 * 300, 2 * 4 * 2 * 300]
     taught = curves["taught, Perceptron"][0]
     assert taught[1]["steps"] == 2 * taught[0]["steps"] and taught[1]["steps"] > 0
+    tapped = curves["taught by tapping, Widrow-Hoff"][0]
+    # A sample every 20 steps (5 Hz), the first at the start.
+    assert np.allclose([c["steps"] for c in tapped], [50 * 20, 100 * 20], atol=20)
     assert (tmp_path / "experience.png").stat().st_size > 10_000
     if ppo:
         reinforced = curves["reinforced, PPO"][0]

@@ -6,7 +6,9 @@ sensors) is trained three ways and scored after each stretch of experience in th
 random worlds:
 
 - taught: a demonstrator drives the furnished room while the Perceptron (threshold units) or
-  Widrow-Hoff (linear units) rule learns; experience is the simulator steps driven;
+  Widrow-Hoff (linear units) rule learns, at the paper's settings; and the tapping
+  demonstrator teaches Widrow-Hoff in 30 s rounds (`huntgather.tapping`); experience is the
+  simulator steps driven;
 - evolved: CMA-ES (the `cma` package) searches the ten weights of threshold units, each
   candidate scored by driving a few training worlds; experience is every step every candidate
   drove;
@@ -35,6 +37,7 @@ from huntgather.network import Network
 from huntgather.plots.experience import plot_experience
 from huntgather.presets import INPUTS, load_controller
 from huntgather.robot import DT, load_robot
+from huntgather.tapping import TappingDemonstrator, taught_blank
 from huntgather.teachers import Demonstrator
 from huntgather.teaching import teach
 from huntgather.world import load_world
@@ -48,9 +51,20 @@ PAPER = (
     "learning by trial and error: reinforcement learning and genetic algorithms require many "
     "trials, which is slow on a real robot."
 )
+#: Each taught method: rule, units, eta, initial weights, teacher, learning Hz (None: the
+#: settings' `learn_hz`) and teaching rounds (s, None: one round).
 TAUGHT = {
-    "taught, Perceptron": ("perceptron", "threshold", 0.5, "zero"),
-    "taught, Widrow-Hoff": ("widrow-hoff", "linear", 0.01, "random"),
+    "taught, Perceptron": ("perceptron", "threshold", 0.5, "zero", "demonstrator", None, None),
+    "taught, Widrow-Hoff": ("widrow-hoff", "linear", 0.01, "random", "demonstrator", None, None),
+    "taught by tapping, Widrow-Hoff": (
+        "widrow-hoff",
+        "linear",
+        0.05,
+        "random",
+        "tapping",
+        5.0,
+        30.0,
+    ),
 }
 
 
@@ -155,20 +169,25 @@ def rl_available() -> bool:
 
 def teach_curve(s: Settings, seed: int, how: tuple, score_many) -> list[dict[str, float]]:
     """One demonstration, its snapshots' scores, and the experience up to each."""
-    rule, units, eta, init = how
-    robot = load_robot({"learning_rate_hz": s.learn_hz})
-    blank = Network(units, INPUTS, np.zeros((2, 4)), [0.0, 0.0], name=rule)
+    rule, units, eta, init, teacher, hz, rounds = how
+    robot = load_robot({"learning_rate_hz": hz or s.learn_hz})
+    if teacher == "tapping":
+        blank, guide = taught_blank(units), TappingDemonstrator(robot)
+    else:
+        blank = Network(units, INPUTS, np.zeros((2, 4)), [0.0, 0.0], name=rule)
+        guide = Demonstrator(robot)
     t0 = time.perf_counter()
     session = teach(
         load_world(ROOM),
         robot,
         blank,
-        Demonstrator(robot),
+        guide,
         rule,
         eta,
         s.samples,
         seed=seed,
         init=init,
+        rounds=rounds,
     )
     wall = time.perf_counter() - t0
     steps_per_sample = (len(session.path) - 1) / max(1, len(session))
@@ -233,8 +252,9 @@ def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
             f"Scores are gathered minus collisions per minute over {s.worlds} unseen random "
             f"worlds ({s.obstacles} obstacles, {s.targets} targets, seeds {seeds[0]}–"
             f"{seeds[-1]}, {s.world_seconds:.0f} s each). The bar is `paper-fig2`'s score there: "
-            f"**{bar:.2f}**. Taught: one demonstration of {s.samples} samples at {s.learn_hz:g} "
-            f"Hz per seed, scored at {', '.join(map(str, s.stops))} samples. Evolved: CMA-ES "
+            f"**{bar:.2f}**. Taught: one demonstration of {s.samples} samples per seed at "
+            f"{s.learn_hz:g} Hz (the tapping demonstrator: 5 Hz, in 30 s rounds), scored at "
+            f"{', '.join(map(str, s.stops))} samples. Evolved: CMA-ES "
             f"from zero weights (σ0 = {s.sigma0}), {s.generations} generations of "
             f"{s.popsize} candidates, each scored on {s.train_worlds} training worlds of "
             f"{s.train_seconds:.0f} s; the distribution's mean scored every "
