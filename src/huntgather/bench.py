@@ -28,7 +28,7 @@ from huntgather.network import Network
 from huntgather.presets import load_controller
 from huntgather.robot import DT, Robot, load_robot
 from huntgather.runner import run, run_batch
-from huntgather.world import PlacementError, World
+from huntgather.world import PlacementError, World, random_discs_of_seeds
 
 #: Version of the benchmark JSON layout; bump when a field changes meaning.
 BENCH_SCHEMA_VERSION = 1
@@ -132,13 +132,9 @@ def layouts(count: int) -> list[World]:
 
 
 def place(seeds: range) -> int:
-    """Lay out the arenas of seeds as an evaluation would; how many fit."""
-    world, placed = random_world(OBSTACLES, TARGETS), 0
-    for seed in seeds:
-        with contextlib.suppress(PlacementError):
-            world.populate(np.random.default_rng(seed))
-            placed += 1
-    return placed
+    """Lay out the arenas of seeds as an evaluation does (all at once, as arrays); how many fit."""
+    _, fits = random_discs_of_seeds(random_world(OBSTACLES, TARGETS).config, list(seeds))
+    return int(fits.sum())
 
 
 def _rate(work: int, seconds: float) -> float:

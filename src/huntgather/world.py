@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 from collections.abc import Mapping
@@ -26,10 +27,7 @@ from huntgather.kernels import placer
 #: Radius of the robot's body used to keep random objects clear of the start pose.
 START_CLEARANCE_RADIUS = 0.25
 MAX_PLACEMENT_TRIES = 2000
-#: Draws handed to the compiled placer at first (a layout of 16 objects takes about 400).
-_FIRST_DRAWS = 2048
-#: Draws per seed for many layouts at once (most need fewer; the rest get more one by one).
-_BATCH_DRAWS = 1024
+_WORD = (1 << 64) - 1
 
 
 class PlacementError(ValueError):
@@ -70,14 +68,15 @@ class World:
     def populate(self, rng: np.random.Generator) -> World:
         """Place the random objects this world asks for, drawing from rng.
 
-        Disc obstacles and targets are placed by the compiled placer (`random_discs`), which
-        gives the Python placer's layouts; random polygons by the Python placer.
+        Disc obstacles and targets from a PCG64 generator (numpy's default) are placed by the
+        compiled placer (`random_discs`), which gives the Python placer's layouts; random
+        polygons, and other generators, by the Python placer.
         """
         if self.concrete:
             return self
         spec = self.config.random
         assert spec is not None
-        if not spec.polygons and isinstance(rng, np.random.Generator):
+        if not spec.polygons and _is_pcg64(rng):
             return self.with_discs(random_discs(self.config, rng))
         sampler = _Placer(self.config, rng)
         obstacles = [sampler.obstacle(spec) for _ in range(spec.obstacles)]
@@ -121,79 +120,71 @@ def load_world(source: str | os.PathLike[str] | Mapping[str, Any] | World) -> Wo
     return World(load_world_config(source))
 
 
+def _is_pcg64(rng: object) -> bool:
+    return isinstance(rng, np.random.Generator) and isinstance(rng.bit_generator, np.random.PCG64)
+
+
 def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float64]:
     """Centres and radii (n, 3) of a world's random disc obstacles, then its random targets.
 
-    The compiled placer (kernels.placer) works on draws made beforehand; rng is then left just
-    past the draws the layout used, as the Python placer would leave it.
+    The compiled placer (kernels.placer) draws from a copy of rng's PCG64 state; rng is then
+    left just past the draws the layout used, as the Python placer would leave it.
 
     Raises:
         PlacementError: as the Python placer would, with the same message.
     """
     spec = cfg.random
     assert spec is not None
-    out = np.zeros((spec.obstacles + spec.targets, 3))
     state = rng.bit_generator.state
-    outcome, used, obj = _place(cfg, rng, rng.random(_FIRST_DRAWS), out)
+    words = state["state"]["state"], state["state"]["inc"]
+    gens = np.array([[w >> 64, w & _WORD] for w in words], dtype=np.uint64).reshape(1, 4)
+    out = np.zeros((1, spec.obstacles + spec.targets, 3))
+    outcome, obj = _place(cfg, gens, np.zeros(0, dtype=np.uint64), out)[0].tolist()
+    state["state"]["state"] = (int(gens[0, 0]) << 64) | int(gens[0, 1])
     rng.bit_generator.state = state
-    rng.random(used)
-    radius = float(out[obj, 2]) if obj >= 0 else 0.0
+    radius = float(out[0, obj, 2]) if obj >= 0 else 0.0
     if outcome == placer.TOO_BIG:
         raise PlacementError(f"a disc of radius {radius} m does not fit in the arena")
     if outcome == placer.NO_ROOM:
         raise PlacementError(_no_room(radius))
-    return out
+    return out[0]
 
 
 def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, NDArray]:
     """`random_discs` for the generators default_rng(seed) of many seeds, at once.
 
     Returns the layouts (B, n, 3) and whether each seed's fits (B,); a seed's layout is the one
-    World.populate(np.random.default_rng(seed)) makes. The generators are thrown away after,
-    so their draws need not be rewound.
+    World.populate(np.random.default_rng(seed)) makes. The compiled placer seeds the generators
+    itself (kernels.pcg) for seeds below 2**64, and lays out the arenas in parallel.
     """
     spec = cfg.random
     assert spec is not None
-    if not seeds:
-        return np.zeros((0, spec.obstacles + spec.targets, 3)), np.zeros(0, dtype=bool)
-    rngs = [np.random.default_rng(s) for s in seeds]
-    draws = np.stack([g.random(_BATCH_DRAWS) for g in rngs]).reshape(len(seeds), _BATCH_DRAWS)
     out = np.zeros((len(seeds), spec.obstacles + spec.targets, 3))
-    result = np.zeros((len(seeds), 3), dtype=np.int64)
-    fixed, segs, args = _placer_args(cfg, rngs[0])
-    placer.place(draws, *args[:2], fixed, segs, *args[2:], out, result)
-    outcome = result[:, 0]
-    for b in np.flatnonzero(outcome == placer.MORE_DRAWS).tolist():
-        more = np.concatenate([draws[b], rngs[b].random(_FIRST_DRAWS)])
-        outcome[b] = _place(cfg, rngs[b], more, out[b])[0]
-    return out, outcome == placer.PLACED
+    gens = np.zeros((len(seeds), 4), dtype=np.uint64)
+    if all(0 <= s <= _WORD for s in seeds):
+        result = _place(cfg, gens, np.array(seeds, dtype=np.uint64).reshape(-1), out)
+        return out, result[:, 0] == placer.PLACED
+    fits = np.zeros(len(seeds), dtype=bool)
+    for b, seed in enumerate(seeds):  # numpy refuses negative seeds with its own message
+        with contextlib.suppress(PlacementError):
+            out[b] = random_discs(cfg, np.random.default_rng(seed))
+            fits[b] = True
+    return out, fits
 
 
-def _placer_args(cfg: WorldConfig, rng: np.random.Generator) -> tuple[NDArray, NDArray, tuple]:
-    """The fixed discs, segments and the scalar arguments of the compiled placer."""
+def _place(cfg: WorldConfig, gens: NDArray, seeds: NDArray, out: NDArray) -> NDArray:
+    """Run the compiled placer on generators gens (seeded from seeds, if any); its results."""
     spec = cfg.random
     assert spec is not None
-    base = _Placer(cfg, rng)  # for what it takes from cfg; it draws nothing
-    fixed = np.array(base.taken, dtype=float).reshape(-1, 3)
-    segs = np.array(base.segments, dtype=float).reshape(-1, 4)
+    taken, segments = _fixed(cfg)
+    fixed = np.array(taken, dtype=float).reshape(-1, 3)
+    segs = np.array(segments, dtype=float).reshape(-1, 4)
     lo, hi = spec.obstacle_radius
-    args = (float(cfg.arena.width), float(cfg.arena.height), spec.obstacles, float(lo))
-    args += (float(hi), spec.targets, float(spec.target_radius), float(spec.clearance))
-    return fixed, segs, (*args, MAX_PLACEMENT_TRIES)
-
-
-def _place(
-    cfg: WorldConfig, rng: np.random.Generator, draws: NDArray, out: NDArray
-) -> tuple[int, int, int]:
-    """Run the compiled placer, drawing more from rng as long as it asks for more."""
-    fixed, segs, args = _placer_args(cfg, rng)
-    result = np.zeros((1, 3), dtype=np.int64)
-    while True:
-        placer.place(draws[None], *args[:2], fixed, segs, *args[2:], out[None], result)
-        outcome, used, obj = result[0].tolist()
-        if outcome != placer.MORE_DRAWS:
-            return outcome, used, obj
-        draws = np.concatenate([draws, rng.random(draws.size)])
+    args = (float(cfg.arena.width), float(cfg.arena.height), fixed, segs, spec.obstacles)
+    args += (float(lo), float(hi), spec.targets, float(spec.target_radius))
+    result = np.zeros((len(gens), 2), dtype=np.int64)
+    placer.place(gens, seeds, *args, float(spec.clearance), MAX_PLACEMENT_TRIES, out, result)
+    return result
 
 
 def _no_room(radius: float) -> str:
@@ -203,26 +194,33 @@ def _no_room(radius: float) -> str:
     )
 
 
+def _fixed(cfg: WorldConfig) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
+    """What random objects must keep clear of: discs (x, y, radius) around the start, the
+    fixed discs, polygons and targets; and the segment obstacles (ax, ay, bx, by)."""
+    sx, sy, _ = cfg.start.pose
+    taken: list[tuple[float, ...]] = [(sx, sy, START_CLEARANCE_RADIUS)]
+    segments: list[tuple[float, ...]] = []
+    for ob in cfg.obstacles:
+        if isinstance(ob, DiscObstacle):
+            taken.append((ob.x, ob.y, ob.radius))
+        elif isinstance(ob, SegmentObstacle):
+            segments.append((*ob.start, *ob.end))
+        elif isinstance(ob, PolygonObstacle):
+            pts = ob.points
+            cx = sum(p[0] for p in pts) / len(pts)
+            cy = sum(p[1] for p in pts) / len(pts)
+            taken.append((cx, cy, max(math.dist((cx, cy), p) for p in pts)))
+    taken.extend((t.x, t.y, t.radius) for t in cfg.targets)
+    return taken, segments
+
+
 class _Placer:
     """Rejection sampling of discs that overlap nothing already in the world."""
 
     def __init__(self, cfg: WorldConfig, rng: np.random.Generator) -> None:
         self.cfg = cfg
         self.rng = rng
-        sx, sy, _ = cfg.start.pose
-        self.taken: list[tuple[float, float, float]] = [(sx, sy, START_CLEARANCE_RADIUS)]
-        self.segments: list[tuple[float, float, float, float]] = []
-        for ob in cfg.obstacles:
-            if isinstance(ob, DiscObstacle):
-                self.taken.append((ob.x, ob.y, ob.radius))
-            elif isinstance(ob, SegmentObstacle):
-                self.segments.append((*ob.start, *ob.end))
-            elif isinstance(ob, PolygonObstacle):
-                pts = ob.points
-                cx = sum(p[0] for p in pts) / len(pts)
-                cy = sum(p[1] for p in pts) / len(pts)
-                self.taken.append((cx, cy, max(math.dist((cx, cy), p) for p in pts)))
-        self.taken.extend((t.x, t.y, t.radius) for t in cfg.targets)
+        self.taken, self.segments = _fixed(cfg)
 
     def free_disc(self, radius: float, spec: RandomConfig) -> tuple[float, float]:
         """A centre for a disc of this radius, clear of everything placed so far."""

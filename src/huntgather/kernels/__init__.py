@@ -9,7 +9,8 @@
 - `step`: one step of the engine's rules, per robot and per batch (the Simulator's path).
 - `control`: single-layer network controllers.
 - `rollout`: whole episodes of network-driven robots, in parallel (the fast path).
-- `placer`: random arena layouts (world.World.populate), from the generator's draws.
+- `pcg`: numpy's default generator (SeedSequence, PCG64, Generator.random), compiled.
+- `placer`: random arena layouts (world.World.populate), drawing from `pcg` generators.
 
 Kernels are compiled on first use and cached on disk next to these files (numba `cache=True`);
 later processes load them in well under a second. Numba checks a cached kernel against its own

@@ -1,10 +1,11 @@
 """Random disc obstacles and targets by rejection sampling, compiled (world.World.populate).
 
-The kernel is the Python placer's algorithm step for step, fed with the generator's draws made
-beforehand: a uniform draw on [lo, hi) is lo + (hi - lo) * u for the next double u, exactly as
-numpy's Generator.uniform computes it, so the same seed gives the same layout bit for bit.
-Distances go through hypot, as the Python placer's do. The caller does not know how many draws
-a layout takes; a kernel that runs out says so, and is called again with more.
+The kernel is the Python placer's algorithm step for step, drawing from each arena's PCG64
+generator as it goes (kernels.pcg, numpy's stream word for word): a uniform draw on [lo, hi) is
+lo + (hi - lo) * u for the next double u, exactly as numpy's Generator.uniform computes it, so
+the same seed gives the same layout bit for bit, and the generator ends where numpy's would.
+Distances go through hypot, as the Python placer's do. Arenas are laid out on the worker threads
+(kernels.pool), each from its own generator, so the thread count changes nothing.
 """
 
 from __future__ import annotations
@@ -13,12 +14,14 @@ import math
 
 import numpy as np
 
-from huntgather.kernels.jit import helper, kernel
+from huntgather.kernels import chunks, pool
+from huntgather.kernels.jit import helper, nogil
+from huntgather.kernels.pcg import next_double, seed_generator
 
 #: Relative band around a squared limit inside which distances are taken with hypot.
 TIE = 1e-9
 #: Outcomes of `place` (one kernel serves one arena and many, to keep compilation short).
-PLACED, MORE_DRAWS, NO_ROOM, TOO_BIG = 0, 1, 2, 3
+PLACED, NO_ROOM, TOO_BIG = 0, 2, 3
 
 
 @helper
@@ -47,63 +50,72 @@ def clear(
     return True
 
 
-@kernel
+@nogil
+def place_range(
+    lo: int, hi: int, gens: np.ndarray, seeds: np.ndarray, width: float, height: float,
+    fixed: np.ndarray, segs: np.ndarray, n_obstacles: int, r_lo: float, r_hi: float,
+    n_targets: int, r_target: float, gap: float, tries: int, out: np.ndarray,
+    result: np.ndarray,
+) -> None:  # fmt: skip
+    """Arenas lo .. hi - 1 of `place`; with seeds non-empty, generator b is seeded first."""
+    taken = np.empty((fixed.shape[0] + out.shape[1], 3))
+    work = np.empty(12, dtype=np.uint64)
+    for b in range(lo, hi):
+        if seeds.shape[0]:
+            seed_generator(seeds[b], gens[b], work)
+        result[b, 0], result[b, 1] = place_one(
+            gens[b], width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target,
+            gap, tries, out[b], taken,
+        )  # fmt: skip
+
+
 def place(
-    draws: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
-    n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
-    tries: int, out: np.ndarray, result: np.ndarray,
+    gens: np.ndarray, seeds: np.ndarray, width: float, height: float, fixed: np.ndarray,
+    segs: np.ndarray, n_obstacles: int, r_lo: float, r_hi: float, n_targets: int,
+    r_target: float, gap: float, tries: int, out: np.ndarray, result: np.ndarray,
 ) -> None:  # fmt: skip
     """Lay out B arenas: n_obstacles discs (radii uniform in [r_lo, r_hi)), then n_targets.
 
     Args:
-        draws: (B, D): each arena's generator's next doubles, uniform on [0, 1).
+        gens: (B, 4) uint64: each arena's PCG64 generator (kernels.pcg), advanced in place.
+        seeds: (B,) uint64: seed generator b as default_rng(seeds[b]) first; or empty (0,).
         fixed: discs already there (x, y, radius): the start's clearance, fixed objects.
         segs: segment obstacles (ax, ay, bx, by).
         tries: attempts per object before giving up.
         out: (B, n_obstacles + n_targets, 3): centres and radii, filled in order (the radius
             of an object that cannot be placed too).
-        result: (B, 3): outcome, draws used and the index of the object that failed; outcome
-            PLACED, MORE_DRAWS (call again with more draws), NO_ROOM (no place found in tries)
-            or TOO_BIG (the disc cannot fit in the arena).
+        result: (B, 2): outcome, PLACED, NO_ROOM (no place found in tries) or TOO_BIG (the
+            disc cannot fit in the arena), and the index of the object that failed.
     """
-    taken = np.empty((fixed.shape[0] + out.shape[1], 3))
-    for b in range(draws.shape[0]):
-        result[b, 0], result[b, 1], result[b, 2] = place_one(
-            draws[b], width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target,
-            gap, tries, out[b], taken,
-        )  # fmt: skip
+    args = (gens, seeds, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets)
+    args += (r_target, gap, tries, out, result)
+    parts = chunks(gens.shape[0])
+    if len(parts) == 1:
+        place_range(*parts[0], *args)
+    else:
+        list(pool().map(lambda part: place_range(*part, *args), parts))
 
 
 @helper
 def place_one(
-    draws: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
+    gen: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
     n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
     tries: int, out: np.ndarray, taken: np.ndarray,
-) -> tuple[int, int, int]:  # fmt: skip
+) -> tuple[int, int]:  # fmt: skip
     """One arena of `place`, with a scratch array for the discs taken so far."""
     n_fixed = fixed.shape[0]
     for i in range(n_fixed):
         taken[i, 0], taken[i, 1], taken[i, 2] = fixed[i, 0], fixed[i, 1], fixed[i, 2]
-    used = 0
     for obj in range(n_obstacles + n_targets):
-        if obj < n_obstacles:
-            if used >= draws.shape[0]:
-                return MORE_DRAWS, used, obj
-            radius = r_lo + (r_hi - r_lo) * draws[used]
-            used += 1
-        else:
-            radius = r_target
+        radius = r_lo + (r_hi - r_lo) * next_double(gen) if obj < n_obstacles else r_target
         margin = radius + gap
         out[obj, 2] = radius
         if 2 * margin >= min(width, height):
-            return TOO_BIG, used, obj
+            return TOO_BIG, obj
         found = False
         for _ in range(tries):
-            if used + 2 > draws.shape[0]:
-                return MORE_DRAWS, used, obj
-            x = margin + ((width - margin) - margin) * draws[used]
-            y = margin + ((height - margin) - margin) * draws[used + 1]
-            used += 2
+            x = margin + ((width - margin) - margin) * next_double(gen)
+            y = margin + ((height - margin) - margin) * next_double(gen)
             if clear(x, y, radius, gap, taken, n_fixed + obj, segs):
                 taken[n_fixed + obj, 0], taken[n_fixed + obj, 1] = x, y
                 taken[n_fixed + obj, 2] = radius
@@ -111,5 +123,5 @@ def place_one(
                 found = True
                 break
         if not found:
-            return NO_ROOM, used, obj
-    return PLACED, used, -1
+            return NO_ROOM, obj
+    return PLACED, -1
