@@ -22,7 +22,7 @@ from huntgather.config import (
     load_world_config,
 )
 from huntgather.geometry import point_segment_distance
-from huntgather.kernels import placer
+from huntgather.kernels import pcg, placer
 
 #: Radius of the robot's body used to keep random objects clear of the start pose.
 START_CLEARANCE_RADIUS = 0.25
@@ -139,7 +139,7 @@ def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float
     words = state["state"]["state"], state["state"]["inc"]
     gens = np.array([[w >> 64, w & _WORD] for w in words], dtype=np.uint64).reshape(1, 4)
     out = np.zeros((1, spec.obstacles + spec.targets, 3))
-    outcome, obj = _place(cfg, gens, np.zeros(0, dtype=np.uint64), out)[0].tolist()
+    outcome, obj = _place(cfg, gens, out)[0].tolist()
     state["state"]["state"] = (int(gens[0, 0]) << 64) | int(gens[0, 1])
     rng.bit_generator.state = state
     radius = float(out[0, obj, 2]) if obj >= 0 else 0.0
@@ -162,8 +162,8 @@ def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, 
     out = np.zeros((len(seeds), spec.obstacles + spec.targets, 3))
     gens = np.zeros((len(seeds), 4), dtype=np.uint64)
     if all(0 <= s <= _WORD for s in seeds):
-        result = _place(cfg, gens, np.array(seeds, dtype=np.uint64).reshape(-1), out)
-        return out, result[:, 0] == placer.PLACED
+        pcg.seed_generators(np.array(seeds, dtype=np.uint64).reshape(-1), gens)
+        return out, _place(cfg, gens, out)[:, 0] == placer.PLACED
     fits = np.zeros(len(seeds), dtype=bool)
     for b, seed in enumerate(seeds):  # numpy refuses negative seeds with its own message
         with contextlib.suppress(PlacementError):
@@ -172,8 +172,8 @@ def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, 
     return out, fits
 
 
-def _place(cfg: WorldConfig, gens: NDArray, seeds: NDArray, out: NDArray) -> NDArray:
-    """Run the compiled placer on generators gens (seeded from seeds, if any); its results."""
+def _place(cfg: WorldConfig, gens: NDArray, out: NDArray) -> NDArray:
+    """Run the compiled placer on generators gens (B, 4) into out; its results (B, 2)."""
     spec = cfg.random
     assert spec is not None
     taken, segments = _fixed(cfg)
@@ -183,7 +183,7 @@ def _place(cfg: WorldConfig, gens: NDArray, seeds: NDArray, out: NDArray) -> NDA
     args = (float(cfg.arena.width), float(cfg.arena.height), fixed, segs, spec.obstacles)
     args += (float(lo), float(hi), spec.targets, float(spec.target_radius))
     result = np.zeros((len(gens), 2), dtype=np.int64)
-    placer.place(gens, seeds, *args, float(spec.clearance), MAX_PLACEMENT_TRIES, out, result)
+    placer.place(gens, *args, float(spec.clearance), MAX_PLACEMENT_TRIES, out, result)
     return result
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from huntgather.kernels import chunks, pool
 from huntgather.kernels.jit import helper, nogil
-from huntgather.kernels.pcg import next_double, seed_generator
+from huntgather.kernels.pcg import next_double
 
 #: Relative band around a squared limit inside which distances are taken with hypot.
 TIE = 1e-9
@@ -52,17 +52,13 @@ def clear(
 
 @nogil
 def place_range(
-    lo: int, hi: int, gens: np.ndarray, seeds: np.ndarray, width: float, height: float,
-    fixed: np.ndarray, segs: np.ndarray, n_obstacles: int, r_lo: float, r_hi: float,
-    n_targets: int, r_target: float, gap: float, tries: int, out: np.ndarray,
-    result: np.ndarray,
+    lo: int, hi: int, gens: np.ndarray, width: float, height: float, fixed: np.ndarray,
+    segs: np.ndarray, n_obstacles: int, r_lo: float, r_hi: float, n_targets: int,
+    r_target: float, gap: float, tries: int, out: np.ndarray, result: np.ndarray,
 ) -> None:  # fmt: skip
-    """Arenas lo .. hi - 1 of `place`; with seeds non-empty, generator b is seeded first."""
+    """Arenas lo .. hi - 1 of `place`."""
     taken = np.empty((fixed.shape[0] + out.shape[1], 3))
-    work = np.empty(12, dtype=np.uint64)
     for b in range(lo, hi):
-        if seeds.shape[0]:
-            seed_generator(seeds[b], gens[b], work)
         result[b, 0], result[b, 1] = place_one(
             gens[b], width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target,
             gap, tries, out[b], taken,
@@ -70,15 +66,14 @@ def place_range(
 
 
 def place(
-    gens: np.ndarray, seeds: np.ndarray, width: float, height: float, fixed: np.ndarray,
-    segs: np.ndarray, n_obstacles: int, r_lo: float, r_hi: float, n_targets: int,
-    r_target: float, gap: float, tries: int, out: np.ndarray, result: np.ndarray,
+    gens: np.ndarray, width: float, height: float, fixed: np.ndarray, segs: np.ndarray,
+    n_obstacles: int, r_lo: float, r_hi: float, n_targets: int, r_target: float, gap: float,
+    tries: int, out: np.ndarray, result: np.ndarray,
 ) -> None:  # fmt: skip
     """Lay out B arenas: n_obstacles discs (radii uniform in [r_lo, r_hi)), then n_targets.
 
     Args:
         gens: (B, 4) uint64: each arena's PCG64 generator (kernels.pcg), advanced in place.
-        seeds: (B,) uint64: seed generator b as default_rng(seeds[b]) first; or empty (0,).
         fixed: discs already there (x, y, radius): the start's clearance, fixed objects.
         segs: segment obstacles (ax, ay, bx, by).
         tries: attempts per object before giving up.
@@ -87,7 +82,7 @@ def place(
         result: (B, 2): outcome, PLACED, NO_ROOM (no place found in tries) or TOO_BIG (the
             disc cannot fit in the arena), and the index of the object that failed.
     """
-    args = (gens, seeds, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets)
+    args = (gens, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets)
     args += (r_target, gap, tries, out, result)
     parts = chunks(gens.shape[0])
     if len(parts) == 1:
