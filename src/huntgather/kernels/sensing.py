@@ -11,8 +11,9 @@ distance 0 (reads 1); target sensors see only present targets and are not occlud
 Every search takes a cutoff: objects that cannot come closer than it are skipped. Readings use
 the sensor's range (anything further reads 0 anyway); raw distances use infinity. Sensors that
 share a mount point, kind and range (the usual left and right pair) share one list of the
-objects close enough to matter, made in a first, branch-free pass over the world's objects
-(segments wholly beyond an edge line of the group's wedge are left out too).
+objects close enough to matter, made in a first pass over the world's objects (segments
+wholly beyond an edge line of the group's wedge are left out too). The disc pass is branch-free;
+the segment pass branches, since which walls are near changes only now and then for a robot.
 """
 
 from __future__ import annotations
@@ -199,13 +200,17 @@ def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray
     px, py, slack = g.px, g.py, g.slack
     for i in range(n):
         ax, ay, bx, by = seg[i, 0], seg[i, 1], seg[i, 2], seg[i, 3]
-        far = (max(ax, bx) < px - cut) | (min(ax, bx) > px + cut)
-        far = far | (max(ay, by) < py - cut) | (min(ay, by) > py + cut)
+        if max(ax, bx) < px - cut or min(ax, bx) > px + cut:
+            continue
+        if max(ay, by) < py - cut or min(ay, by) > py + cut:
+            continue
         qx, qy, ex, ey = ax - px, ay - py, bx - px, by - py
-        right = max(g.rx * qy - g.ry * qx, g.rx * ey - g.ry * ex) < -slack
-        left = min(g.lx * qy - g.ly * qx, g.lx * ey - g.ly * ex) > slack
+        if max(g.rx * qy - g.ry * qx, g.rx * ey - g.ry * ex) < -slack:
+            continue
+        if min(g.lx * qy - g.ly * qx, g.lx * ey - g.ly * ex) > slack:
+            continue
         out[m] = i
-        m += not (far | right | left)
+        m += 1
     return m
 
 

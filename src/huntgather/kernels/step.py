@@ -115,9 +115,11 @@ def settle(
         slow, fx, fy, sf[ANCHOR_X], sf[ANCHOR_Y], sf[REST], dt
     )
     rest = rest if live else 0.0
-    gap, nearest = nearest_gap(fx, fy, 0.0, row)
-    near = gap <= GATHER_DISTANCE
     resting = rest >= REST_TIME - EPS
+    near, nearest = False, 0
+    if resting:  # how close the nearest target is matters only to a robot at rest
+        gap, nearest = nearest_gap(fx, fy, 0.0, row)
+        near = gap <= GATHER_DISTANCE
     if resting and live and not near:
         sf[STALL] = max(sf[STALL], rest)
     sf[REST] = rest
