@@ -34,17 +34,19 @@ def test_the_verdict_agrees_with_a_perceptron_trained_to_convergence(seed):
     score = x @ w + b
     keep = np.abs(score) > 0.05  # a margin, so the perceptron converges quickly
     x, z = x[keep], (score[keep] > 0).astype(int)
-    if rng.random() < 0.5 and len(z) > 2:
+    flipped = rng.random() < 0.5 and len(z) > 2
+    if flipped:
         z = z.copy()
-        z[np.argmax(score[keep])] = 0  # the surest positive flipped: never separable
+        z[np.argmax(score[keep])] = 0  # the surest positive flipped: mostly not separable
     verdict = separate(x, z)
+    if len(set(z)) < 2 or not flipped:
+        assert verdict.separable  # separable by construction
     if len(set(z)) < 2:
-        assert verdict.separable
         return
     clf = Perceptron(max_iter=5000, tol=None, shuffle=False, eta0=1.0).fit(x, z)
-    fits = clf.score(x, z) == 1.0
-    assert verdict.separable == fits
-    if verdict.separable:
+    if clf.score(x, z) == 1.0:
+        assert verdict.separable  # a perceptron that fits proves it
+    if verdict.separable:  # and a verdict of separable shows its own separating plane
         sides = (x @ verdict.weights + verdict.bias > 0).astype(int)
         np.testing.assert_array_equal(sides, z)
 
