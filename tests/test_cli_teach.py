@@ -124,7 +124,9 @@ def test_teach_perceptron_with_demonstrator_and_learning_rate(world_file, tmp_pa
 def test_teach_by_tapping_in_rounds_writes_a_masked_controller(world_file, tmp_path, cli):
     record = tmp_path / "session.jsonl"
     argv = _teach(
-        world_file, tmp_path, "--teacher", "tapping", "--rounds", "1", "--record", str(record)
+        world_file,
+        tmp_path,
+        *("--teacher", "tapping", "--rounds", "1", "--learn-hz", "100", "--record", str(record)),
     )
     code, _, err = cli(argv)
     assert code == 0, err

@@ -49,6 +49,9 @@ KEYS = {
 }
 #: Below this meant speed on both wheels the robot counts as held up, not driving.
 STALLED = 0.05
+#: A lesson that works (measured in the report's study): Widrow-Hoff at this eta, a sample at
+#: this rate, rounds of this many seconds; about 3000 samples.
+LESSON_ETA, LESSON_HZ, LESSON_ROUNDS = 0.05, 5.0, 30.0
 
 
 def default_intent() -> Network:

@@ -45,7 +45,8 @@ def teach_command(
         typer.Option(
             "--teacher",
             help="demonstrator (drives like a careful person), tapping (means graded wheel "
-            "speeds and taps the keys to get them) or route.",
+            "speeds and taps the keys to get them; defaults to its lesson: --rounds 30, "
+            "--learn-hz 5 and, for widrow-hoff, --eta 0.05) or route.",
         ),
     ] = "demonstrator",
     route: Annotated[
@@ -104,7 +105,13 @@ def teach_command(
     from huntgather.learning_loop import INITS
     from huntgather.plots.demonstration import plot_teaching
     from huntgather.plots.trajectory import save
-    from huntgather.tapping import TappingDemonstrator, taught_blank
+    from huntgather.tapping import (
+        LESSON_ETA,
+        LESSON_HZ,
+        LESSON_ROUNDS,
+        TappingDemonstrator,
+        taught_blank,
+    )
     from huntgather.teachers import Demonstrator, RouteFollower
     from huntgather.teaching import session_seconds, teach
 
@@ -113,6 +120,10 @@ def teach_command(
     if init is not None:
         init = _choice("--init", init, INITS)
     default_init, default_eta = RULE_DEFAULTS[rule]
+    if teacher == "tapping":
+        # The lesson the tapping demonstrator is measured with, unless told otherwise.
+        default_eta = LESSON_ETA if rule == "widrow-hoff" else default_eta
+        rounds = LESSON_ROUNDS if rounds is None else rounds
     eta = _check_eta(default_eta if eta is None else eta)
     if samples < 1:
         raise ValueError(f"--samples must be at least 1, got {samples}")
@@ -131,6 +142,8 @@ def teach_command(
         raise ValueError(f"--record {record}: already exists; refusing to overwrite a recording")
 
     w, r = load_world(world), load_robot(robot)
+    if learn_hz is None and teacher == "tapping" and r.config.learning_rate_hz is None:
+        learn_hz = LESSON_HZ
     if learn_hz is not None:
         r = Robot(r.config.model_copy(update={"learning_rate_hz": learn_hz}))
     if controller is not None:

@@ -37,7 +37,13 @@ from huntgather.network import Network
 from huntgather.plots.experience import plot_experience
 from huntgather.presets import INPUTS, load_controller
 from huntgather.robot import DT, load_robot
-from huntgather.tapping import TappingDemonstrator, taught_blank
+from huntgather.tapping import (
+    LESSON_ETA,
+    LESSON_HZ,
+    LESSON_ROUNDS,
+    TappingDemonstrator,
+    taught_blank,
+)
 from huntgather.teachers import Demonstrator
 from huntgather.teaching import teach
 from huntgather.world import load_world
@@ -59,11 +65,11 @@ TAUGHT = {
     "taught by tapping, Widrow-Hoff": (
         "widrow-hoff",
         "linear",
-        0.05,
+        LESSON_ETA,
         "random",
         "tapping",
-        5.0,
-        30.0,
+        LESSON_HZ,
+        LESSON_ROUNDS,
     ),
 }
 
@@ -253,8 +259,9 @@ def _report(s: Settings, curves: dict, bar: float, seeds: list[int]):
             f"worlds ({s.obstacles} obstacles, {s.targets} targets, seeds {seeds[0]}–"
             f"{seeds[-1]}, {s.world_seconds:.0f} s each). The bar is `paper-fig2`'s score there: "
             f"**{bar:.2f}**. Taught: one demonstration of {s.samples} samples per seed at "
-            f"{s.learn_hz:g} Hz (the tapping demonstrator: 5 Hz, in 30 s rounds), scored at "
-            f"{', '.join(map(str, s.stops))} samples. Evolved: CMA-ES "
+            f"{s.learn_hz:g} Hz (the tapping demonstrator: {LESSON_HZ:g} Hz, in "
+            f"{LESSON_ROUNDS:g} s rounds), scored at {', '.join(map(str, s.stops))} samples. "
+            "Evolved: CMA-ES "
             f"from zero weights (σ0 = {s.sigma0}), {s.generations} generations of "
             f"{s.popsize} candidates, each scored on {s.train_worlds} training worlds of "
             f"{s.train_seconds:.0f} s; the distribution's mean scored every "

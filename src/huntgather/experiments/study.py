@@ -23,6 +23,9 @@ from huntgather.robot import load_robot
 from huntgather.tapping import (
     INTENT_BIAS,
     INTENT_WEIGHTS,
+    LESSON_ETA,
+    LESSON_HZ,
+    LESSON_ROUNDS,
     TappingDemonstrator,
     default_intent,
     taught_blank,
@@ -70,9 +73,9 @@ class Settings:
     targets: int = 3
     #: The tapping demonstrator's lessons: one Widrow-Hoff pass over `samples` pairs each.
     tapping_seeds: tuple[int, ...] = tuple(range(16))
-    tapping_hz: float = 5.0
-    tapping_eta: float = 0.05
-    tapping_rounds: float = 30.0
+    tapping_hz: float = LESSON_HZ
+    tapping_eta: float = LESSON_ETA
+    tapping_rounds: float = LESSON_ROUNDS
 
 
 def run(
