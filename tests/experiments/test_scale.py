@@ -10,6 +10,7 @@ def test_scale_scores_every_fitting_preset_and_the_taught_networks_on_the_same_w
     m = scale.run(tmp_path, settings=s).metrics
     names = set(m["controllers"])
     assert {"paper-fig2", "paper-fig4b", "taught, Widrow-Hoff", "taught, Perceptron"} <= names
+    assert "taught by tapping, Widrow-Hoff" in names
     assert not any(n.startswith("corgi") for n in names)  # they read the real robot's sensors
     for sc in m["controllers"].values():
         assert sc["collisions_per_minute"]["mean"] >= 0 and sc["coverage"]["ci95"] >= 0

@@ -22,13 +22,20 @@ from huntgather.network import Network
 from huntgather.presets import INPUTS, load_controller, preset_names
 from huntgather.robot import load_robot
 from huntgather.runner import run_batch
+from huntgather.tapping import (
+    LESSON_ETA,
+    LESSON_HZ,
+    LESSON_ROUNDS,
+    TappingDemonstrator,
+    taught_blank,
+)
 from huntgather.teachers import Demonstrator
 from huntgather.teaching import teach
 from huntgather.world import load_world
 
 KEY = "scale"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
-COST = 150
+COST = 160
 TITLE = "At scale — every preset and the taught controllers on 10,000 worlds; Fig 3 counted"
 PAPER = (
     "Figure 3 shows some of the failure modes of the robot [...] These failures occur when the "
@@ -71,7 +78,7 @@ def _score(net: Network, s: Settings, seeds: list[int]) -> dict[str, tuple[float
 
 
 def taught() -> dict[str, Network]:
-    """The Fig 5 and Fig 6 networks: Widrow-Hoff and Perceptron, the paper's settings."""
+    """The Fig 5 and Fig 6 networks (the paper's settings), and one tapping lesson's network."""
     robot = load_robot({"learning_rate_hz": 25.0})
     wh = Network("linear", INPUTS[:2], np.zeros((2, 2)), [0.0, 0.0], name="taught, Widrow-Hoff")
     pe = Network("threshold", INPUTS, np.zeros((2, 4)), [0.0, 0.0], name="taught, Perceptron")
@@ -79,8 +86,22 @@ def taught() -> dict[str, Network]:
         room(), robot, wh, Demonstrator(robot), "widrow-hoff", 0.01, 2000, seed=0, init="random"
     )
     b = teach(load_world(ROOM), robot, pe, Demonstrator(robot), "perceptron", 0.5, 3000, seed=0)
-    a.network.name, b.network.name = wh.name, pe.name
-    return {wh.name: a.network, pe.name: b.network}
+    tapper = load_robot({"learning_rate_hz": LESSON_HZ})
+    c = teach(
+        load_world(ROOM),
+        tapper,
+        taught_blank(),
+        TappingDemonstrator(tapper),
+        "widrow-hoff",
+        LESSON_ETA,
+        3000,
+        seed=0,
+        init="random",
+        rounds=LESSON_ROUNDS,
+    )
+    tapped = "taught by tapping, Widrow-Hoff"
+    a.network.name, b.network.name, c.network.name = wh.name, pe.name, tapped
+    return {wh.name: a.network, pe.name: b.network, tapped: c.network}
 
 
 def failures(s: Settings) -> dict[str, dict[str, int]]:
@@ -143,7 +164,8 @@ def _body(s: Settings, scores: dict, counts: dict, seeds: list[int]) -> str:
     return "\n".join(
         [
             f"Every preset that reads this robot's sensors, and the networks taught with the "
-            f"paper's settings (Fig 5: Widrow-Hoff, obstacle sensors only; Fig 6: Perceptron), "
+            f"paper's settings (Fig 5: Widrow-Hoff, obstacle sensors only; Fig 6: Perceptron) "
+            "and one tapping lesson (seed 0, as in the study), "
             f"each drove the same {s.worlds:,} random worlds ({s.obstacles} obstacles, "
             f"{s.targets} targets, seeds {seeds[0]}–{seeds[-1]}, {s.seconds:.0f} s each). "
             "Means with 95 % intervals (±1.96 standard errors), best gatherer first:",
