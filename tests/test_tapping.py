@@ -213,3 +213,21 @@ def test_a_network_taught_by_tapping_drives_as_well_as_the_hand_wired_one():
     )
     assert taught["gathered_per_minute"] >= fig2["gathered_per_minute"]
     assert taught["collisions_per_minute"] <= fig2["collisions_per_minute"]
+
+
+def test_a_lesson_in_rounds_is_recorded_and_replays_to_its_weights_exactly(tmp_path):
+    from huntgather.recording import load_recording
+    from huntgather.replay import replay
+
+    path = tmp_path / "lesson.jsonl"
+    world = hg.load_world(ROOM)
+    teacher = TappingDemonstrator(ROBOT)
+    s = teach(
+        world, ROBOT, taught_blank(), teacher, "widrow-hoff", 0.05, 600, rounds=2.0, record=path
+    )
+    rec = load_recording(path)
+    assert rec.complete and rec.header["notes"]["rounds"] == 2.0
+    assert rec.header["mask"] == [list(row) for row in TAUGHT_MASK]
+    again = replay(rec)
+    np.testing.assert_array_equal(again.weights, s.weights)
+    np.testing.assert_array_equal(again.bias, s.bias)
