@@ -142,42 +142,26 @@ def test_scattered_targets_are_all_back_in_free_places_from_the_seed():
     assert not np.allclose(placed[0][0][0], [3.4, 1.8])
 
 
-def test_teaching_in_rounds_puts_the_robot_down_afresh_every_round():
+def lesson(samples: int, robot=ROBOT, teacher=None, **options):
+    """A Widrow-Hoff lesson by the tapping demonstrator in the furnished room."""
+    teacher = teacher or TappingDemonstrator(robot)
     world = hg.load_world(ROOM)
-    s = teach(
-        world,
-        ROBOT,
-        taught_blank(),
-        TappingDemonstrator(ROBOT),
-        "widrow-hoff",
-        0.05,
-        1000,
-        rounds=2.0,
-    )
+    return teach(world, robot, taught_blank(), teacher, "widrow-hoff", 0.05, samples, **options)
+
+
+def test_teaching_in_rounds_puts_the_robot_down_afresh_every_round():
+    s = lesson(1000, rounds=2.0)
     jumps = np.flatnonzero(np.hypot(*np.diff(s.path[:, :2], axis=0).T) > 0.05) + 1
     assert len(s.path) == 1001
-    np.testing.assert_array_equal(
-        jumps, np.arange(201, 1000, 200)
-    )  # put down before steps 201, 401, ...
+    np.testing.assert_array_equal(jumps, np.arange(201, 1000, 200))  # before steps 201, 401, ...
     with pytest.raises(ValueError, match="rounds must be > 0"):
-        teach(
-            world,
-            ROBOT,
-            taught_blank(),
-            TappingDemonstrator(ROBOT),
-            "widrow-hoff",
-            0.05,
-            10,
-            rounds=0.0,
-        )
+        lesson(10, rounds=0.0)
 
 
 def test_the_keys_teach_least_squares_what_the_meant_speeds_would():
     """On average the keys are the meant speeds, so fitting either gives the same weights."""
     robot = load_robot({"learning_rate_hz": 5.0})
-    world = hg.load_world(ROOM)
-    teacher = TappingDemonstrator(robot, unstick=0.0)
-    s = teach(world, robot, taught_blank(), teacher, "widrow-hoff", 0.05, 3000, rounds=30.0)
+    s = lesson(3000, robot, TappingDemonstrator(robot, unstick=0.0), rounds=30.0)
     meant = np.clip(s.x @ np.array(INTENT_WEIGHTS).T + np.array(INTENT_BIAS), 0, 1)
     assert np.mean((meant > 0) & (meant < 1)) > 0.1  # the keys are not just the meant speeds
     design = np.c_[s.x, np.ones(len(s.x))]
@@ -190,19 +174,7 @@ def test_the_keys_teach_least_squares_what_the_meant_speeds_would():
 
 def test_a_network_taught_by_tapping_drives_as_well_as_the_hand_wired_one():
     """About 3000 pairs, one Widrow-Hoff pass, then 40 unseen random worlds against paper-fig2."""
-    robot = load_robot({"learning_rate_hz": 5.0})
-    s = teach(
-        hg.load_world(ROOM),
-        robot,
-        taught_blank(),
-        TappingDemonstrator(robot),
-        "widrow-hoff",
-        0.05,
-        3000,
-        seed=1,
-        init="random",
-        rounds=30.0,
-    )
+    s = lesson(3000, load_robot({"learning_rate_hz": 5.0}), seed=1, init="random", rounds=30.0)
     assert np.all(s.network.weights[~np.array(TAUGHT_MASK)] == 0)
     taught, fig2 = evaluate(
         [s.network, hg.load_controller("paper-fig2")],
@@ -220,11 +192,7 @@ def test_a_lesson_in_rounds_is_recorded_and_replays_to_its_weights_exactly(tmp_p
     from huntgather.replay import replay
 
     path = tmp_path / "lesson.jsonl"
-    world = hg.load_world(ROOM)
-    teacher = TappingDemonstrator(ROBOT)
-    s = teach(
-        world, ROBOT, taught_blank(), teacher, "widrow-hoff", 0.05, 600, rounds=2.0, record=path
-    )
+    s = lesson(600, rounds=2.0, record=path)
     rec = load_recording(path)
     assert rec.complete and rec.header["notes"]["rounds"] == 2.0
     assert rec.header["mask"] == [list(row) for row in TAUGHT_MASK]
