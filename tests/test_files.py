@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+import huntgather as hg
+from huntgather.config import ConfigError
 from huntgather.files import KINDS, shipped, shipped_dir
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,3 +57,24 @@ def test_an_installed_wheel_carries_the_files_and_finds_them(tmp_path):
         assert sorted(p.name for p in here.glob("*.yaml")) == sorted(
             p.name for p in (ROOT / kind).glob("*.yaml")
         )
+
+
+def test_worlds_and_robots_load_by_their_shipped_names_from_anywhere(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert hg.load_world("paper-arena").config.name == "paper-arena"
+    assert hg.load_robot("corgi").config == hg.load_robot(ROOT / "robots" / "corgi.yaml").config
+    (tmp_path / "paper-arena").write_text("name: mine\narena: {width: 2.0, height: 2.0}\n")
+    assert hg.load_world("paper-arena").config.name == "mine"  # a file here wins
+
+
+def test_a_misspelt_shipped_name_is_one_line_with_a_suggestion(tmp_path, monkeypatch, cli):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ConfigError, match="did you mean the shipped world 'paper-arena'"):
+        hg.load_world("paper-arana")
+    with pytest.raises(ConfigError, match=r"no such file$"):
+        hg.load_world("kitchen")
+    code, _, err = cli(["run", "--world", "paper-arana", "--seconds", "1"])
+    assert code == 2
+    assert err.strip() == (
+        "error: paper-arana: no such file (did you mean the shipped world 'paper-arena'?)"
+    )

@@ -8,8 +8,13 @@ experiments and the Gymnasium environments find them without the checkout.
 from __future__ import annotations
 
 import difflib
+import os
 import sys
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
+
+from huntgather.config.errors import NO_SUCH_FILE, ConfigError
 
 KINDS = ("worlds", "robots", "controllers")
 _HERE = Path(__file__).resolve().parent
@@ -48,3 +53,29 @@ def shipped(kind: str, name: str) -> Path:
             UNKNOWN_FILE.format(kind=kind[:-1], name=name, hint=hint, known=", ".join(known))
         )
     return path
+
+
+def by_name(kind: str, source: str | os.PathLike[str] | Mapping[str, Any]):
+    """A shipped file for a bare name that is not a file here ("paper-arena"), else source as is.
+
+    So `load_world("paper-arena")` and `--world paper-arena` work from any directory, while a
+    path that exists, a path with a folder or a ".yaml", and a mapping are left alone.
+
+    Raises:
+        ConfigError: "no such file", with a did-you-mean, for a bare name close to a shipped one.
+    """
+    if isinstance(source, Mapping):
+        return source
+    path = Path(source)
+    if path.exists() or path.suffix or path.parent != Path("."):
+        return source
+    try:
+        return shipped(kind, path.name)
+    except FileNotFoundError:
+        pass
+    known = [p.stem for p in shipped_dir(kind).glob("*.yaml")]
+    close = difflib.get_close_matches(path.name, known, n=1)
+    if close:
+        hint = f"{NO_SUCH_FILE} (did you mean the shipped {kind[:-1]} {close[0]!r}?)"
+        raise ConfigError(os.fspath(source), "", hint)
+    return source

@@ -23,6 +23,7 @@ from huntgather.config.base import (
     validate,
 )
 from huntgather.config.errors import FieldProblem
+from huntgather.files import by_name
 
 __all__ = [
     "DEFAULT_SENSORS",
@@ -158,5 +159,5 @@ def load_robot_config(source: str | os.PathLike | Mapping | None = None) -> Robo
     """
     if source is None:
         return RobotConfig()
-    data, label = read_yaml(source)
+    data, label = read_yaml(by_name("robots", source))
     return validate(RobotConfig, data, label)

@@ -27,6 +27,7 @@ from huntgather.config.base import (
     validate,
 )
 from huntgather.config.errors import FieldProblem
+from huntgather.files import by_name
 
 __all__ = [
     "ArenaConfig",
@@ -289,5 +290,5 @@ def load_world_config(source: str | os.PathLike | Mapping) -> WorldConfig:
     Raises:
         ConfigError: The file is missing, not YAML, or does not describe a valid world.
     """
-    data, label = read_yaml(source)
+    data, label = read_yaml(by_name("worlds", source))
     return validate(WorldConfig, data, label)
