@@ -303,9 +303,8 @@ class Simulator:
         avoid: list[tuple[float, float, float]] = []
         for j in np.flatnonzero(self.scene.targets.on[b]):
             self._place_target(b, int(j), avoid)
-            avoid.append(
-                (float(self.targets.x0[b, j]), float(self.targets.y0[b, j]), self.targets.r[b, j])
-            )
+            placed = (self.targets.x0[b, j], self.targets.y0[b, j], self.targets.r[b, j])
+            avoid.append(tuple(float(v) for v in placed))
             self.present[b, j] = True
 
     def _event(self, b: int, kind: str, index: int = -1) -> None:

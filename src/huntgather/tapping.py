@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from huntgather.commands import TWO_UNITS
 from huntgather.engine import Simulator
 from huntgather.network import Network
 from huntgather.presets import INPUTS
@@ -40,12 +41,9 @@ INTENT_BIAS = (1.0, 1.0)
 #: Which connections a network taught by this demonstrator needs: every obstacle connection,
 #: and the uncrossed target connections of paper Fig 2a.
 TAUGHT_MASK = ((True, True, True, False), (True, True, False, True))
-#: The key for each pair (left wheel runs, right wheel runs).
+#: The key for each pair (left wheel runs, right wheel runs), read off the default command table.
 KEYS = {
-    (True, True): "forward",
-    (False, True): "left",
-    (True, False): "right",
-    (False, False): "stop",
+    (left > 0, right > 0): key for key, (left, right) in TWO_UNITS.items() if min(left, right) >= 0
 }
 #: Below this meant speed on both wheels the robot counts as held up, not driving.
 STALLED = 0.05

@@ -153,9 +153,10 @@ def teach_command(
         if init == "network":
             raise ValueError("--init network needs a starting network: give --controller")
         units = RULES[rule][0]
-        net = Network(units, list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
         if teacher == "tapping":
             net = taught_blank(units)
+        else:
+            net = Network(units, list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
         init = init or default_init
     missing = [n for n in net.inputs if n not in r.names]
     if missing:
