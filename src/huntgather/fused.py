@@ -54,7 +54,7 @@ class ControllerBank:
                 f"controller input {unknown[0]!r} is not a sensor of this robot "
                 f"(its sensors: {', '.join(robot.names)})"
             )
-        self.index = np.array([robot.names.index(n) for n in first.inputs], dtype=np.int64)
+        self.index = np.array([robot.names.index(n) for n in first.inputs], dtype=np.uint64)
         nets = [first] if same else list(networks)
         b = len(networks)
         self.weights = _stack([n.weights for n in nets], b)

@@ -23,6 +23,7 @@ from huntgather.kernels.constants import (
     W_POLYS,
     W_SEGS,
     W_TARGETS,
+    W_WALLS,
 )
 from huntgather.kernels.jit import helper, inlined, kernel
 from huntgather.kernels.layout import WorldRow
@@ -31,10 +32,20 @@ from huntgather.kernels.sensing import inside_polygon
 INF = math.inf
 
 
+@helper
+def box_overlaps(cx: float, cy: float, rb: float, width: float, height: float) -> bool:
+    """Whether a disc (centre c, radius rb) overlaps the boundary walls of a width x height
+    arena: comes closer than rb to the boundary, from inside or (driven through) outside."""
+    ox, oy = max(-cx, cx - width, 0.0), max(-cy, cy - height, 0.0)
+    if ox > 0.0 or oy > 0.0:
+        return ox * ox + oy * oy < rb * rb
+    return min(cx, width - cx, cy, height - cy) < rb
+
+
 @inlined
 def body_overlaps(cx: float, cy: float, rb: float, row: WorldRow) -> bool:
     """Whether a body disc (centre c, radius rb) overlaps any obstacle or wall of a world."""
-    hit = False
+    hit = row.wi[W_WALLS] != 0 and box_overlaps(cx, cy, rb, row.width, row.height)
     for j in range(row.wi[W_DISCS]):
         reach = row.dr[j] + rb
         ox, oy = row.dxs[j] - cx, row.dys[j] - cy
@@ -115,6 +126,7 @@ def mark_coverage(
     new = 0
     # Cells beyond the block looked at are at least this far from the body's edge.
     clearance = (reach + 0.5) * COVERAGE_CELL - rb
+    nearest = INF  # the squared distance to the closest centre of a cell left unmarked
     for i in range(max(i0 - reach, 0), min(i0 + reach + 1, cells_x)):
         ox = (i + 0.5) * COVERAGE_CELL - cx
         if abs(ox) > rb:
@@ -129,8 +141,8 @@ def mark_coverage(
                 visited[i, j] = True
                 new += 1
             else:
-                clearance = min(clearance, math.sqrt(d2) - rb)
-    return new, clearance
+                nearest = min(nearest, d2)
+    return new, min(clearance, math.sqrt(nearest) - rb)
 
 
 @inlined

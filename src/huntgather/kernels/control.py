@@ -25,7 +25,7 @@ class Controllers(NamedTuple):
     bias: F64  # (B, U)
     motors: F64  # (B, 2, U)
     threshold: NDArray[np.bool_]  # (B,)
-    index: NDArray[np.int64]  # (I,) which readings feed the inputs
+    index: NDArray[np.uint64]  # (I,) which readings feed the inputs (unsigned: no wraparound)
     recurrent: bool
 
 

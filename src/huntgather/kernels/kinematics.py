@@ -39,26 +39,49 @@ def wheel_speed(wheel: float, command: float, max_speed: float, alpha: float, id
     return wheel + alpha * (target - wheel)
 
 
+#: Half-turns per step up to this (rad) take the series below instead of sin and cos; a robot
+#: of the paper turns at most 0.015 rad in half a 10 ms step.
+SMALL_TURN = 0.05
+#: Taylor coefficients of sin(h) / h and cos(h) in powers of h^2; the first left out is below
+#: 1e-21 for |h| <= SMALL_TURN, far under a double's rounding.
+SINC = (-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0)
+COSINE = (-0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0, -1.0 / 3628800.0)
+
+
+@helper
+def half_turn(half: float) -> tuple[float, float, float]:
+    """sin(h) / h, sin(h) and cos(h) of a half-turn h: series for a small one, else libm."""
+    if abs(half) > SMALL_TURN:
+        sin_half = math.sin(half)
+        return sin_half / half, sin_half, math.cos(half)
+    h2 = half * half
+    sinc = 1.0 + h2 * (SINC[0] + h2 * (SINC[1] + h2 * (SINC[2] + h2 * SINC[3])))
+    cos_half = 1.0 + h2 * (
+        COSINE[0] + h2 * (COSINE[1] + h2 * (COSINE[2] + h2 * (COSINE[3] + h2 * COSINE[4])))
+    )
+    return sinc, half * sinc, cos_half
+
+
 @helper
 def arc(
-    x: float, y: float, th: float, left: float, right: float, wheel_base: float, dt: float
-) -> tuple[float, float, float, float, float]:
+    x: float, y: float, th: float, c: float, s: float, left: float, right: float,
+    wheel_base: float, dt: float,
+) -> tuple[float, float, float, float, float]:  # fmt: skip
     """Move a pose for dt seconds with constant wheel speeds: an exact circular arc.
 
-    The chord of an arc of turn w*dt has length v*dt*sin(w*dt/2)/(w*dt/2) and points along the
-    mean heading, which is exact for any turn rate, including none and a spin on the spot.
-    Returns the new x, y, heading and the new heading's cosine and sine (the mean heading
-    turned on by the other half of the turn, which saves computing them afresh).
+    c, s: the heading's cosine and sine. The chord of an arc of turn w*dt has length
+    v*dt*sin(w*dt/2)/(w*dt/2) and points along the mean heading, which is exact for any turn
+    rate, including none and a spin on the spot. The mean and the new heading's cosine and sine
+    come from turning (c, s) on by half the turn twice, so a step calls no trigonometry (the
+    rounding this adds is near 1e-16 a step). Returns the new x, y, heading, cosine and sine.
     """
     v = 0.5 * (left + right)
     w = (right - left) / wheel_base
     half = 0.5 * w * dt
-    sin_half, cos_half, chord = 0.0, 1.0, v * dt  # straight on: no trigonometry
-    if half != 0.0:
-        sin_half, cos_half = math.sin(half), math.cos(half)
-        chord = v * dt * (sin_half / half)
-    mid = th + half
-    cos_mid, sin_mid = math.cos(mid), math.sin(mid)
+    sinc, sin_half, cos_half = half_turn(half)
+    chord = v * dt * sinc
+    cos_mid = c * cos_half - s * sin_half
+    sin_mid = s * cos_half + c * sin_half
     cos_th = cos_mid * cos_half - sin_mid * sin_half
     sin_th = sin_mid * cos_half + cos_mid * sin_half
     return x + chord * cos_mid, y + chord * sin_mid, th + w * dt, cos_th, sin_th
@@ -74,7 +97,7 @@ def drive(sf: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float) -> No
     left = wheel_speed(sf[WL], m0, bp[B_MAX_SPEED], bp[B_ALPHA], ideal)
     right = wheel_speed(sf[WR], m1, bp[B_MAX_SPEED], bp[B_ALPHA], ideal)
     sf[WL], sf[WR] = left, right
-    pose = arc(sf[X], sf[Y], sf[TH], left, right, bp[B_WHEEL_BASE], dt)
+    pose = arc(sf[X], sf[Y], sf[TH], sf[COS], sf[SIN], left, right, bp[B_WHEEL_BASE], dt)
     sf[X], sf[Y], sf[TH], sf[COS], sf[SIN] = pose
 
 
@@ -89,7 +112,9 @@ def arcs(
 ) -> None:
     """`arc` over flat arrays: poses (n, 3) and wheel speeds (n,), into out (n, 3)."""
     for i in range(pose.shape[0]):
-        x, y, th, _, _ = arc(pose[i, 0], pose[i, 1], pose[i, 2], left[i], right[i], wheel_base, dt)
+        th = pose[i, 2]
+        c, s = math.cos(th), math.sin(th)
+        x, y, th, _, _ = arc(pose[i, 0], pose[i, 1], th, c, s, left[i], right[i], wheel_base, dt)
         out[i, 0], out[i, 1], out[i, 2] = x, y, th
 
 

@@ -28,6 +28,8 @@ if TYPE_CHECKING:
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
 Bool = NDArray[np.bool_]
+#: A walled world's first segments: its boundary walls (scene._segments).
+WALLS = 4
 
 
 class WorldArrays(NamedTuple):
@@ -35,7 +37,7 @@ class WorldArrays(NamedTuple):
 
     wf: F64  # (B, 2): arena width, height
     wi: I64  # (B, N_WORLD_INTS): counts and rules, columns W_*
-    seg: F64  # (B, G, 4): ax, ay, bx, by; walls, segment obstacles and polygon edges
+    seg: F64  # (B, G, 4): ax, ay, bx, by; segment obstacles and polygon edges (not walls)
     poly: F64  # (B, P, V, 4): vertex x, y and the edge to the next vertex, counter-clockwise
     poly_c: F64  # (B, P, 4): a circle around each polygon (x, y, radius), vertex count
 
@@ -99,7 +101,7 @@ def world_arrays(scene: Scene) -> WorldArrays:
     cfgs = [w.config for w in scene.worlds]
     wi = np.zeros((b, k.N_WORLD_INTS), dtype=np.int64)
     wi[:, k.W_WALLS] = scene.walls
-    wi[:, k.W_SEGS] = scene.seg_on.sum(axis=1)
+    wi[:, k.W_SEGS] = scene.seg_on.sum(axis=1) - WALLS * scene.walls
     wi[:, k.W_POLYS] = scene.poly_on.sum(axis=1)
     wi[:, k.W_DISCS] = scene.discs.on.sum(axis=1)
     wi[:, k.W_TARGETS] = scene.targets.on.sum(axis=1)
@@ -113,10 +115,20 @@ def world_arrays(scene: Scene) -> WorldArrays:
     return WorldArrays(
         wf=np.stack([scene.width, scene.height], axis=1),
         wi=wi,
-        seg=np.ascontiguousarray(scene.seg),
+        seg=inner_segments(scene),
         poly=poly,
         poly_c=poly_c,
     )
+
+
+def inner_segments(scene: Scene) -> F64:
+    """The scene's segments less the boundary walls, which lead a walled world's list: the
+    kernels treat the walls as the arena's box, which is cheaper than four segments."""
+    seg = np.array(scene.seg)
+    for b in np.flatnonzero(scene.walls):
+        rest = scene.seg[b, WALLS:]
+        seg[b, : len(rest)], seg[b, len(rest) :] = rest, (0.0, 0.0, 1.0, 0.0)  # as padded
+    return seg
 
 
 def moving(d: DiscArrays) -> Bool:

@@ -150,8 +150,8 @@ class Scratch(NamedTuple):
     previous: F64  # unit outputs: the last (recurrence), this step's
     out: F64
     motors: F64
-    near_d: I64  # objects close enough to matter (sensing.sense_robot)
-    near_s: I64
+    near_d: NDArray[np.uint64]  # objects close enough to matter (sensing.sense_robot)
+    near_s: NDArray[np.uint64]
     ev: I64  # a step's events
     visited: NDArray[np.bool_]  # coverage cells of the robot being run
 
@@ -185,8 +185,8 @@ def episodes(
         np.empty(st.sf.shape[1]), np.empty(st.si.shape[1], dtype=np.int64),
         np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
         np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s), np.empty(n_s),
-        np.empty(n_u), np.empty(n_u), np.empty(2), np.empty(max(n_d, n_t), dtype=np.int64),
-        np.empty(w.seg.shape[1], dtype=np.int64), np.empty(4, dtype=np.int64),
+        np.empty(n_u), np.empty(n_u), np.empty(2), np.empty(max(n_d, n_t), dtype=np.uint64),
+        np.empty(w.seg.shape[1], dtype=np.uint64), np.empty(4, dtype=np.int64),
         np.empty((cells_x, cells_y), dtype=np.bool_),
     )  # fmt: skip
     drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work, worlds)

@@ -14,6 +14,8 @@ share a mount point, kind and range (the usual left and right pair) share one li
 objects close enough to matter, made in a first pass over the world's objects (segments
 wholly beyond an edge line of the group's wedge are left out too). The disc pass is branch-free;
 the segment pass branches, since which walls are near changes only now and then for a robot.
+A walled arena's boundary walls are not segments here but its box (`box_distance`): four line
+tests instead of four segment clips.
 """
 
 from __future__ import annotations
@@ -128,6 +130,41 @@ def sector_segment(
     t = min(max(-(qx * ex + qy * ey) / (ex * ex + ey * ey), t0), t1)
     hx, hy = qx + t * ex, qy + t * ey
     return math.sqrt(hx * hx + hy * hy)
+
+
+@helper
+def wall_distance(
+    d: float, nx: float, ny: float, urx: float, ury: float, ulx: float, uly: float, cut: float
+) -> float:
+    """Distance from the apex to a wall's line, d away along the outward unit normal n, inside
+    the wedge; inf when it is out of sight, or (cheaply) when d is beyond cut.
+
+    The closest point of the line is the foot of the normal if n is inside the wedge, else where
+    the edge ray nearer to n meets it.
+    """
+    if d > cut:
+        return INF
+    if urx * ny - ury * nx >= 0.0 and ulx * ny - uly * nx <= 0.0:
+        return d
+    toward = max(urx * nx + ury * ny, ulx * nx + uly * ny)
+    return d / toward if toward > 0.0 else INF
+
+
+@inlined
+def box_distance(
+    px: float, py: float, urx: float, ury: float, ulx: float, uly: float, width: float,
+    height: float, cut: float,
+) -> float:  # fmt: skip
+    """Distance from an apex inside a width x height arena to its boundary walls, inside the
+    wedge (inf when none is within cut).
+
+    The closest line of the four is the closest wall: where the wedge meets a line beyond the
+    arena's box, the ray there crossed another wall first.
+    """
+    best = wall_distance(px, -1.0, 0.0, urx, ury, ulx, uly, cut)
+    best = min(best, wall_distance(width - px, 1.0, 0.0, urx, ury, ulx, uly, min(cut, best)))
+    best = min(best, wall_distance(py, 0.0, -1.0, urx, ury, ulx, uly, min(cut, best)))
+    return min(best, wall_distance(height - py, 0.0, 1.0, urx, ury, ulx, uly, min(cut, best)))
 
 
 @helper
@@ -248,7 +285,9 @@ def sense_robot(
             if kind == OBSTACLE:
                 inside = buried(px, py, row)
                 n_d = near_discs(g, cut, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d)
-                n_s = near_segments(g, cut, row.seg, row.wi[W_SEGS], near_s)
+                n_s = 0
+                if row.wi[W_SEGS] > 0:
+                    n_s = near_segments(g, cut, row.seg, row.wi[W_SEGS], near_s)
             else:
                 n_d = near_targets(g, cut, row, near_d)
         best = INF
@@ -256,6 +295,8 @@ def sense_robot(
             if inside:
                 best = 0.0
             else:
+                if row.wi[W_WALLS]:
+                    best = box_distance(px, py, urx, ury, ulx, uly, row.width, row.height, cut)
                 for q in range(n_d):
                     j = near_d[q]
                     d = sector_disc(
@@ -312,8 +353,8 @@ def sense_batch(
 ) -> np.ndarray:  # fmt: skip
     """`sense_robot` for every robot; frame (B, 4): x, y and the heading's cosine and sine."""
     out = np.empty((frame.shape[0], sens.shape[0]))
-    near_d = np.empty(max(dx.shape[1], tx.shape[1]), dtype=np.int64)
-    near_s = np.empty(w.seg.shape[1], dtype=np.int64)
+    near_d = np.empty(max(dx.shape[1], tx.shape[1]), dtype=np.uint64)
+    near_s = np.empty(w.seg.shape[1], dtype=np.uint64)
     sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, out, near_d, near_s)
     return out
 
