@@ -41,24 +41,27 @@ def wheel_speed(wheel: float, command: float, max_speed: float, alpha: float, id
 
 #: Half-turns per step up to this (rad) take the series below instead of sin and cos; a robot
 #: of the paper turns at most 0.015 rad in half a 10 ms step.
-SMALL_TURN = 0.05
-#: Taylor coefficients of sin(h) / h and cos(h) in powers of h^2; the first left out is below
-#: 1e-21 for |h| <= SMALL_TURN, far under a double's rounding.
-SINC = (-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0)
-COSINE = (-0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0, -1.0 / 3628800.0)
+SMALL_TURN = 0.02
+#: Taylor coefficients of sin(h) / h and cos(h) in powers of h^2; the first term left out is
+#: below 1e-18 for |h| <= SMALL_TURN, under a double's rounding.
+SINC = (-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0)
+COSINE = (-0.5, 1.0 / 24.0, -1.0 / 720.0)
 
 
 @helper
 def half_turn(half: float) -> tuple[float, float, float]:
-    """sin(h) / h, sin(h) and cos(h) of a half-turn h: series for a small one, else libm."""
+    """sin(h) / h, sin(h) and cos(h) of a half-turn h: series for a small one, else libm.
+
+    The series are summed in pairs of terms (Estrin's scheme) rather than nested, since every
+    step of a robot waits on its last one.
+    """
     if abs(half) > SMALL_TURN:
         sin_half = math.sin(half)
         return sin_half / half, sin_half, math.cos(half)
     h2 = half * half
-    sinc = 1.0 + h2 * (SINC[0] + h2 * (SINC[1] + h2 * (SINC[2] + h2 * SINC[3])))
-    cos_half = 1.0 + h2 * (
-        COSINE[0] + h2 * (COSINE[1] + h2 * (COSINE[2] + h2 * (COSINE[3] + h2 * COSINE[4])))
-    )
+    h4 = h2 * h2
+    sinc = (1.0 + h2 * SINC[0]) + h4 * (SINC[1] + h2 * SINC[2])
+    cos_half = (1.0 + h2 * COSINE[0]) + h4 * (COSINE[1] + h2 * COSINE[2])
     return sinc, half * sinc, cos_half
 
 
@@ -72,18 +75,20 @@ def arc(
     c, s: the heading's cosine and sine. The chord of an arc of turn w*dt has length
     v*dt*sin(w*dt/2)/(w*dt/2) and points along the mean heading, which is exact for any turn
     rate, including none and a spin on the spot. The mean and the new heading's cosine and sine
-    come from turning (c, s) on by half the turn twice, so a step calls no trigonometry (the
+    come from turning (c, s) on by half and by all of the turn, so a step calls no trigonometry (the
     rounding this adds is near 1e-16 a step). Returns the new x, y, heading, cosine and sine.
     """
     v = 0.5 * (left + right)
-    w = (right - left) / wheel_base
+    w = (right - left) * (1.0 / wheel_base)
     half = 0.5 * w * dt
     sinc, sin_half, cos_half = half_turn(half)
     chord = v * dt * sinc
     cos_mid = c * cos_half - s * sin_half
     sin_mid = s * cos_half + c * sin_half
-    cos_th = cos_mid * cos_half - sin_mid * sin_half
-    sin_th = sin_mid * cos_half + cos_mid * sin_half
+    cos_turn = cos_half * cos_half - sin_half * sin_half
+    sin_turn = 2.0 * sin_half * cos_half
+    cos_th = c * cos_turn - s * sin_turn
+    sin_th = s * cos_turn + c * sin_turn
     return x + chord * cos_mid, y + chord * sin_mid, th + w * dt, cos_th, sin_th
 
 
