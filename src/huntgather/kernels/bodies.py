@@ -22,7 +22,6 @@ from huntgather.kernels.constants import (
     W_DISCS,
     W_POLYS,
     W_SEGS,
-    W_TARGETS,
     W_WALLS,
 )
 from huntgather.kernels.jit import helper, inlined, kernel
@@ -66,17 +65,21 @@ def body_overlaps(cx: float, cy: float, rb: float, row: WorldRow) -> bool:
     return hit
 
 
-@inlined
-def nearest_gap(px: float, py: float, shrink: float, row: WorldRow) -> tuple[float, int]:
-    """The smallest gap from point p to a present target's edge, less shrink, and its index.
+@helper
+def nearest_gap(
+    px: float, py: float, shrink: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray,
+    present: np.ndarray, n: int,
+) -> tuple[float, int]:  # fmt: skip
+    """The smallest gap from point p to the edge of one of the first n targets (centres xs, ys,
+    radii rs) that are present, less shrink, and its index.
 
-    Returns (inf, 0) when no target is present; ties go to the lowest index.
+    Returns (inf, 0) when none is present; ties go to the lowest index.
     """
     best, best_j = INF, 0
-    for j in range(row.wi[W_TARGETS]):
-        if row.present[j]:
-            ox, oy = row.txs[j] - px, row.tys[j] - py
-            gap = math.sqrt(ox * ox + oy * oy) - row.tr[j] - shrink
+    for j in range(n):
+        if present[j]:
+            ox, oy = xs[j] - px, ys[j] - py
+            gap = math.sqrt(ox * ox + oy * oy) - rs[j] - shrink
             if gap < best:
                 best, best_j = gap, j
     return best, best_j

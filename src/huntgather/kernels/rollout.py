@@ -41,7 +41,7 @@ from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
 from huntgather.kernels.sensing import reading, sense_robot, world_row
-from huntgather.kernels.step import cover_body, move, settle
+from huntgather.kernels.step import cover_start, move, settle
 
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
@@ -101,13 +101,18 @@ def new_events(b: int, cap: int) -> EventLog:
 
 
 @inlined
+def any_event(ev: np.ndarray) -> bool:
+    """Whether a step's report (see step.settle) holds any event."""
+    return ev[0] != 0 or ev[1] != 0 or ev[2] >= 0 or ev[3] != 0
+
+
+@helper
 def log_events(log: EventLog, b: int, ev: np.ndarray, step: int, x: float, y: float) -> None:
     """Append a step's events (see step.settle) for robot b, in the order they happened.
 
-    Events beyond the log's capacity are dropped but counted.
+    Events beyond the log's capacity are dropped but counted. (A call, made only for a step
+    with events: most steps have none.)
     """
-    if ev[0] == 0 and ev[1] == 0 and ev[2] < 0 and ev[3] == 0:
-        return
     for code in range(4):
         happened = ev[code] >= 0 if code == EV_GATHER else ev[code] != 0
         if happened:
@@ -119,7 +124,7 @@ def log_events(log: EventLog, b: int, ev: np.ndarray, step: int, x: float, y: fl
             log.count[b] = n + 1
 
 
-@inlined
+@helper
 def record_step(
     rec: Record, b: int, k: int, sf: np.ndarray, readings: np.ndarray, out: np.ndarray,
     motors: np.ndarray,
@@ -224,7 +229,7 @@ def drive(
         row = world_row(w, r, dxs, dys, discs.r[r], txs, tys, targets.r[r], present)
         d_move, t_move = w.wi[r, W_DISCS_MOVE] != 0, w.wi[r, W_TARGETS_MOVE] != 0
         weights, bias, mm, threshold = ctl.weights[b], ctl.bias[b], ctl.motors[b], ctl.threshold[b]
-        cover_body(sf, si, visited, row.wi, bp)
+        cover_start(sf, si, visited, row.wi, bp)
         if rec.on:
             rec.poses[b, 0, 0], rec.poses[b, 0, 1], rec.poses[b, 0, 2] = sf[X], sf[Y], sf[TH]
         for k in range(steps):
@@ -246,7 +251,8 @@ def drive(
             if t_move:
                 locate(targets, r, (k + 1) * dt, width, height, txs, tys)
             settle(sf, si, visited, row, bp, live, k + 1, dt, sf[COS], sf[SIN], work.ev)
-            log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
+            if any_event(work.ev):
+                log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
             if rec.on:
                 record_step(rec, b, k, sf, readings, out, motors)
         copy_row(st.sf, b, sf, False)

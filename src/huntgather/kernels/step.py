@@ -41,6 +41,7 @@ from huntgather.kernels.constants import (
     W_CELLS_Y,
     W_END_ON_COLLISION,
     W_REPLACE,
+    W_TARGETS,
     W_TOUCH,
     WL,
     WR,
@@ -83,6 +84,14 @@ def cover_body(
     cover(sf, si, visited, cells_x, cells_y, cx, cy, bp[B_RADIUS], stencil)
 
 
+@helper
+def cover_start(
+    sf: np.ndarray, si: np.ndarray, visited: np.ndarray, wi: np.ndarray, bp: np.ndarray
+) -> None:
+    """`cover_body` at the start of an episode (a call: the rollout's loop inlines it once)."""
+    cover_body(sf, si, visited, wi, bp)
+
+
 @inlined
 def settle(
     sf: np.ndarray, si: np.ndarray, visited: np.ndarray, row: WorldRow, bp: np.ndarray,
@@ -96,7 +105,7 @@ def settle(
     of its heading.
     """
     ev[0], ev[1], ev[2], ev[3] = 0, 0, -1, 0
-    wi, rb = row.wi, bp[B_RADIUS]
+    wi, rb, n_t = row.wi, bp[B_RADIUS], row.wi[W_TARGETS]
     x, y = sf[X], sf[Y]
     cx, cy = x + bp[B_OFFSET] * c, y + bp[B_OFFSET] * s
     overlap = live and body_overlaps(cx, cy, rb, row)
@@ -118,14 +127,14 @@ def settle(
     resting = rest >= REST_TIME - EPS
     near, nearest = False, 0
     if resting:  # how close the nearest target is matters only to a robot at rest
-        gap, nearest = nearest_gap(fx, fy, 0.0, row)
+        gap, nearest = nearest_gap(fx, fy, 0.0, row.txs, row.tys, row.tr, row.present, n_t)
         near = gap <= GATHER_DISTANCE
     if resting and live and not near:
         sf[STALL] = max(sf[STALL], rest)
     sf[REST] = rest
     gather = -1
     if live and wi[W_TOUCH]:
-        touch, hit = nearest_gap(cx, cy, rb, row)
+        touch, hit = nearest_gap(cx, cy, rb, row.txs, row.tys, row.tr, row.present, n_t)
         if touch <= 0.0:
             gather = hit
     elif live and resting and near:
