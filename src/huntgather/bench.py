@@ -5,7 +5,8 @@ Robot-steps per second for one robot (``huntgather.run``) and for batches of 1 t
 the 4 walls) under a preset controller; learning updates per second, one sample at a time with
 ``partial_fit`` and batched (``huntgather.batch_learning``); evaluation episodes per second; and
 the first call (compilation, or loading compiled code) against a warm call. Numbers only: what
-they mean depends on the machine, which the result describes.
+they mean depends on the machine, which the result describes. Each timing of the engine and of
+evaluations is the best of a few runs (`BenchSettings.repeats`).
 """
 
 from __future__ import annotations
@@ -52,6 +53,7 @@ class BenchSettings:
     learn_samples: int
     eval_worlds: int
     eval_steps: int
+    repeats: int  # timings of the engine and evaluations: the best of this many runs
 
 
 FULL = BenchSettings(
@@ -66,6 +68,7 @@ FULL = BenchSettings(
     learn_samples=1000,
     eval_worlds=4096,
     eval_steps=1000,
+    repeats=3,
 )
 QUICK = BenchSettings(
     batches=(1, 4, 16),
@@ -79,6 +82,7 @@ QUICK = BenchSettings(
     learn_samples=50,
     eval_worlds=8,
     eval_steps=20,
+    repeats=1,
 )
 
 
@@ -137,6 +141,13 @@ def place(seeds: range) -> int:
     return int(fits.sum())
 
 
+def _best(repeats: int, fn: Callable[[], T]) -> tuple[float, T]:
+    """The shortest of repeats timed runs of fn, and its result: other work on the machine
+    only ever slows a run down, so the fastest is the closest to what the code costs."""
+    runs = [_timed(fn) for _ in range(max(1, repeats))]
+    return min(runs, key=lambda r: r[0])
+
+
 def _rate(work: int, seconds: float) -> float:
     return work / seconds if seconds > 0 else float("inf")
 
@@ -150,10 +161,11 @@ def bench_batches(
         note(f"run_batch: {size} robots")
         steps = max(s.min_steps, min(s.max_steps, s.robot_steps // size))
         worlds = [pool[i % len(pool)] for i in range(size)]
-        seconds, eps = _timed(
+        seconds, eps = _best(
+            s.repeats,
             lambda w=worlds, n=steps, b=size: run_batch(
                 w, robot, net, n * DT, list(range(b)), record=False
-            )
+            ),
         )
         ran = max(round(e.metrics["seconds"] / DT) for e in eps)
         out.append(
@@ -209,7 +221,7 @@ def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = Non
     first, _ = _timed(lambda: run(pool[0], robot, net, 5 * DT, 0))
     warm, _ = _timed(lambda: run(pool[0], robot, net, 5 * DT, 0))
     note("run: one robot")
-    single, ep = _timed(lambda: run(pool[0], robot, net, s.single_steps * DT, 0))
+    single, ep = _best(s.repeats, lambda: run(pool[0], robot, net, s.single_steps * DT, 0))
     single_steps = round(ep.metrics["seconds"] / DT)
     batches = bench_batches(s, robot, net, pool, note)
     note("learning updates")
@@ -217,8 +229,9 @@ def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = Non
     note(f"evaluation: {s.eval_worlds} worlds")
     seconds = s.eval_steps * DT
     placing, _ = _timed(lambda: place(range(s.eval_worlds)))
-    evaluating, _ = _timed(
-        lambda: evaluate_controller(net, robot, s.eval_worlds, seconds, 0, OBSTACLES, TARGETS)
+    evaluating, _ = _best(
+        s.repeats,
+        lambda: evaluate_controller(net, robot, s.eval_worlds, seconds, 0, OBSTACLES, TARGETS),
     )
     return {
         "schema_version": BENCH_SCHEMA_VERSION,

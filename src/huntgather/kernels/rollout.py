@@ -40,11 +40,13 @@ from huntgather.kernels.control import Controllers, act
 from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.sensing import reading, sense_robot, world_row
+from huntgather.kernels.sensing import group_leads, reading, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
 
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
+#: The body table (layout.body_table) as a tuple of its entries.
+Body = tuple[float, ...]
 
 
 class Schedule(NamedTuple):
@@ -150,6 +152,7 @@ class Scratch(NamedTuple):
     txs: F64  # target centres now
     tys: F64
     ranges: F64  # the sensors' ranges (their cutoffs)
+    leads: NDArray[np.bool_]  # which sensors lead a group (sensing.group_leads)
     readings: F64
     fresh: F64  # what the sensors see this step, before sample and hold
     previous: F64  # unit outputs: the last (recurrence), this step's
@@ -174,7 +177,7 @@ def copy_row(table: np.ndarray, b: int, row: np.ndarray, out: bool) -> None:
 @nogil
 def episodes(
     lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
-    bp: np.ndarray, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
+    bp: Body, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
     steps: int, dt: float, cells_x: int, cells_y: int, worlds: np.ndarray,
 ) -> None:  # fmt: skip
     """The whole episodes of robots lo .. hi - 1, from their starts, for up to `steps` steps.
@@ -189,18 +192,20 @@ def episodes(
     work = Scratch(
         np.empty(st.sf.shape[1]), np.empty(st.si.shape[1], dtype=np.int64),
         np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
-        np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s), np.empty(n_s),
+        np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s, dtype=np.bool_),
+        np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2), np.empty(max(n_d, n_t), dtype=np.uint64),
         np.empty(w.seg.shape[1], dtype=np.uint64), np.empty(4, dtype=np.int64),
         np.empty((cells_x, cells_y), dtype=np.bool_),
     )  # fmt: skip
+    group_leads(sens, work.ranges, work.leads)
     drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work, worlds)
 
 
 @helper
 def drive(
     lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
-    bp: np.ndarray, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
+    bp: Body, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
     steps: int, dt: float, work: Scratch, worlds: np.ndarray,
 ) -> None:  # fmt: skip
     """The episodes of robots lo .. hi - 1, one after the other (see `episodes`).
@@ -237,8 +242,9 @@ def drive(
                 break
             if any_due[k]:
                 sense_robot(
-                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, fresh, near_d, near_s
-                )
+                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, work.leads, fresh, near_d,
+                    near_s,
+                )  # fmt: skip
                 for i in range(n_s):
                     if sens_due[k, i]:
                         readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
@@ -272,7 +278,8 @@ def rollout(
     """
     cells = int(w.wi[:, W_CELLS_X].max(initial=0)), int(w.wi[:, W_CELLS_Y].max(initial=0))
     rows = np.arange(st.sf.shape[0]) if worlds is None else np.asarray(worlds, dtype=np.int64)
-    args = (w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, *cells, rows)
+    body = tuple(float(v) for v in bp)  # a tuple of numbers: held in registers, not reloaded
+    args = (w, discs, targets, sens, body, ctl, timing, st, rec, log, steps, dt, *cells, rows)
     parts = chunks(st.sf.shape[0])
     if len(parts) == 1:
         episodes(*parts[0], *args)

@@ -251,32 +251,40 @@ def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray
     return m
 
 
+@helper
+def group_leads(sens: np.ndarray, cuts: np.ndarray, out: np.ndarray) -> None:
+    """Which sensors lead a group, into out (S,): those that share no mount, kind and cutoff
+    with the sensor before them. The others reuse the leader's apex and its near lists."""
+    for k in range(sens.shape[0]):
+        out[k] = k == 0 or not (
+            sens[k, S_MX] == sens[k - 1, S_MX]
+            and sens[k, S_MY] == sens[k - 1, S_MY]
+            and sens[k, S_KIND] == sens[k - 1, S_KIND]
+            and cuts[k] == cuts[k - 1]
+        )
+
+
 @inlined
 def sense_robot(
     x: float, y: float, c: float, s: float, sens: np.ndarray, row: WorldRow, cuts: np.ndarray,
-    out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
+    leads: np.ndarray, out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
 ) -> None:  # fmt: skip
     """What every sensor of one robot at (x, y), heading cosine c and sine s, sees: out (S,).
 
     sens: the sensor table (S, N_SENSOR_COLUMNS). out gets the distance to the closest object
     inside each sector, or inf when none is within the sensor's cutoff (cuts, (S,): the ranges,
-    for readings, or inf). near_d (N or T,) and near_s (G,): scratch for the lists of objects
-    close enough.
+    for readings, or inf). leads (S,): `group_leads` of sens and cuts. near_d (N or T,) and
+    near_s (G,): scratch for the lists of objects close enough.
     """
-    last_x, last_y, last_kind, last_cut = math.nan, math.nan, -1.0, math.nan
+    px = py = 0.0
     n_d = n_s = 0
     inside = False
     for k in range(sens.shape[0]):
-        m0, m1 = sens[k, S_MX], sens[k, S_MY]
-        px = x + c * m0 - s * m1
-        py = y + s * m0 + c * m1
-        urx = c * sens[k, S_RX] - s * sens[k, S_RY]
-        ury = s * sens[k, S_RX] + c * sens[k, S_RY]
-        ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
-        uly = s * sens[k, S_LX] + c * sens[k, S_LY]
         kind, cut = sens[k, S_KIND], cuts[k]
-        if not (px == last_x and py == last_y and kind == last_kind and cut == last_cut):
-            last_x, last_y, last_kind, last_cut = px, py, kind, cut
+        if leads[k]:
+            m0, m1 = sens[k, S_MX], sens[k, S_MY]
+            px = x + c * m0 - s * m1
+            py = y + s * m0 + c * m1
             g = Wedge(
                 px, py, c * sens[k, S_GRX] - s * sens[k, S_GRY],
                 s * sens[k, S_GRX] + c * sens[k, S_GRY], c * sens[k, S_GLX] - s * sens[k, S_GLY],
@@ -290,6 +298,10 @@ def sense_robot(
                     n_s = near_segments(g, cut, row.seg, row.wi[W_SEGS], near_s)
             else:
                 n_d = near_targets(g, cut, row, near_d)
+        urx = c * sens[k, S_RX] - s * sens[k, S_RY]
+        ury = s * sens[k, S_RX] + c * sens[k, S_RY]
+        ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
+        uly = s * sens[k, S_LX] + c * sens[k, S_LY]
         best = INF
         if kind == OBSTACLE:
             if inside:
@@ -353,9 +365,13 @@ def sense_batch(
 ) -> np.ndarray:  # fmt: skip
     """`sense_robot` for every robot; frame (B, 4): x, y and the heading's cosine and sine."""
     out = np.empty((frame.shape[0], sens.shape[0]))
+    leads = np.empty(sens.shape[0], dtype=np.bool_)
+    group_leads(sens, cuts, leads)
     near_d = np.empty(max(dx.shape[1], tx.shape[1]), dtype=np.uint64)
     near_s = np.empty(w.seg.shape[1], dtype=np.uint64)
-    sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, out, near_d, near_s)
+    sense_rows(
+        w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, near_d, near_s
+    )
     return out
 
 
@@ -363,13 +379,14 @@ def sense_batch(
 def sense_rows(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
-    cuts: np.ndarray, out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
+    cuts: np.ndarray, leads: np.ndarray, out: np.ndarray, near_d: np.ndarray,
+    near_s: np.ndarray,
 ) -> None:  # fmt: skip
     """The loop of `sense_batch`, with its working arrays."""
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        sense_robot(x, y, c, s, sens, row, cuts, out[b], near_d, near_s)
+        sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], near_d, near_s)
 
 
 @kernel
