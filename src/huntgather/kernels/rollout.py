@@ -165,13 +165,25 @@ class Scratch(NamedTuple):
 
 
 @helper
-def copy_row(table: np.ndarray, b: int, row: np.ndarray, out: bool) -> None:
-    """Copy row b of a table into row (out True), or row back into it."""
-    for i in range(row.shape[0]):
-        if out:
-            row[i] = table[b, i]
-        else:
-            table[b, i] = row[i]
+def load_robot(st: State, b: int, sf: np.ndarray, si: np.ndarray, present: np.ndarray) -> None:
+    """Copy robot b's state rows into the working rows sf, si and present."""
+    for i in range(sf.shape[0]):
+        sf[i] = st.sf[b, i]
+    for i in range(si.shape[0]):
+        si[i] = st.si[b, i]
+    for i in range(present.shape[0]):
+        present[i] = st.present[b, i]
+
+
+@helper
+def store_robot(st: State, b: int, sf: np.ndarray, si: np.ndarray, present: np.ndarray) -> None:
+    """Copy the working rows sf, si and present back into robot b's state rows."""
+    for i in range(sf.shape[0]):
+        st.sf[b, i] = sf[i]
+    for i in range(si.shape[0]):
+        st.si[b, i] = si[i]
+    for i in range(present.shape[0]):
+        st.present[b, i] = present[i]
 
 
 @nogil
@@ -221,9 +233,7 @@ def drive(
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
     index, recurrent = ctl.index, ctl.recurrent
     for b in range(lo, hi):
-        copy_row(st.sf, b, sf, True)
-        copy_row(st.si, b, si, True)
-        copy_row(st.present, b, present, True)
+        load_robot(st, b, sf, si, present)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
         visited = work.visited
         visited[:, :] = False
@@ -261,9 +271,7 @@ def drive(
                 log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
             if rec.on:
                 record_step(rec, b, k, sf, readings, out, motors)
-        copy_row(st.sf, b, sf, False)
-        copy_row(st.si, b, si, False)
-        copy_row(st.present, b, present, False)
+        store_robot(st, b, sf, si, present)
 
 
 def rollout(
