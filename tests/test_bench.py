@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import huntgather as hg
-from huntgather.bench import BENCH_SCHEMA_VERSION, QUICK, layouts, machine
+from huntgather.bench import BENCH_SCHEMA_VERSION, QUICK, distinct_layouts, layouts, machine
 from huntgather.cli import main
 
 
@@ -37,6 +37,15 @@ def test_layouts_have_twenty_objects() -> None:
     assert len({w.config.obstacles[0].x for w in worlds}) == 3
 
 
+def test_distinct_layouts_give_every_robot_its_own_arena() -> None:
+    """The batches' arenas: as many as asked, all different, from seeds that fit."""
+    world, placed, seeds = distinct_layouts(40)
+    assert placed.shape == (40, 16, 3) and len(seeds) == 40 == len(set(seeds))
+    assert len({tuple(p[0]) for p in placed}) == 40
+    first = world.populate(np.random.default_rng(seeds[0]))
+    assert first.config.obstacles[0].x == placed[0, 0, 0]
+
+
 def test_quick_bench_writes_every_field(tmp_path: Path, capsys) -> None:
     path = tmp_path / "bench.json"
     with pytest.raises(SystemExit) as stop:
@@ -52,6 +61,7 @@ def test_quick_bench_writes_every_field(tmp_path: Path, capsys) -> None:
     assert _number(data["single"]["robot_steps_per_second"]) and data["single"]["steps"] > 0
     assert [b["robots"] for b in data["batches"]] == list(QUICK.batches)
     assert all(_number(b["robot_steps_per_second"]) and b["steps"] > 0 for b in data["batches"])
+    assert all(0 < b["robot_steps"] <= b["robots"] * b["steps"] for b in data["batches"])
     learning = data["learning"]
     assert learning["batched"]["updates"] == QUICK.learn_networks * QUICK.learn_samples
     for kind in ("single", "batched"):

@@ -1,11 +1,12 @@
 """Benchmarks: how fast the engine, the learners and evaluations run on this machine.
 
 Robot-steps per second for one robot (``huntgather.run``) and for batches of 1 to 16384 robots
-(``run_batch``, ``record=False``) in arenas with 20 objects (12 random obstacles, 4 targets and
-the 4 walls) under a preset controller; learning updates per second, one sample at a time with
-``partial_fit`` and batched (``huntgather.batch_learning``); evaluation episodes per second; and
-the first call (compilation, or loading compiled code) against a warm call. Numbers only: what
-they mean depends on the machine, which the result describes. Each timing of the engine and of
+(the fused kernel, as ``run_batch(record=False)`` and evaluations run it), each robot in its own
+arena of 20 objects (12 random obstacles, 4 targets and the 4 walls), under a preset
+controller; learning updates per second, one sample at a time with ``partial_fit`` and batched
+(``huntgather.batch_learning``); evaluation episodes per second; and the first call
+(compilation, or loading compiled code) against a warm call. Numbers only: what they mean
+depends on the machine, which the result describes. Each timing of the engine and of
 evaluations is the best of a few runs (`BenchSettings.repeats`).
 """
 
@@ -20,6 +21,7 @@ from dataclasses import asdict, dataclass
 from typing import Any, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from huntgather import __version__
 from huntgather.batch_learning import batch_partial_fit
@@ -28,11 +30,11 @@ from huntgather.learning import WidrowHoff
 from huntgather.network import Network
 from huntgather.presets import load_controller
 from huntgather.robot import DT, Robot, load_robot
-from huntgather.runner import run, run_batch
+from huntgather.runner import run, run_layouts
 from huntgather.world import PlacementError, World, random_discs_of_seeds
 
 #: Version of the benchmark JSON layout; bump when a field changes meaning.
-BENCH_SCHEMA_VERSION = 1
+BENCH_SCHEMA_VERSION = 2
 OBSTACLES, TARGETS = 12, 4
 CONTROLLER = "paper-fig2"
 T = TypeVar("T")
@@ -152,28 +154,47 @@ def _rate(work: int, seconds: float) -> float:
     return work / seconds if seconds > 0 else float("inf")
 
 
+def distinct_layouts(count: int) -> tuple[World, NDArray[np.float64], list[int]]:
+    """count different arenas of 12 obstacles and 4 targets, laid out as an evaluation lays
+    them out: the random world, the layouts (count, 16, 3) and their seeds (the first that fit).
+
+    Every robot of a batch gets its own arena, so that no two run the same episode: a batch of
+    a few arenas repeated runs the same episodes over and over, which the processor's branch
+    predictor learns, and the figures come out some 15 % too good.
+    """
+    world = random_world(OBSTACLES, TARGETS)
+    n = count + count // 4 + 8
+    while True:
+        seeds = list(range(n))
+        placed, fits = random_discs_of_seeds(world.config, seeds)
+        if int(fits.sum()) >= count:
+            keep = np.flatnonzero(fits)[:count]
+            return world, placed[keep], [seeds[i] for i in keep]
+        n *= 2
+
+
 def bench_batches(
-    s: BenchSettings, robot: Robot, net: Network, pool: list[World], note: Callable[[str], None]
+    s: BenchSettings, robot: Robot, net: Network, note: Callable[[str], None]
 ) -> list[dict[str, Any]]:
-    """Robot-steps per second of run_batch for each batch size in s.batches."""
+    """Robot-steps per second of the batched engine for each batch size in s.batches, one
+    robot per arena (`distinct_layouts`); laying the arenas out is not timed."""
     out = []
     for size in s.batches:
-        note(f"run_batch: {size} robots")
+        note(f"batch: {size} robots")
         steps = max(s.min_steps, min(s.max_steps, s.robot_steps // size))
-        worlds = [pool[i % len(pool)] for i in range(size)]
+        world, placed, seeds = distinct_layouts(size)
         seconds, eps = _best(
             s.repeats,
-            lambda w=worlds, n=steps, b=size: run_batch(
-                w, robot, net, n * DT, list(range(b)), record=False
-            ),
+            lambda w=world, p=placed, n=steps, b=seeds: run_layouts(w, p, robot, net, n * DT, b),
         )
-        ran = max(round(e.metrics["seconds"] / DT) for e in eps)
+        ran = sum(round(m["seconds"] / DT) for m in eps.metrics_list())
         out.append(
             {
                 "robots": size,
-                "steps": ran,
+                "steps": steps,
+                "robot_steps": ran,
                 "seconds": seconds,
-                "robot_steps_per_second": _rate(size * ran, seconds),
+                "robot_steps_per_second": _rate(ran, seconds),
             }
         )
     return out
@@ -223,7 +244,7 @@ def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = Non
     note("run: one robot")
     single, ep = _best(s.repeats, lambda: run(pool[0], robot, net, s.single_steps * DT, 0))
     single_steps = round(ep.metrics["seconds"] / DT)
-    batches = bench_batches(s, robot, net, pool, note)
+    batches = bench_batches(s, robot, net, note)
     note("learning updates")
     learning = bench_learning(s, rng)
     note(f"evaluation: {s.eval_worlds} worlds")

@@ -31,8 +31,8 @@ def throughput_table(result: dict) -> Table:
     )
     for b in result["batches"]:
         table.add_row(
-            f"run_batch: {b['robots']} robot" + ("s" if b["robots"] > 1 else ""),
-            f"{b['robots'] * b['steps']:,} robot-steps",
+            f"batch: {b['robots']} robot" + ("s" if b["robots"] > 1 else ""),
+            f"{b['robot_steps']:,} robot-steps",
             f"{b['seconds']:.3f}",
             _rate(b["robot_steps_per_second"]) + " robot-steps",
         )

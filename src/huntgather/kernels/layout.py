@@ -125,9 +125,10 @@ def inner_segments(scene: Scene) -> F64:
     """The scene's segments less the boundary walls, which lead a walled world's list: the
     kernels treat the walls as the arena's box, which is cheaper than four segments."""
     seg = np.array(scene.seg)
-    for b in np.flatnonzero(scene.walls):
-        rest = scene.seg[b, WALLS:]
-        seg[b, : len(rest)], seg[b, len(rest) :] = rest, (0.0, 0.0, 1.0, 0.0)  # as padded
+    walled = np.asarray(scene.walls, dtype=bool)
+    if walled.any():  # then every world has room for the four walls
+        seg[walled, : seg.shape[1] - WALLS] = scene.seg[walled, WALLS:]
+        seg[walled, seg.shape[1] - WALLS :] = (0.0, 0.0, 1.0, 0.0)  # padding, as the scene pads
     return seg
 
 
