@@ -3,8 +3,9 @@
 A reading is 1 - d/range for the distance d from the mount point to the closest point of any
 object of the sensor's kind inside the beam, and 0 when nothing is inside. Target sensors are
 not occluded by obstacles; a mount point inside an object (or beyond a boundary wall) reads 1.
-The geometry is compiled (kernels/sensing.py); this module calls it for whole batches and adds
-the presence sensors' noise, which draws from each world's own numpy Generator.
+The geometry is compiled (kernels/sensing.py, kernels/sectors.py); this module calls it for
+whole batches and adds the presence sensors' noise, which draws from each world's own numpy
+Generator.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The shortcuts of the step loop against the general code they stand in for.
 
-A walled arena's walls are its box (sensing.box_distance, bodies.box_overlaps), not four
+A walled arena's walls are its box (sectors.box_distance, bodies.box_overlaps), not four
 segments; a step's small half-turn goes through a series (kinematics.half_turn), not libm. Each
 must give what the general code gives: the segment tests on the four walls, and math.sin/cos.
 """
@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from huntgather.kernels.bodies import box_overlaps
 from huntgather.kernels.kinematics import SMALL_TURN, half_turn
-from huntgather.kernels.sensing import box_distance, sector_segment
+from huntgather.kernels.sectors import box_distance, sector_segment
 
 W, H = 4.0, 3.0
 WALLS = ((0.0, 0.0, W, 0.0), (W, 0.0, W, H), (W, H, 0.0, H), (0.0, H, 0.0, 0.0))

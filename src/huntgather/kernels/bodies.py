@@ -26,7 +26,7 @@ from huntgather.kernels.constants import (
 )
 from huntgather.kernels.jit import helper, inlined, kernel
 from huntgather.kernels.layout import WorldRow
-from huntgather.kernels.sensing import inside_polygon
+from huntgather.kernels.sectors import inside_polygon
 
 INF = math.inf
 
