@@ -158,9 +158,9 @@ def distinct_layouts(count: int) -> tuple[World, NDArray[np.float64], list[int]]
     """count different arenas of 12 obstacles and 4 targets, laid out as an evaluation lays
     them out: the random world, the layouts (count, 16, 3) and their seeds (the first that fit).
 
-    Every robot of a batch gets its own arena, so that no two run the same episode: a batch of
-    a few arenas repeated runs the same episodes over and over, which the processor's branch
-    predictor learns, and the figures come out some 15 % too good.
+    Every robot of a batch gets its own arena and runs its own episode, as in an evaluation. The
+    layouts go to the kernels as arrays (`run_layouts`), so the figures do not include building
+    thousands of World objects (which `run_batch` of concrete worlds pays, some 35 µs a world).
     """
     world = random_world(OBSTACLES, TARGETS)
     n = count + count // 4 + 8
