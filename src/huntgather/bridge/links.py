@@ -158,8 +158,8 @@ class LineLink:
             self._hb_seq = (self._hb_seq + 1) % SEQ_MODULUS
 
     def _event(self, text: str) -> None:
+        log.warning(text)  # first: once an event shows in events, its log record exists too
         self.events.append(text)
-        log.warning(text)
 
     def _send_counted(self, data: bytes, kind: str) -> None:
         try:
