@@ -49,7 +49,6 @@ class BenchSettings:
     min_steps: int
     max_steps: int
     single_steps: int
-    layouts: int
     learn_single: int
     learn_networks: int
     learn_samples: int
@@ -64,7 +63,6 @@ FULL = BenchSettings(
     min_steps=50,
     max_steps=1000,
     single_steps=1000,
-    layouts=64,
     learn_single=20_000,
     learn_networks=4096,
     learn_samples=1000,
@@ -78,7 +76,6 @@ QUICK = BenchSettings(
     min_steps=10,
     max_steps=50,
     single_steps=50,
-    layouts=4,
     learn_single=200,
     learn_networks=16,
     learn_samples=50,
@@ -236,13 +233,13 @@ def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = Non
     note = note or (lambda _: None)
     robot, net = load_robot(), load_controller(CONTROLLER)
     rng = np.random.default_rng(0)
-    note("arena layouts")
-    pool = layouts(s.layouts)
+    note("an arena")
+    arena = layouts(1)[0]  # for the one-robot figures; batches lay out their own
     note("first call of run")
-    first, _ = _timed(lambda: run(pool[0], robot, net, 5 * DT, 0))
-    warm, _ = _timed(lambda: run(pool[0], robot, net, 5 * DT, 0))
+    first, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
+    warm, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
     note("run: one robot")
-    single, ep = _best(s.repeats, lambda: run(pool[0], robot, net, s.single_steps * DT, 0))
+    single, ep = _best(s.repeats, lambda: run(arena, robot, net, s.single_steps * DT, 0))
     single_steps = round(ep.metrics["seconds"] / DT)
     batches = bench_batches(s, robot, net, note)
     note("learning updates")

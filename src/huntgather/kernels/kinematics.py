@@ -52,8 +52,8 @@ COSINE = (-0.5, 1.0 / 24.0, -1.0 / 720.0)
 def half_turn(half: float) -> tuple[float, float, float]:
     """sin(h) / h, sin(h) and cos(h) of a half-turn h: series for a small one, else libm.
 
-    The series are summed in pairs of terms (Estrin's scheme) rather than nested, since every
-    step of a robot waits on its last one.
+    The series are summed in pairs of terms (Estrin's scheme) rather than nested, which makes
+    a shorter chain of dependent operations.
     """
     if abs(half) > SMALL_TURN:
         sin_half = math.sin(half)
