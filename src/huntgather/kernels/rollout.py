@@ -24,10 +24,12 @@ from huntgather.kernels.constants import (
     COS,
     DONE,
     EV_GATHER,
+    OBSTACLE,
     REST,
     S_OUTPUT,
     S_RANGE,
     SIN,
+    TARGET,
     TH,
     W_CELLS_X,
     W_CELLS_Y,
@@ -40,7 +42,16 @@ from huntgather.kernels.control import Controllers, act
 from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.sensing import group_leads, reading, sense_robot, world_row
+from huntgather.kernels.sensing import (
+    KEEP,
+    NearLists,
+    forget,
+    group_leads,
+    near_lists,
+    reading,
+    sense_robot,
+    world_row,
+)
 from huntgather.kernels.step import cover_start, move, settle
 
 F64 = NDArray[np.float64]
@@ -158,8 +169,7 @@ class Scratch(NamedTuple):
     previous: F64  # unit outputs: the last (recurrence), this step's
     out: F64
     motors: F64
-    near_d: NDArray[np.uint64]  # objects close enough to matter (sensing.sense_robot)
-    near_s: NDArray[np.uint64]
+    lists: NearLists  # objects close enough to matter, kept over steps (sensing.NearLists)
     ev: I64  # a step's events
     visited: NDArray[np.bool_]  # coverage cells of the robot being run
 
@@ -206,8 +216,8 @@ def episodes(
         np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
         np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s, dtype=np.bool_),
         np.empty(n_s), np.empty(n_s),
-        np.empty(n_u), np.empty(n_u), np.empty(2), np.empty(max(n_d, n_t), dtype=np.uint64),
-        np.empty(w.seg.shape[1], dtype=np.uint64), np.empty(4, dtype=np.int64),
+        np.empty(n_u), np.empty(n_u), np.empty(2),
+        near_lists(n_s, max(n_d, n_t), w.seg.shape[1], KEEP), np.empty(4, dtype=np.int64),
         np.empty((cells_x, cells_y), dtype=np.bool_),
     )  # fmt: skip
     group_leads(sens, work.ranges, work.leads)
@@ -228,13 +238,14 @@ def drive(
     sf, si, present, readings, fresh = work.sf, work.si, work.present, work.readings, work.fresh
     dxs, dys, txs, tys, ranges = work.dxs, work.dys, work.txs, work.tys, work.ranges
     previous, out, motors = work.previous, work.out, work.motors
-    near_d, near_s = work.near_d, work.near_s
+    lists = work.lists
     n_s = sens.shape[0]
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
     index, recurrent = ctl.index, ctl.recurrent
     for b in range(lo, hi):
         load_robot(st, b, sf, si, present)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
+        lists.apex[:, 0] = np.nan
         visited = work.visited
         visited[:, :] = False
         r = worlds[b]  # the robot's world: its row of the world arrays
@@ -252,9 +263,8 @@ def drive(
                 break
             if any_due[k]:
                 sense_robot(
-                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, work.leads, fresh, near_d,
-                    near_s,
-                )  # fmt: skip
+                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, work.leads, fresh, lists
+                )
                 for i in range(n_s):
                     if sens_due[k, i]:
                         readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
@@ -264,11 +274,15 @@ def drive(
             move(sf, si, motors[0], motors[1], bp, dt)
             if d_move:
                 locate(discs, r, (k + 1) * dt, width, height, dxs, dys)
+                forget(lists, sens, OBSTACLE)
             if t_move:
                 locate(targets, r, (k + 1) * dt, width, height, txs, tys)
+                forget(lists, sens, TARGET)
             settle(sf, si, visited, row, bp, live, k + 1, dt, sf[COS], sf[SIN], work.ev)
             if any_event(work.ev):
                 log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
+                if work.ev[EV_GATHER] >= 0:
+                    forget(lists, sens, TARGET)
             if rec.on:
                 record_step(rec, b, k, sf, readings, out, motors)
         store_robot(st, b, sf, si, present)

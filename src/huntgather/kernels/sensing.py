@@ -13,6 +13,12 @@ share a mount point, kind and range (the usual left and right pair) share one li
 objects close enough to matter, made in a first pass over the world's objects (segments
 wholly beyond an edge line of the group's wedge are left out too). The disc pass is branch-free;
 the segment pass branches, since which walls are near changes only now and then for a robot.
+
+A robot moves a few millimetres a step, so the lists of discs and targets are kept from step to
+step (`NearLists`): made with the cutoff widened by KEEP, a list holds every object within the
+cutoff for as long as the apex stays within KEEP / 2 of where it was made, and the sector tests
+still apply the exact cutoff, so the readings are those of a fresh list, bit for bit. A list is
+made again when the apex has moved further, or when its objects have moved or gone (`forget`).
 A walled arena's boundary walls are not segments here but its box (`sectors.box_distance`):
 four line tests instead of four segment clips.
 """
@@ -52,6 +58,9 @@ from huntgather.kernels.layout import WorldArrays, WorldRow
 from huntgather.kernels.sectors import box_distance, inside_polygon, sector_disc, sector_segment
 
 INF = math.inf
+#: How much wider than the cutoff a kept list of nearby objects is made (m); the list serves
+#: while its group's apex stays within half of this of where it was made.
+KEEP = 0.1
 
 
 @inlined
@@ -75,6 +84,36 @@ class Wedge(NamedTuple):
     lx: float
     ly: float
     slack: float
+
+
+class NearLists(NamedTuple):
+    """Each sensor group's list of the discs (or targets) close enough to matter, kept over
+    steps: rows by the group's leading sensor."""
+
+    index: np.ndarray  # (S, max(N, T)) uint64: the objects
+    count: np.ndarray  # (S,) int64: how many
+    apex: np.ndarray  # (S, 2): where the group's apex was when the list was made (NaN: never)
+    segments: np.ndarray  # (G,) uint64: scratch for the segments near the apex (made each step)
+    keep: float  # KEEP, or 0.0 for lists made afresh at every look
+
+
+@kernel
+def near_lists(n_sensors: int, n_objects: int, n_segments: int, keep: float) -> NearLists:
+    """Out-of-date lists for a robot with n_sensors in worlds of up to n_objects discs or
+    targets and n_segments segments; keep: KEEP to keep them over steps, or 0.0."""
+    return NearLists(
+        np.empty((n_sensors, n_objects), dtype=np.uint64), np.zeros(n_sensors, dtype=np.int64),
+        np.full((n_sensors, 2), np.nan), np.empty(n_segments, dtype=np.uint64), keep,
+    )  # fmt: skip
+
+
+@helper
+def forget(lists: NearLists, sens: np.ndarray, kind: float) -> None:
+    """Mark the kept lists of the sensors of one kind as out of date (their objects moved or
+    one went): they are made again at the next look."""
+    for k in range(sens.shape[0]):
+        if sens[k, S_KIND] == kind:
+            lists.apex[k, 0] = math.nan
 
 
 @helper
@@ -141,21 +180,23 @@ def group_leads(sens: np.ndarray, cuts: np.ndarray, out: np.ndarray) -> None:
 @inlined
 def sense_robot(
     x: float, y: float, c: float, s: float, sens: np.ndarray, row: WorldRow, cuts: np.ndarray,
-    leads: np.ndarray, out: np.ndarray, near_d: np.ndarray, near_s: np.ndarray,
+    leads: np.ndarray, out: np.ndarray, lists: NearLists,
 ) -> None:  # fmt: skip
     """What every sensor of one robot at (x, y), heading cosine c and sine s, sees: out (S,).
 
     sens: the sensor table (S, N_SENSOR_COLUMNS). out gets the distance to the closest object
     inside each sector, or inf when none is within the sensor's cutoff (cuts, (S,): the ranges,
-    for readings, or inf). leads (S,): `group_leads` of sens and cuts. near_d (N or T,) and
-    near_s (G,): scratch for the lists of objects close enough.
+    for readings, or inf). leads (S,): `group_leads` of sens and cuts. lists: the groups' lists
+    of objects close enough, made again here when out of date.
     """
     px = py = 0.0
-    n_d = n_s = 0
+    lead = n_d = n_s = 0
     inside = False
+    near_d, near_s, half = lists.index, lists.segments, 0.5 * lists.keep
     for k in range(sens.shape[0]):
         kind, cut = sens[k, S_KIND], cuts[k]
         if leads[k]:
+            lead = k
             m0, m1 = sens[k, S_MX], sens[k, S_MY]
             px = x + c * m0 - s * m1
             py = y + s * m0 + c * m1
@@ -164,14 +205,21 @@ def sense_robot(
                 s * sens[k, S_GRX] + c * sens[k, S_GRY], c * sens[k, S_GLX] - s * sens[k, S_GLY],
                 s * sens[k, S_GLX] + c * sens[k, S_GLY], sens[k, S_SLACK],
             )  # fmt: skip
+            ox, oy = px - lists.apex[k, 0], py - lists.apex[k, 1]
+            if not ox * ox + oy * oy <= half * half:  # moved too far, or out of date (NaN)
+                lists.apex[k, 0], lists.apex[k, 1] = px, py
+                wide = cut + lists.keep
+                if kind == OBSTACLE:
+                    nd = near_discs(g, wide, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d[k])
+                else:
+                    nd = near_targets(g, wide, row, near_d[k])
+                lists.count[k] = nd
+            n_d = lists.count[k]
             if kind == OBSTACLE:
                 inside = buried(px, py, row)
-                n_d = near_discs(g, cut, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d)
                 n_s = 0
                 if row.wi[W_SEGS] > 0:
                     n_s = near_segments(g, cut, row.seg, row.wi[W_SEGS], near_s)
-            else:
-                n_d = near_targets(g, cut, row, near_d)
         urx = c * sens[k, S_RX] - s * sens[k, S_RY]
         ury = s * sens[k, S_RX] + c * sens[k, S_RY]
         ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
@@ -184,7 +232,7 @@ def sense_robot(
                 if row.wi[W_WALLS]:
                     best = box_distance(px, py, urx, ury, ulx, uly, row.width, row.height, cut)
                 for q in range(n_d):
-                    j = near_d[q]
+                    j = near_d[lead, q]
                     d = sector_disc(
                         px, py, urx, ury, ulx, uly, row.dxs[j], row.dys[j], row.dr[j],
                         min(cut, best),
@@ -199,7 +247,7 @@ def sense_robot(
                     best = min(best, d)
         else:
             for q in range(n_d):
-                j = near_d[q]
+                j = near_d[lead, q]
                 d = sector_disc(
                     px, py, urx, ury, ulx, uly, row.txs[j], row.tys[j], row.tr[j], min(cut, best)
                 )
@@ -241,11 +289,8 @@ def sense_batch(
     out = np.empty((frame.shape[0], sens.shape[0]))
     leads = np.empty(sens.shape[0], dtype=np.bool_)
     group_leads(sens, cuts, leads)
-    near_d = np.empty(max(dx.shape[1], tx.shape[1]), dtype=np.uint64)
-    near_s = np.empty(w.seg.shape[1], dtype=np.uint64)
-    sense_rows(
-        w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, near_d, near_s
-    )
+    lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0)
+    sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists)
     return out
 
 
@@ -253,14 +298,14 @@ def sense_batch(
 def sense_rows(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
-    cuts: np.ndarray, leads: np.ndarray, out: np.ndarray, near_d: np.ndarray,
-    near_s: np.ndarray,
+    cuts: np.ndarray, leads: np.ndarray, out: np.ndarray, lists: NearLists,
 ) -> None:  # fmt: skip
-    """The loop of `sense_batch`, with its working arrays."""
+    """The loop of `sense_batch`, with its working arrays (lists made afresh for each robot)."""
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], near_d, near_s)
+        lists.apex[:, 0] = math.nan
+        sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists)
 
 
 @kernel

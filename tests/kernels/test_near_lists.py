@@ -1,0 +1,78 @@
+"""The lists of nearby objects the fused loop keeps from step to step (sensing.NearLists).
+
+A kept list is made with the cutoff widened by KEEP and serves while its group's apex stays
+within KEEP / 2; it must be made again when its objects move or a target goes. The stepwise
+Simulator makes fresh lists at every look, so the two paths must give the same episodes bit for
+bit in worlds where each of those things happens.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from huntgather import load_controller, load_robot, load_world, run_batch
+from huntgather.kernels.sensing import KEEP
+
+
+def _static(**extra):
+    """A walled arena of static discs and targets (nothing moves: only the robot's moves and
+    the gathered targets make a kept list out of date)."""
+    return load_world(
+        {
+            "arena": {"width": 3.0, "height": 3.0},
+            "obstacles": [{"shape": "disc", "x": 1.5, "y": 1.2, "radius": 0.2}],
+            "random": {"obstacles": 5, "targets": 4},
+            "start": {"x": 0.4, "y": 0.4, "heading_deg": 40},
+            **extra,
+        }
+    )
+
+
+def _moving():
+    """Discs and targets that move: their lists are out of date at every step."""
+    return load_world(
+        {
+            "arena": {"width": 3.0, "height": 3.0},
+            "obstacles": [
+                {"shape": "disc", "x": 1.5, "y": 1.5, "radius": 0.2, "velocity": [0.2, -0.1]},
+                {"shape": "disc", "x": 0.8, "y": 2.2, "radius": 0.15, "velocity": [0.1, 0.15]},
+            ],
+            "targets": [{"x": 2.5, "y": 2.5, "velocity": [-0.05, -0.05]}],
+            "random": {"obstacles": 3, "targets": 2},
+            "start": {"x": 0.4, "y": 0.4, "heading_deg": 40},
+        }
+    )
+
+
+def _same(a, b):
+    assert a.metrics == b.metrics
+    assert a.events == b.events
+    assert np.array_equal(a.poses, b.poses)
+    assert np.array_equal(a.readings, b.readings)
+
+
+def _both_paths(worlds, net, seeds):
+    robot = load_robot()
+    fused = run_batch(worlds, robot, net, 40.0, seeds, record=True, fused=True)
+    stepwise = run_batch(worlds, robot, net, 40.0, seeds, record=True, fused=False)
+    for f, s in zip(fused, stepwise, strict=True):
+        _same(f, s)
+    return fused
+
+
+def test_kept_lists_see_what_fresh_lists_see_as_targets_go():
+    seeds = list(range(8))
+    fused = _both_paths([_static() for _ in seeds], load_controller("love"), seeds)
+    assert sum(e.metrics["gathered"] for e in fused) >= 8  # targets went during the runs
+
+
+def test_kept_lists_see_what_fresh_lists_see_over_long_drives():
+    seeds = list(range(8))
+    fused = _both_paths([_static() for _ in seeds], load_controller("explorer"), seeds)
+    assert min(e.metrics["distance"] for e in fused) > 50 * KEEP  # lists were made many times
+
+
+def test_kept_lists_follow_moving_discs_and_targets():
+    seeds = [1, 2, 3, 4]
+    fused = _both_paths([_moving() for _ in seeds], load_controller("love"), seeds)
+    assert sum(e.metrics["gathered"] for e in fused) >= 1
