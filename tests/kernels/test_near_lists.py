@@ -1,7 +1,8 @@
-"""The lists of nearby objects the fused loop keeps from step to step (sensing.NearLists).
+"""The lists of nearby objects the fused loop keeps from step to step (nearby.NearLists).
 
-A kept list is made with the cutoff widened by KEEP and serves while its group's apex stays
-within KEEP / 2; it must be made again when its objects move or a target goes. The stepwise
+A kept list is made with the cutoff widened by KEEP and the wedge by a turn of TURN, and serves
+while its group's apex stays within KEEP / 2 and the heading within TURN; it must be made again
+when its objects move or a target goes. The stepwise
 Simulator makes fresh lists at every look, so the two paths must give the same episodes bit for
 bit in worlds where each of those things happens.
 """
@@ -10,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from huntgather import load_controller, load_robot, load_world, run_batch
-from huntgather.kernels.sensing import KEEP
+from huntgather import Network, load_controller, load_robot, load_world, run_batch
+from huntgather.kernels.nearby import KEEP, TURN
 
 
 def _static(**extra):
@@ -76,3 +77,17 @@ def test_kept_lists_follow_moving_discs_and_targets():
     seeds = [1, 2, 3, 4]
     fused = _both_paths([_moving() for _ in seeds], load_controller("love"), seeds)
     assert sum(e.metrics["gathered"] for e in fused) >= 1
+
+
+def test_kept_lists_are_made_again_as_the_robot_turns_on_the_spot():
+    """Spinning moves the apex little (it is 0.18 m from the axle) but turns the wedges: the
+    lists must be made again for the turn alone."""
+    spin = Network("linear", ["obstacle_left", "obstacle_right"], [[0, 0], [0, 0]], [-0.3, 0.3])
+    seeds = [1, 2, 3, 4]
+    worlds = [
+        _static(arena={"width": 4.0, "height": 4.0}, random={"obstacles": 12, "targets": 4})
+        for _ in seeds
+    ]
+    fused = _both_paths(worlds, spin, seeds)
+    turned = [abs(e.poses[-1, 2] - e.poses[0, 2]) for e in fused]
+    assert min(turned) > 20 * TURN

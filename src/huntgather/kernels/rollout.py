@@ -42,16 +42,8 @@ from huntgather.kernels.control import Controllers, act
 from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.sensing import (
-    KEEP,
-    NearLists,
-    forget,
-    group_leads,
-    near_lists,
-    reading,
-    sense_robot,
-    world_row,
-)
+from huntgather.kernels.nearby import KEEP, TURN, NearLists, forget, near_lists
+from huntgather.kernels.sensing import group_leads, reading, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
 
 F64 = NDArray[np.float64]
@@ -169,7 +161,7 @@ class Scratch(NamedTuple):
     previous: F64  # unit outputs: the last (recurrence), this step's
     out: F64
     motors: F64
-    lists: NearLists  # objects close enough to matter, kept over steps (sensing.NearLists)
+    lists: NearLists  # objects close enough to matter, kept over steps (nearby.NearLists)
     ev: I64  # a step's events
     visited: NDArray[np.bool_]  # coverage cells of the robot being run
 
@@ -217,7 +209,8 @@ def episodes(
         np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s, dtype=np.bool_),
         np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2),
-        near_lists(n_s, max(n_d, n_t), w.seg.shape[1], KEEP), np.empty(4, dtype=np.int64),
+        near_lists(n_s, max(n_d, n_t), w.seg.shape[1], KEEP, TURN),
+        np.empty(4, dtype=np.int64),
         np.empty((cells_x, cells_y), dtype=np.bool_),
     )  # fmt: skip
     group_leads(sens, work.ranges, work.leads)
@@ -245,7 +238,7 @@ def drive(
     for b in range(lo, hi):
         load_robot(st, b, sf, si, present)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
-        lists.apex[:, 0] = np.nan
+        lists.made[:, 0] = np.nan
         visited = work.visited
         visited[:, :] = False
         r = worlds[b]  # the robot's world: its row of the world arrays

@@ -9,16 +9,13 @@ distance 0 (reads 1); target sensors see only present targets and are not occlud
 
 Every search takes a cutoff: objects that cannot come closer than it are skipped. Readings use
 the sensor's range (anything further reads 0 anyway); raw distances use infinity. Sensors that
-share a mount point, kind and range (the usual left and right pair) share one list of the
-objects close enough to matter, made in a first pass over the world's objects (segments
-wholly beyond an edge line of the group's wedge are left out too). The disc pass is branch-free;
-the segment pass branches, since which walls are near changes only now and then for a robot.
+share a mount point, kind and range (the usual left and right pair) form a group: they share
+the apex and the list of segments near it (those not wholly beyond an edge line of the group's
+wedge), made at every look.
 
-A robot moves a few millimetres a step, so the lists of discs and targets are kept from step to
-step (`NearLists`): made with the cutoff widened by KEEP, a list holds every object within the
-cutoff for as long as the apex stays within KEEP / 2 of where it was made, and the sector tests
-still apply the exact cutoff, so the readings are those of a fresh list, bit for bit. A list is
-made again when the apex has moved further, or when its objects have moved or gone (`forget`).
+Each sensor's list of the discs (or targets) it may see is kept from step to step
+(`nearby.NearLists`).
+
 A walled arena's boundary walls are not segments here but its box (`sectors.box_distance`):
 four line tests instead of four segment clips.
 """
@@ -26,7 +23,6 @@ four line tests instead of four segment clips.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 
 import numpy as np
 
@@ -52,15 +48,22 @@ from huntgather.kernels.constants import (
     W_SEGS,
     W_TARGETS,
     W_WALLS,
+    WEDGE_SLACK,
 )
 from huntgather.kernels.jit import helper, inlined, kernel
 from huntgather.kernels.layout import WorldArrays, WorldRow
+from huntgather.kernels.nearby import (
+    NearLists,
+    Wedge,
+    margin,
+    near_discs,
+    near_lists,
+    near_segments,
+    out_of_date,
+)
 from huntgather.kernels.sectors import box_distance, inside_polygon, sector_disc, sector_segment
 
 INF = math.inf
-#: How much wider than the cutoff a kept list of nearby objects is made (m); the list serves
-#: while its group's apex stays within half of this of where it was made.
-KEEP = 0.1
 
 
 @inlined
@@ -74,100 +77,10 @@ def buried(px: float, py: float, row: WorldRow) -> bool:
     return False
 
 
-class Wedge(NamedTuple):
-    """A sensor group's wedge in the world frame: apex p, right and left edge vectors, slack."""
-
-    px: float
-    py: float
-    rx: float
-    ry: float
-    lx: float
-    ly: float
-    slack: float
-
-
-class NearLists(NamedTuple):
-    """Each sensor group's list of the discs (or targets) close enough to matter, kept over
-    steps: rows by the group's leading sensor."""
-
-    index: np.ndarray  # (S, max(N, T)) uint64: the objects
-    count: np.ndarray  # (S,) int64: how many
-    apex: np.ndarray  # (S, 2): where the group's apex was when the list was made (NaN: never)
-    segments: np.ndarray  # (G,) uint64: scratch for the segments near the apex (made each step)
-    keep: float  # KEEP, or 0.0 for lists made afresh at every look
-
-
-@kernel
-def near_lists(n_sensors: int, n_objects: int, n_segments: int, keep: float) -> NearLists:
-    """Out-of-date lists for a robot with n_sensors in worlds of up to n_objects discs or
-    targets and n_segments segments; keep: KEEP to keep them over steps, or 0.0."""
-    return NearLists(
-        np.empty((n_sensors, n_objects), dtype=np.uint64), np.zeros(n_sensors, dtype=np.int64),
-        np.full((n_sensors, 2), np.nan), np.empty(n_segments, dtype=np.uint64), keep,
-    )  # fmt: skip
-
-
-@helper
-def forget(lists: NearLists, sens: np.ndarray, kind: float) -> None:
-    """Mark the kept lists of the sensors of one kind as out of date (their objects moved or
-    one went): they are made again at the next look."""
-    for k in range(sens.shape[0]):
-        if sens[k, S_KIND] == kind:
-            lists.apex[k, 0] = math.nan
-
-
-@helper
-def near_discs(
-    g: Wedge, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int, out: np.ndarray
-) -> int:
-    """Indices (into out) of the first n discs that may come within cut of the group's apex;
-    how many. (A test against the group's wedge here costs more than it saves.)"""
-    m = 0
-    for j in range(n):
-        ox, oy, lim = xs[j] - g.px, ys[j] - g.py, cut + rs[j]
-        out[m] = j
-        m += ox * ox + oy * oy <= lim * lim
-    return m
-
-
-@inlined
-def near_targets(g: Wedge, cut: float, row: WorldRow, out: np.ndarray) -> int:
-    """Indices (into out) of the present targets that may come within cut of the group's apex;
-    how many."""
-    m = 0
-    for j in range(row.wi[W_TARGETS]):
-        ox, oy, lim = row.txs[j] - g.px, row.tys[j] - g.py, cut + row.tr[j]
-        out[m] = j
-        m += (ox * ox + oy * oy <= lim * lim) & row.present[j]
-    return m
-
-
-@helper
-def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray) -> int:
-    """Indices (into out) of the first n segments whose bounding boxes come within cut of the
-    group's apex, and which do not lie wholly beyond one edge line of its wedge."""
-    m = 0
-    px, py, slack = g.px, g.py, g.slack
-    for i in range(n):
-        ax, ay, bx, by = seg[i, 0], seg[i, 1], seg[i, 2], seg[i, 3]
-        if max(ax, bx) < px - cut or min(ax, bx) > px + cut:
-            continue
-        if max(ay, by) < py - cut or min(ay, by) > py + cut:
-            continue
-        qx, qy, ex, ey = ax - px, ay - py, bx - px, by - py
-        if max(g.rx * qy - g.ry * qx, g.rx * ey - g.ry * ex) < -slack:
-            continue
-        if min(g.lx * qy - g.ly * qx, g.lx * ey - g.ly * ex) > slack:
-            continue
-        out[m] = i
-        m += 1
-    return m
-
-
 @helper
 def group_leads(sens: np.ndarray, cuts: np.ndarray, out: np.ndarray) -> None:
     """Which sensors lead a group, into out (S,): those that share no mount, kind and cutoff
-    with the sensor before them. The others reuse the leader's apex and its near lists."""
+    with the sensor before them. The others reuse the leader's apex and its list of segments."""
     for k in range(sens.shape[0]):
         out[k] = k == 0 or not (
             sens[k, S_MX] == sens[k - 1, S_MX]
@@ -189,14 +102,13 @@ def sense_robot(
     for readings, or inf). leads (S,): `group_leads` of sens and cuts. lists: the groups' lists
     of objects close enough, made again here when out of date.
     """
-    px = py = 0.0
-    lead = n_d = n_s = 0
-    inside = False
-    near_d, near_s, half = lists.index, lists.segments, 0.5 * lists.keep
+    px = py = side = 0.0
+    n_s = 0
+    inside = renew = False
+    near_d, near_s = lists.index, lists.segments
     for k in range(sens.shape[0]):
         kind, cut = sens[k, S_KIND], cuts[k]
         if leads[k]:
-            lead = k
             m0, m1 = sens[k, S_MX], sens[k, S_MY]
             px = x + c * m0 - s * m1
             py = y + s * m0 + c * m1
@@ -205,16 +117,9 @@ def sense_robot(
                 s * sens[k, S_GRX] + c * sens[k, S_GRY], c * sens[k, S_GLX] - s * sens[k, S_GLY],
                 s * sens[k, S_GLX] + c * sens[k, S_GLY], sens[k, S_SLACK],
             )  # fmt: skip
-            ox, oy = px - lists.apex[k, 0], py - lists.apex[k, 1]
-            if not ox * ox + oy * oy <= half * half:  # moved too far, or out of date (NaN)
-                lists.apex[k, 0], lists.apex[k, 1] = px, py
-                wide = cut + lists.keep
-                if kind == OBSTACLE:
-                    nd = near_discs(g, wide, row.dxs, row.dys, row.dr, row.wi[W_DISCS], near_d[k])
-                else:
-                    nd = near_targets(g, wide, row, near_d[k])
-                lists.count[k] = nd
-            n_d = lists.count[k]
+            renew = out_of_date(lists, k, px, py, c, s)
+            if renew:
+                side = margin(lists, cut)
             if kind == OBSTACLE:
                 inside = buried(px, py, row)
                 n_s = 0
@@ -224,6 +129,20 @@ def sense_robot(
         ury = s * sens[k, S_RX] + c * sens[k, S_RY]
         ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
         uly = s * sens[k, S_LX] + c * sens[k, S_LY]
+        if renew:  # the group's lists are out of date: this sensor's too
+            own = Wedge(px, py, urx, ury, ulx, uly, WEDGE_SLACK)
+            wide = cut + lists.keep
+            if kind == OBSTACLE:
+                lists.count[k] = near_discs(
+                    own, wide, side, row.dxs, row.dys, row.dr, row.present[:0], row.wi[W_DISCS],
+                    near_d[k],
+                )  # fmt: skip
+            else:
+                lists.count[k] = near_discs(
+                    own, wide, side, row.txs, row.tys, row.tr, row.present, row.wi[W_TARGETS],
+                    near_d[k],
+                )  # fmt: skip
+        n_d = lists.count[k]
         best = INF
         if kind == OBSTACLE:
             if inside:
@@ -232,7 +151,7 @@ def sense_robot(
                 if row.wi[W_WALLS]:
                     best = box_distance(px, py, urx, ury, ulx, uly, row.width, row.height, cut)
                 for q in range(n_d):
-                    j = near_d[lead, q]
+                    j = near_d[k, q]
                     d = sector_disc(
                         px, py, urx, ury, ulx, uly, row.dxs[j], row.dys[j], row.dr[j],
                         min(cut, best),
@@ -247,7 +166,7 @@ def sense_robot(
                     best = min(best, d)
         else:
             for q in range(n_d):
-                j = near_d[lead, q]
+                j = near_d[k, q]
                 d = sector_disc(
                     px, py, urx, ury, ulx, uly, row.txs[j], row.tys[j], row.tr[j], min(cut, best)
                 )
@@ -289,7 +208,7 @@ def sense_batch(
     out = np.empty((frame.shape[0], sens.shape[0]))
     leads = np.empty(sens.shape[0], dtype=np.bool_)
     group_leads(sens, cuts, leads)
-    lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0)
+    lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0, 0.0)
     sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists)
     return out
 
@@ -304,7 +223,7 @@ def sense_rows(
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        lists.apex[:, 0] = math.nan
+        lists.made[:, 0] = math.nan
         sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists)
 
 

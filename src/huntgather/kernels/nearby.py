@@ -1,0 +1,149 @@
+"""The lists of objects near a sensor, which spare its tests of the objects it cannot see.
+
+Each sensor has a list of the discs (or targets) it may see, and these are kept from step
+to step (`NearLists`), since a robot moves a few millimetres and turns a few hundredths of a
+radian a step. A list is made with the cutoff widened by KEEP and the sensor's wedge widened
+for a turn of up to TURN (a disc is left out only when it lies wholly beyond an edge line by
+more than that allows); it then holds every object the sensor could see for as long as the
+group's apex stays within KEEP / 2 of where the list was made and the heading within TURN. The
+sector tests still apply the exact cutoff and wedge, so the readings are those of a fresh
+list, bit for bit. A group's lists are made again when the robot has moved or turned further,
+or when their objects have moved or one has gone (`forget`).
+
+Why the widened wedge is enough (`margin`): with the apex within h = KEEP / 2 of where the list
+was made and the heading turned by at most TURN, a point of a disc within the cutoff of the apex
+now is within cutoff + h of the old apex; turning an edge's unit vector by TURN moves it by at
+most TURN, so the point's side of the edge line changes by at most h + TURN * (cutoff + h). A
+disc further than its radius plus that beyond an edge line at the making cannot be seen now.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from huntgather.kernels.constants import S_KIND, WEDGE_SLACK
+from huntgather.kernels.jit import helper, inlined, kernel
+
+#: How much wider than the cutoff a kept list of nearby objects is made (m); the list serves
+#: while its group's apex stays within half of this of where it was made.
+KEEP = 0.1
+#: How far the heading may turn (rad) from where a kept list was made before it is made again.
+TURN = 0.1
+
+
+class Wedge(NamedTuple):
+    """A sensor group's wedge in the world frame: apex p, right and left edge vectors, slack."""
+
+    px: float
+    py: float
+    rx: float
+    ry: float
+    lx: float
+    ly: float
+    slack: float
+
+
+class NearLists(NamedTuple):
+    """Each sensor's list of the discs (or targets) it may see, kept over steps (rows by
+    sensor; `made` is read in the row of the group's leading sensor)."""
+
+    index: np.ndarray  # (S, max(N, T)) uint64: the objects
+    count: np.ndarray  # (S,) int64: how many
+    made: np.ndarray  # (S, 4): the apex and the heading's cosine and sine when made (NaN: never)
+    segments: np.ndarray  # (G,) uint64: scratch for the segments near the apex (made each step)
+    keep: float  # KEEP and TURN, or 0.0 for lists made afresh at every look
+    turn: float
+    cos_turn: float
+
+
+@kernel
+def near_lists(
+    n_sensors: int, n_objects: int, n_segments: int, keep: float, turn: float
+) -> NearLists:
+    """Out-of-date lists for a robot with n_sensors in worlds of up to n_objects discs or
+    targets and n_segments segments; keep, turn: KEEP and TURN to keep them over steps, or 0.0
+    for lists made afresh at every look."""
+    return NearLists(
+        np.empty((n_sensors, n_objects), dtype=np.uint64), np.zeros(n_sensors, dtype=np.int64),
+        np.full((n_sensors, 4), np.nan), np.empty(n_segments, dtype=np.uint64), keep, turn,
+        math.cos(turn),
+    )  # fmt: skip
+
+
+@helper
+def forget(lists: NearLists, sens: np.ndarray, kind: float) -> None:
+    """Mark the kept lists of the sensors of one kind as out of date (their objects moved or
+    one went): they are made again at the next look."""
+    for k in range(sens.shape[0]):
+        if sens[k, S_KIND] == kind:
+            lists.made[k, 0] = math.nan
+
+
+@inlined
+def out_of_date(lists: NearLists, k: int, px: float, py: float, c: float, s: float) -> bool:
+    """Whether the lists of the group led by sensor k, whose apex is now at p with the heading's
+    cosine c and sine s, must be made again; if so, records p and the heading as where."""
+    made, half = lists.made[k], 0.5 * lists.keep
+    ox, oy = px - made[0], py - made[1]
+    moved = not ox * ox + oy * oy <= half * half  # or never made (NaN)
+    if moved or c * made[2] + s * made[3] < lists.cos_turn:
+        made[0], made[1], made[2], made[3] = px, py, c, s
+        return True
+    return False
+
+
+@inlined
+def margin(lists: NearLists, cut: float) -> float:
+    """How far beyond an edge line of its wedge (less its radius) a disc may lie at the making
+    of a list with cutoff cut and still be seen while the list serves."""
+    half = 0.5 * lists.keep
+    turning = lists.turn * (cut + half) if lists.turn > 0.0 else 0.0  # (no 0 * inf)
+    return WEDGE_SLACK + half + turning
+
+
+@helper
+def near_discs(
+    g: Wedge, cut: float, side: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray,
+    present: np.ndarray, n: int, out: np.ndarray,
+) -> int:  # fmt: skip
+    """Indices (into out) of the first n discs present (present: their flags, or an empty
+    array for all) that may come within cut of the wedge g's apex and do not lie wholly more
+    than side beyond one of its edge lines; how many."""
+    m = 0
+    for j in range(n):
+        if present.shape[0] > 0 and not present[j]:
+            continue
+        ox, oy, r = xs[j] - g.px, ys[j] - g.py, rs[j]
+        lim, reach = cut + r, side + r
+        if ox * ox + oy * oy > lim * lim:
+            continue
+        if g.rx * oy - g.ry * ox < -reach or g.lx * oy - g.ly * ox > reach:
+            continue
+        out[m] = j
+        m += 1
+    return m
+
+
+@helper
+def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray) -> int:
+    """Indices (into out) of the first n segments whose bounding boxes come within cut of the
+    group's apex, and which do not lie wholly beyond one edge line of its wedge."""
+    m = 0
+    px, py, slack = g.px, g.py, g.slack
+    for i in range(n):
+        ax, ay, bx, by = seg[i, 0], seg[i, 1], seg[i, 2], seg[i, 3]
+        if max(ax, bx) < px - cut or min(ax, bx) > px + cut:
+            continue
+        if max(ay, by) < py - cut or min(ay, by) > py + cut:
+            continue
+        qx, qy, ex, ey = ax - px, ay - py, bx - px, by - py
+        if max(g.rx * qy - g.ry * qx, g.rx * ey - g.ry * ex) < -slack:
+            continue
+        if min(g.lx * qy - g.ly * qx, g.lx * ey - g.ly * ex) > slack:
+            continue
+        out[m] = i
+        m += 1
+    return m
