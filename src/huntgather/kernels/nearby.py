@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from huntgather.kernels.constants import S_KIND, WEDGE_SLACK
-from huntgather.kernels.jit import helper, inlined, kernel
+from huntgather.kernels.jit import helper, inlined
 
 #: How much wider than the cutoff a kept list of nearby objects is made (m); the list serves
 #: while its group's apex stays within half of this of where it was made.
@@ -59,18 +59,26 @@ class NearLists(NamedTuple):
     cos_turn: float
 
 
-@kernel
+@inlined
 def near_lists(
     n_sensors: int, n_objects: int, n_segments: int, keep: float, turn: float
 ) -> NearLists:
-    """Out-of-date lists for a robot with n_sensors in worlds of up to n_objects discs or
-    targets and n_segments segments; keep, turn: KEEP and TURN to keep them over steps, or 0.0
-    for lists made afresh at every look."""
+    """Lists for a robot with n_sensors in worlds of up to n_objects discs or targets and
+    n_segments segments, to be marked out of date (`forget_all`) before use; keep, turn: KEEP
+    and TURN to keep them over steps, or 0.0 for lists made afresh at every look. (Inlined into
+    the kernels that allocate.)"""
     return NearLists(
-        np.empty((n_sensors, n_objects), dtype=np.uint64), np.zeros(n_sensors, dtype=np.int64),
-        np.full((n_sensors, 4), np.nan), np.empty(n_segments, dtype=np.uint64), keep, turn,
+        np.empty((n_sensors, n_objects), dtype=np.uint64), np.empty(n_sensors, dtype=np.int64),
+        np.empty((n_sensors, 4)), np.empty(n_segments, dtype=np.uint64), keep, turn,
         math.cos(turn),
     )  # fmt: skip
+
+
+@helper
+def forget_all(lists: NearLists) -> None:
+    """Mark every list as out of date (for a new robot or world)."""
+    for k in range(lists.made.shape[0]):
+        lists.made[k, 0] = math.nan
 
 
 @helper
@@ -82,25 +90,27 @@ def forget(lists: NearLists, sens: np.ndarray, kind: float) -> None:
             lists.made[k, 0] = math.nan
 
 
-@inlined
-def out_of_date(lists: NearLists, k: int, px: float, py: float, c: float, s: float) -> bool:
-    """Whether the lists of the group led by sensor k, whose apex is now at p with the heading's
-    cosine c and sine s, must be made again; if so, records p and the heading as where."""
-    made, half = lists.made[k], 0.5 * lists.keep
-    ox, oy = px - made[0], py - made[1]
+@helper
+def out_of_date(
+    made: np.ndarray, keep: float, cos_turn: float, px: float, py: float, c: float, s: float
+) -> bool:
+    """Whether a group's lists, made where its row of NearLists.made says, must be made again
+    now that its apex is at p with the heading's cosine c and sine s; if so, records these in
+    made. keep, cos_turn: the lists' keep and cos_turn."""
+    ox, oy, half = px - made[0], py - made[1], 0.5 * keep
     moved = not ox * ox + oy * oy <= half * half  # or never made (NaN)
-    if moved or c * made[2] + s * made[3] < lists.cos_turn:
+    if moved or c * made[2] + s * made[3] < cos_turn:
         made[0], made[1], made[2], made[3] = px, py, c, s
         return True
     return False
 
 
-@inlined
-def margin(lists: NearLists, cut: float) -> float:
-    """How far beyond an edge line of its wedge (less its radius) a disc may lie at the making
-    of a list with cutoff cut and still be seen while the list serves."""
-    half = 0.5 * lists.keep
-    turning = lists.turn * (cut + half) if lists.turn > 0.0 else 0.0  # (no 0 * inf)
+@helper
+def margin(keep: float, turn: float, cut: float) -> float:
+    """How far beyond an edge line of its wedge (less its radius) a disc may lie when a list
+    with cutoff cut is made, and still be seen while the list serves; keep, turn: the lists'."""
+    half = 0.5 * keep
+    turning = turn * (cut + half) if turn > 0.0 else 0.0  # (no 0 * inf)
     return WEDGE_SLACK + half + turning
 
 

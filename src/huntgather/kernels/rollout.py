@@ -42,7 +42,7 @@ from huntgather.kernels.control import Controllers, act
 from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.nearby import KEEP, TURN, NearLists, forget, near_lists
+from huntgather.kernels.nearby import KEEP, TURN, NearLists, forget, forget_all, near_lists
 from huntgather.kernels.sensing import group_leads, reading, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
 
@@ -238,7 +238,7 @@ def drive(
     for b in range(lo, hi):
         load_robot(st, b, sf, si, present)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
-        lists.made[:, 0] = np.nan
+        forget_all(lists)
         visited = work.visited
         visited[:, :] = False
         r = worlds[b]  # the robot's world: its row of the world arrays

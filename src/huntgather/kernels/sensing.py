@@ -55,6 +55,7 @@ from huntgather.kernels.layout import WorldArrays, WorldRow
 from huntgather.kernels.nearby import (
     NearLists,
     Wedge,
+    forget_all,
     margin,
     near_discs,
     near_lists,
@@ -117,9 +118,9 @@ def sense_robot(
                 s * sens[k, S_GRX] + c * sens[k, S_GRY], c * sens[k, S_GLX] - s * sens[k, S_GLY],
                 s * sens[k, S_GLX] + c * sens[k, S_GLY], sens[k, S_SLACK],
             )  # fmt: skip
-            renew = out_of_date(lists, k, px, py, c, s)
+            renew = out_of_date(lists.made[k], lists.keep, lists.cos_turn, px, py, c, s)
             if renew:
-                side = margin(lists, cut)
+                side = margin(lists.keep, lists.turn, cut)
             if kind == OBSTACLE:
                 inside = buried(px, py, row)
                 n_s = 0
@@ -223,7 +224,7 @@ def sense_rows(
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        lists.made[:, 0] = math.nan
+        forget_all(lists)
         sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists)
 
 
