@@ -50,7 +50,7 @@ class NearLists(NamedTuple):
     """Each sensor's list of the discs (or targets) it may see, kept over steps (rows by
     sensor; `made` is read in the row of the group's leading sensor)."""
 
-    index: np.ndarray  # (S, max(N, T)) uint64: the objects
+    discs: np.ndarray  # (S, max(N, T), 3): the objects' centres and radii (copies, in order)
     count: np.ndarray  # (S,) int64: how many
     made: np.ndarray  # (S, 4): the apex and the heading's cosine and sine when made (NaN: never)
     segments: np.ndarray  # (G,) uint64: scratch for the segments near the apex (made each step)
@@ -68,7 +68,7 @@ def near_lists(
     and TURN to keep them over steps, or 0.0 for lists made afresh at every look. (Inlined into
     the kernels that allocate.)"""
     return NearLists(
-        np.empty((n_sensors, n_objects), dtype=np.uint64), np.empty(n_sensors, dtype=np.int64),
+        np.empty((n_sensors, n_objects, 3)), np.empty(n_sensors, dtype=np.int64),
         np.empty((n_sensors, 4)), np.empty(n_segments, dtype=np.uint64), keep, turn,
         math.cos(turn),
     )  # fmt: skip
@@ -119,9 +119,9 @@ def near_discs(
     g: Wedge, cut: float, side: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray,
     present: np.ndarray, n: int, out: np.ndarray,
 ) -> int:  # fmt: skip
-    """Indices (into out) of the first n discs present (present: their flags, or an empty
-    array for all) that may come within cut of the wedge g's apex and do not lie wholly more
-    than side beyond one of its edge lines; how many."""
+    """The first n discs present (present: their flags, or an empty array for all) that may
+    come within cut of the wedge g's apex and do not lie wholly more than side beyond one of its
+    edge lines, into out (rows x, y, r, in order); how many."""
     m = 0
     for j in range(n):
         if present.shape[0] > 0 and not present[j]:
@@ -132,7 +132,7 @@ def near_discs(
             continue
         if g.rx * oy - g.ry * ox < -reach or g.lx * oy - g.ly * ox > reach:
             continue
-        out[m] = j
+        out[m, 0], out[m, 1], out[m, 2] = xs[j], ys[j], r
         m += 1
     return m
 

@@ -106,7 +106,7 @@ def sense_robot(
     px = py = side = 0.0
     n_s = 0
     inside = renew = False
-    near_d, near_s = lists.index, lists.segments
+    near_d, near_s = lists.discs, lists.segments
     for k in range(sens.shape[0]):
         kind, cut = sens[k, S_KIND], cuts[k]
         if leads[k]:
@@ -152,10 +152,9 @@ def sense_robot(
                 if row.wi[W_WALLS]:
                     best = box_distance(px, py, urx, ury, ulx, uly, row.width, row.height, cut)
                 for q in range(n_d):
-                    j = near_d[k, q]
                     d = sector_disc(
-                        px, py, urx, ury, ulx, uly, row.dxs[j], row.dys[j], row.dr[j],
-                        min(cut, best),
+                        px, py, urx, ury, ulx, uly, near_d[k, q, 0], near_d[k, q, 1],
+                        near_d[k, q, 2], min(cut, best),
                     )  # fmt: skip
                     best = min(best, d)
                 for q in range(n_s):
@@ -167,10 +166,10 @@ def sense_robot(
                     best = min(best, d)
         else:
             for q in range(n_d):
-                j = near_d[k, q]
                 d = sector_disc(
-                    px, py, urx, ury, ulx, uly, row.txs[j], row.tys[j], row.tr[j], min(cut, best)
-                )
+                    px, py, urx, ury, ulx, uly, near_d[k, q, 0], near_d[k, q, 1], near_d[k, q, 2],
+                    min(cut, best),
+                )  # fmt: skip
                 best = min(best, d)
         out[k] = best
 
