@@ -2,8 +2,8 @@
 
 Unit i computes V_i = g(sum_j w_ij x_j + theta_i) over the selected sensor readings and, for a
 recurrent network, the units' previous outputs; g is the identity (linear units) or the
-Heaviside step (threshold units). Motor commands are M V. The stepwise runner and the fused
-rollout both go through `act`, so their sums are taken in the same order.
+Heaviside step (threshold units). The two motor commands are M V. The stepwise runner and the
+fused rollout both go through `act`, so their sums are taken in the same order.
 """
 
 from __future__ import annotations
@@ -34,13 +34,15 @@ def act(
     weights: np.ndarray, bias: np.ndarray, motor_matrix: np.ndarray, threshold: bool,
     index: np.ndarray, recurrent: bool, readings: np.ndarray, previous: np.ndarray,
     out: np.ndarray, motors: np.ndarray,
-) -> None:  # fmt: skip
-    """One network's unit outputs (U,) into out, and motor commands (2,) into motors.
+) -> tuple[float, float]:  # fmt: skip
+    """One network's unit outputs (U,) into out, and its two motor commands into motors and
+    returned (so that the step need not read them back).
 
     weights (U, I [+ U]), bias (U,), motor_matrix (2, U): the network's rows; index picks its
     inputs from the readings. previous holds the last outputs (used if recurrent), updated.
     """
     n_units, n_in = bias.shape[0], index.shape[0]
+    m0 = m1 = 0.0
     for u in range(n_units):
         a = 0.0
         for i in range(n_in):
@@ -52,13 +54,12 @@ def act(
         if threshold:
             a = 1.0 if a > 0.0 else 0.0
         out[u] = a
+        m0 += motor_matrix[0, u] * a
+        m1 += motor_matrix[1, u] * a
     for u in range(n_units):
         previous[u] = out[u]
-    for m in range(motors.shape[0]):
-        total = 0.0
-        for u in range(n_units):
-            total += motor_matrix[m, u] * out[u]
-        motors[m] = total
+    motors[0], motors[1] = m0, m1
+    return m0, m1
 
 
 @kernel

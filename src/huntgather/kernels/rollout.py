@@ -238,6 +238,7 @@ def drive(
     for b in range(lo, hi):
         load_robot(st, b, sf, si, present)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
+        m0 = m1 = 0.0  # the motor commands, held between the controller's updates
         forget_all(lists)
         visited = work.visited
         visited[:, :] = False
@@ -262,9 +263,11 @@ def drive(
                     if sens_due[k, i]:
                         readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
             if ctl_due[k]:
-                act(weights, bias, mm, threshold, index, recurrent, readings, previous, out, motors)
+                m0, m1 = act(
+                    weights, bias, mm, threshold, index, recurrent, readings, previous, out, motors
+                )  # fmt: skip
             live = si[DONE] == 0
-            move(sf, si, motors[0], motors[1], bp, dt)
+            move(sf, si, m0, m1, bp, dt)
             if d_move:
                 locate(discs, r, (k + 1) * dt, width, height, dxs, dys)
                 forget(lists, sens, OBSTACLE)

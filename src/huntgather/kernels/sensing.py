@@ -113,11 +113,6 @@ def sense_robot(
             m0, m1 = sens[k, S_MX], sens[k, S_MY]
             px = x + c * m0 - s * m1
             py = y + s * m0 + c * m1
-            g = Wedge(
-                px, py, c * sens[k, S_GRX] - s * sens[k, S_GRY],
-                s * sens[k, S_GRX] + c * sens[k, S_GRY], c * sens[k, S_GLX] - s * sens[k, S_GLY],
-                s * sens[k, S_GLX] + c * sens[k, S_GLY], sens[k, S_SLACK],
-            )  # fmt: skip
             renew = out_of_date(lists.made[k], lists.keep, lists.cos_turn, px, py, c, s)
             if renew:
                 side = margin(lists.keep, lists.turn, cut)
@@ -125,6 +120,12 @@ def sense_robot(
                 inside = buried(px, py, row)
                 n_s = 0
                 if row.wi[W_SEGS] > 0:
+                    g = Wedge(
+                        px, py, c * sens[k, S_GRX] - s * sens[k, S_GRY],
+                        s * sens[k, S_GRX] + c * sens[k, S_GRY],
+                        c * sens[k, S_GLX] - s * sens[k, S_GLY],
+                        s * sens[k, S_GLX] + c * sens[k, S_GLY], sens[k, S_SLACK],
+                    )  # fmt: skip
                     n_s = near_segments(g, cut, row.seg, row.wi[W_SEGS], near_s)
         urx = c * sens[k, S_RX] - s * sens[k, S_RY]
         ury = s * sens[k, S_RX] + c * sens[k, S_RY]
