@@ -76,20 +76,20 @@ def arc(
     v*dt*sin(w*dt/2)/(w*dt/2) and points along the mean heading, which is exact for any turn
     rate, including none and a spin on the spot. The mean and the new heading's cosine and sine
     come from turning (c, s) on by half and by all of the turn, so a step calls no trigonometry (the
-    rounding this adds is near 1e-16 a step). Returns the new x, y, heading, cosine and sine.
+    rounding this adds is near 1e-16 a step). The factors of the wheel speeds are grouped so
+    that a step's chain of dependent operations is short. Returns the new x, y, heading, cosine
+    and sine.
     """
-    v = 0.5 * (left + right)
-    w = (right - left) * (1.0 / wheel_base)
-    half = 0.5 * w * dt
+    half = (right - left) * (0.5 * dt / wheel_base)  # a constant factor, out of the step loop
     sinc, sin_half, cos_half = half_turn(half)
-    chord = v * dt * sinc
+    chord = (left + right) * (0.5 * dt) * sinc
     cos_mid = c * cos_half - s * sin_half
     sin_mid = s * cos_half + c * sin_half
     cos_turn = cos_half * cos_half - sin_half * sin_half
     sin_turn = 2.0 * sin_half * cos_half
     cos_th = c * cos_turn - s * sin_turn
     sin_th = s * cos_turn + c * sin_turn
-    return x + chord * cos_mid, y + chord * sin_mid, th + w * dt, cos_th, sin_th
+    return x + chord * cos_mid, y + chord * sin_mid, th + 2.0 * half, cos_th, sin_th
 
 
 @inlined
