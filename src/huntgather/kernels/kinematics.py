@@ -93,10 +93,13 @@ def arc(
 
 
 @inlined
-def drive(sf: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float) -> None:
+def drive(
+    sf: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float
+) -> tuple[float, float, float, float, float]:
     """Apply motor commands to one robot for a step: new wheel speeds, then the arc.
 
     sf: the robot's float state (N_FLOAT_STATE,), updated in place; bp: its body table.
+    Returns the new pose (x, y, heading, cosine, sine) as well, for the step to go on with.
     """
     ideal = bp[B_IDEAL] != 0.0
     left = wheel_speed(sf[WL], m0, bp[B_MAX_SPEED], bp[B_ALPHA], ideal)
@@ -104,6 +107,7 @@ def drive(sf: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float) -> No
     sf[WL], sf[WR] = left, right
     pose = arc(sf[X], sf[Y], sf[TH], sf[COS], sf[SIN], left, right, bp[B_WHEEL_BASE], dt)
     sf[X], sf[Y], sf[TH], sf[COS], sf[SIN] = pose
+    return pose
 
 
 @kernel

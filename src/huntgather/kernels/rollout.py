@@ -239,6 +239,7 @@ def drive(
         load_robot(st, b, sf, si, present)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
         m0 = m1 = 0.0  # the motor commands, held between the controller's updates
+        x, y, c, s = sf[X], sf[Y], sf[COS], sf[SIN]  # the pose, carried from step to step
         forget_all(lists)
         visited = work.visited
         visited[:, :] = False
@@ -256,9 +257,7 @@ def drive(
             if si[DONE]:
                 break
             if any_due[k]:
-                sense_robot(
-                    sf[X], sf[Y], sf[COS], sf[SIN], sens, row, ranges, work.leads, fresh, lists
-                )
+                sense_robot(x, y, c, s, sens, row, ranges, work.leads, fresh, lists)
                 for i in range(n_s):
                     if sens_due[k, i]:
                         readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
@@ -267,14 +266,14 @@ def drive(
                     weights, bias, mm, threshold, index, recurrent, readings, previous, out, motors
                 )  # fmt: skip
             live = si[DONE] == 0
-            move(sf, si, m0, m1, bp, dt)
+            x, y, c, s = move(sf, si, m0, m1, bp, dt)
             if d_move:
                 locate(discs, r, (k + 1) * dt, width, height, dxs, dys)
                 forget(lists, sens, OBSTACLE)
             if t_move:
                 locate(targets, r, (k + 1) * dt, width, height, txs, tys)
                 forget(lists, sens, TARGET)
-            settle(sf, si, visited, row, bp, live, k + 1, dt, sf[COS], sf[SIN], work.ev)
+            settle(sf, si, visited, row, bp, live, k + 1, dt, c, s, work.ev)
             if any_event(work.ev):
                 log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
                 if work.ev[EV_GATHER] >= 0:

@@ -56,13 +56,20 @@ from huntgather.kernels.sensing import world_row
 
 
 @inlined
-def move(sf: np.ndarray, si: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float) -> None:
-    """Drive one robot (state rows sf, si) for a step; a finished robot stands still."""
+def move(
+    sf: np.ndarray, si: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float
+) -> tuple[float, float, float, float]:
+    """Drive one robot (state rows sf, si) for a step; a finished robot stands still.
+
+    Returns where it is: x, y and the heading's cosine and sine (also in sf), which the step
+    goes on with without reading them back.
+    """
     if si[DONE]:
         sf[WL], sf[WR] = 0.0, 0.0
-        return
-    drive(sf, m0, m1, bp, dt)
+        return sf[X], sf[Y], sf[COS], sf[SIN]
+    x, y, _, c, s = drive(sf, m0, m1, bp, dt)
     sf[DIST] += abs(0.5 * (sf[WL] + sf[WR])) * dt
+    return x, y, c, s
 
 
 @helper
