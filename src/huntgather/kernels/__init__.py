@@ -5,7 +5,8 @@
 - `motion`: where moving discs are at a time.
 - `kinematics`: motors and exact arcs.
 - `sectors`: what one sensor's wedge sees of one disc, segment or arena box.
-- `sensing`: sector proximity sensors: the near lists, every sensor of a robot, readings.
+- `nearby`: each sensor's list of the objects it may see, kept from step to step.
+- `sensing`: sector proximity sensors: every sensor of a robot, readings.
 - `bodies`: body overlap, target gaps, the rest clock, coverage.
 - `step`: one step of the engine's rules, per robot and per batch (the Simulator's path).
 - `control`: single-layer network controllers.
