@@ -249,7 +249,7 @@ def evaluate_controller(
     obstacles: int = 6,
     targets: int = 4,
     jobs: int = 1,
-    chunk: int = 256,
+    chunk: int = 1024,
     level: float = 0.95,
     progress: Callable[[int], None] | None = None,
 ) -> Evaluation:
@@ -263,8 +263,9 @@ def evaluate_controller(
         seed: seed of the first arena.
         obstacles, targets: random objects in each arena.
         jobs: processes (joblib's loky backend) to spread the chunks over; 1 runs in this one.
-        chunk: most worlds per ``run_batch`` call; smaller evaluations use smaller chunks (at
-            least 64 worlds, about four per job) so that the jobs share them and progress shows.
+        chunk: most worlds per ``run_batch`` call (large, so that few calls start and drain
+            the threads); smaller evaluations use smaller chunks (at least 64 worlds, about four
+            per job) so that the jobs share them and progress shows.
         level: confidence level of the intervals.
         progress: called with the number of worlds finished after every chunk.
     """
