@@ -177,9 +177,14 @@ def sense_robot(
 
 @helper
 def reading(d: float, rng: float, output: int) -> float:
-    """A distance as a reading: proximity 1 - d/range, or presence 1; 0 beyond the range."""
+    """A distance as a reading: proximity 1 - d/range, or presence 1; 0 beyond the range.
+
+    The distance is multiplied by 1/range rather than divided: the division then waits for
+    nothing and the multiplication is quicker, and the reading stays within [0, 1] (rounded,
+    range * (1/range) never exceeds 1).
+    """
     if d <= rng:
-        return 1.0 if output == PRESENCE else 1.0 - d / rng
+        return 1.0 if output == PRESENCE else 1.0 - d * (1.0 / rng)
     return 0.0
 
 
