@@ -75,19 +75,19 @@ def near_lists(
 
 
 @helper
-def forget_all(lists: NearLists) -> None:
-    """Mark every list as out of date (for a new robot or world)."""
-    for k in range(lists.made.shape[0]):
-        lists.made[k, 0] = math.nan
+def forget_all(made: np.ndarray) -> None:
+    """Mark every list as out of date (for a new robot or world); made: NearLists.made."""
+    for k in range(made.shape[0]):
+        made[k, 0] = math.nan
 
 
 @helper
-def forget(lists: NearLists, sens: np.ndarray, kind: float) -> None:
+def forget(made: np.ndarray, sens: np.ndarray, kind: float) -> None:
     """Mark the kept lists of the sensors of one kind as out of date (their objects moved or
-    one went): they are made again at the next look."""
+    one went): they are made again at the next look. made: NearLists.made."""
     for k in range(sens.shape[0]):
         if sens[k, S_KIND] == kind:
-            lists.made[k, 0] = math.nan
+            made[k, 0] = math.nan
 
 
 @helper

@@ -240,7 +240,7 @@ def drive(
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
         m0 = m1 = 0.0  # the motor commands, held between the controller's updates
         x, y, c, s = sf[X], sf[Y], sf[COS], sf[SIN]  # the pose, carried from step to step
-        forget_all(lists)
+        forget_all(lists.made)
         visited = work.visited
         visited[:, :] = False
         r = worlds[b]  # the robot's world: its row of the world arrays
@@ -269,15 +269,15 @@ def drive(
             x, y, c, s = move(sf, si, m0, m1, bp, dt)
             if d_move:
                 locate(discs, r, (k + 1) * dt, width, height, dxs, dys)
-                forget(lists, sens, OBSTACLE)
+                forget(lists.made, sens, OBSTACLE)
             if t_move:
                 locate(targets, r, (k + 1) * dt, width, height, txs, tys)
-                forget(lists, sens, TARGET)
+                forget(lists.made, sens, TARGET)
             settle(sf, si, visited, row, bp, live, k + 1, dt, c, s, work.ev)
             if any_event(work.ev):
                 log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
                 if work.ev[EV_GATHER] >= 0:
-                    forget(lists, sens, TARGET)
+                    forget(lists.made, sens, TARGET)
             if rec.on:
                 record_step(rec, b, k, sf, readings, out, motors)
         store_robot(st, b, sf, si, present)

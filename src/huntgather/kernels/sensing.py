@@ -62,7 +62,7 @@ from huntgather.kernels.nearby import (
     near_segments,
     out_of_date,
 )
-from huntgather.kernels.sectors import box_distance, inside_polygon, sector_disc, sector_segment
+from huntgather.kernels.sectors import box_distance, inside_polygons, sector_disc, segments_distance
 
 INF = math.inf
 
@@ -72,10 +72,7 @@ def buried(px: float, py: float, row: WorldRow) -> bool:
     """Whether a point lies inside a polygon or, in a walled arena, beyond the walls."""
     if row.wi[W_WALLS] and (px < 0.0 or py < 0.0 or px > row.width or py > row.height):
         return True
-    for p in range(row.wi[W_POLYS]):  # noqa: SIM110 (a plain loop compiles to the simplest code)
-        if inside_polygon(row.poly, row.poly_c, p, px, py):
-            return True
-    return False
+    return row.wi[W_POLYS] > 0 and inside_polygons(row.poly, row.poly_c, row.wi[W_POLYS], px, py)
 
 
 @helper
@@ -158,13 +155,10 @@ def sense_robot(
                         near_d[k, q, 2], min(cut, best),
                     )  # fmt: skip
                     best = min(best, d)
-                for q in range(n_s):
-                    g = near_s[q]
-                    d = sector_segment(
-                        px, py, urx, ury, ulx, uly, row.seg[g, 0], row.seg[g, 1], row.seg[g, 2],
-                        row.seg[g, 3], min(cut, best),
+                if n_s > 0:
+                    best = segments_distance(
+                        px, py, urx, ury, ulx, uly, row.seg, near_s, n_s, cut, best
                     )  # fmt: skip
-                    best = min(best, d)
         else:
             for q in range(n_d):
                 d = sector_disc(
@@ -229,7 +223,7 @@ def sense_rows(
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        forget_all(lists)
+        forget_all(lists.made)
         sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists)
 
 
