@@ -26,7 +26,7 @@ from huntgather.kernels.constants import (
 )
 from huntgather.kernels.jit import helper, inlined, kernel
 from huntgather.kernels.layout import WorldRow
-from huntgather.kernels.sectors import inside_polygons
+from huntgather.kernels.sectors import inside_polygon
 
 INF = math.inf
 
@@ -41,12 +41,16 @@ def box_overlaps(cx: float, cy: float, rb: float, width: float, height: float) -
     return min(cx, width - cx, cy, height - cy) < rb
 
 
-@helper
-def segments_overlap(cx: float, cy: float, rb: float, seg: np.ndarray, n: int) -> bool:
-    """Whether a body disc (centre c, radius rb) comes closer than rb to one of the first n
-    segments (rows a, b of seg)."""
-    hit = False
-    for g in range(n):
+@inlined
+def body_overlaps(cx: float, cy: float, rb: float, row: WorldRow) -> bool:
+    """Whether a body disc (centre c, radius rb) overlaps any obstacle or wall of a world."""
+    hit = row.wi[W_WALLS] != 0 and box_overlaps(cx, cy, rb, row.width, row.height)
+    for j in range(row.wi[W_DISCS]):
+        reach = row.dr[j] + rb
+        ox, oy = row.dxs[j] - cx, row.dys[j] - cy
+        hit |= ox * ox + oy * oy < reach * reach
+    seg = row.seg
+    for g in range(row.wi[W_SEGS]):
         ax, ay, bx, by = seg[g, 0], seg[g, 1], seg[g, 2], seg[g, 3]
         if max(ax, bx) < cx - rb or min(ax, bx) > cx + rb:
             continue
@@ -56,24 +60,8 @@ def segments_overlap(cx: float, cy: float, rb: float, seg: np.ndarray, n: int) -
         t = min(max(((cx - ax) * ex + (cy - ay) * ey) / (ex * ex + ey * ey), 0.0), 1.0)
         hx, hy = ax + t * ex - cx, ay + t * ey - cy
         hit |= hx * hx + hy * hy < rb * rb
-    return hit
-
-
-@inlined
-def body_overlaps(cx: float, cy: float, rb: float, row: WorldRow) -> bool:
-    """Whether a body disc (centre c, radius rb) overlaps any obstacle or wall of a world.
-
-    (Segments and polygons are calls, made only in worlds that have them.)
-    """
-    hit = row.wi[W_WALLS] != 0 and box_overlaps(cx, cy, rb, row.width, row.height)
-    for j in range(row.wi[W_DISCS]):
-        reach = row.dr[j] + rb
-        ox, oy = row.dxs[j] - cx, row.dys[j] - cy
-        hit |= ox * ox + oy * oy < reach * reach
-    if row.wi[W_SEGS] > 0:
-        hit |= segments_overlap(cx, cy, rb, row.seg, row.wi[W_SEGS])
-    if row.wi[W_POLYS] > 0:
-        hit = hit or inside_polygons(row.poly, row.poly_c, row.wi[W_POLYS], cx, cy)
+    for p in range(row.wi[W_POLYS]):
+        hit = hit or inside_polygon(row.poly, row.poly_c, p, cx, cy)
     return hit
 
 

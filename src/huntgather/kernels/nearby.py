@@ -10,7 +10,7 @@ sector tests still apply the exact cutoff and wedge, so the readings are those o
 list, bit for bit. A group's lists are made again when the robot has moved or turned further,
 or when their objects have moved or one has gone (`forget`).
 
-Why the widened wedge is enough (`margin`): with the apex within h = KEEP / 2 of where the list
+Why the widened wedge is enough (`out_of_date`): with the apex within h = KEEP / 2 of where the list
 was made and the heading turned by at most TURN, a point of a disc within the cutoff of the apex
 now is within cutoff + h of the old apex; turning an edge's unit vector by TURN moves it by at
 most TURN, so the point's side of the edge line changes by at most h + TURN * (cutoff + h). A
@@ -32,6 +32,8 @@ from huntgather.kernels.jit import helper, inlined
 KEEP = 0.1
 #: How far the heading may turn (rad) from where a kept list was made before it is made again.
 TURN = 0.1
+#: `forget` every list, whatever its sensor's kind.
+ALL = -1.0
 
 
 class Wedge(NamedTuple):
@@ -64,7 +66,7 @@ def near_lists(
     n_sensors: int, n_objects: int, n_segments: int, keep: float, turn: float
 ) -> NearLists:
     """Lists for a robot with n_sensors in worlds of up to n_objects discs or targets and
-    n_segments segments, to be marked out of date (`forget_all`) before use; keep, turn: KEEP
+    n_segments segments, to be marked out of date (`forget` ALL) before use; keep, turn: KEEP
     and TURN to keep them over steps, or 0.0 for lists made afresh at every look. (Inlined into
     the kernels that allocate.)"""
     return NearLists(
@@ -75,41 +77,31 @@ def near_lists(
 
 
 @helper
-def forget_all(made: np.ndarray) -> None:
-    """Mark every list as out of date (for a new robot or world); made: NearLists.made."""
-    for k in range(made.shape[0]):
-        made[k, 0] = math.nan
-
-
-@helper
 def forget(made: np.ndarray, sens: np.ndarray, kind: float) -> None:
-    """Mark the kept lists of the sensors of one kind as out of date (their objects moved or
-    one went): they are made again at the next look. made: NearLists.made."""
+    """Mark the kept lists of the sensors of one kind (any kind: ALL) as out of date, because
+    their objects moved or one went, or for a new robot: they are made again at the next look.
+    made: NearLists.made."""
     for k in range(sens.shape[0]):
-        if sens[k, S_KIND] == kind:
+        if kind == ALL or sens[k, S_KIND] == kind:
             made[k, 0] = math.nan
 
 
 @helper
 def out_of_date(
-    made: np.ndarray, keep: float, cos_turn: float, px: float, py: float, c: float, s: float
-) -> bool:
-    """Whether a group's lists, made where its row of NearLists.made says, must be made again
-    now that its apex is at p with the heading's cosine c and sine s; if so, records these in
-    made. keep, cos_turn: the lists' keep and cos_turn."""
-    ox, oy, half = px - made[0], py - made[1], 0.5 * keep
-    moved = not ox * ox + oy * oy <= half * half  # or never made (NaN)
-    if moved or c * made[2] + s * made[3] < cos_turn:
-        made[0], made[1], made[2], made[3] = px, py, c, s
-        return True
-    return False
-
-
-@helper
-def margin(keep: float, turn: float, cut: float) -> float:
-    """How far beyond an edge line of its wedge (less its radius) a disc may lie when a list
-    with cutoff cut is made, and still be seen while the list serves; keep, turn: the lists'."""
+    made: np.ndarray, keep: float, turn: float, cos_turn: float, cut: float, px: float,
+    py: float, c: float, s: float,
+) -> float:  # fmt: skip
+    """Whether a group's lists (its row of NearLists.made, the lists' keep, turn and cos_turn;
+    cutoff cut) must be made again, now that its apex is at p with the heading's cosine c and
+    sine s. If so, records these in made and returns how far beyond an edge line of its wedge
+    (less its radius) a disc may lie when the list is made and still be seen while it serves;
+    else returns NaN."""
     half = 0.5 * keep
+    ox, oy = px - made[0], py - made[1]
+    moved = not ox * ox + oy * oy <= half * half  # or never made (NaN)
+    if not (moved or c * made[2] + s * made[3] < cos_turn):
+        return math.nan
+    made[0], made[1], made[2], made[3] = px, py, c, s
     turning = turn * (cut + half) if turn > 0.0 else 0.0  # (no 0 * inf)
     return WEDGE_SLACK + half + turning
 

@@ -42,7 +42,7 @@ from huntgather.kernels.control import Controllers, act
 from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.nearby import KEEP, TURN, NearLists, forget, forget_all, near_lists
+from huntgather.kernels.nearby import ALL, KEEP, TURN, NearLists, forget, near_lists
 from huntgather.kernels.sensing import group_leads, reading, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
 
@@ -167,25 +167,26 @@ class Scratch(NamedTuple):
 
 
 @helper
-def load_robot(st: State, b: int, sf: np.ndarray, si: np.ndarray, present: np.ndarray) -> None:
-    """Copy robot b's state rows into the working rows sf, si and present."""
+def copy_robot(
+    st: State, b: int, sf: np.ndarray, si: np.ndarray, present: np.ndarray, back: bool
+) -> None:
+    """Copy robot b's state rows into the working rows sf, si and present, or (back) the
+    working rows back into robot b's."""
     for i in range(sf.shape[0]):
-        sf[i] = st.sf[b, i]
+        if back:
+            st.sf[b, i] = sf[i]
+        else:
+            sf[i] = st.sf[b, i]
     for i in range(si.shape[0]):
-        si[i] = st.si[b, i]
+        if back:
+            st.si[b, i] = si[i]
+        else:
+            si[i] = st.si[b, i]
     for i in range(present.shape[0]):
-        present[i] = st.present[b, i]
-
-
-@helper
-def store_robot(st: State, b: int, sf: np.ndarray, si: np.ndarray, present: np.ndarray) -> None:
-    """Copy the working rows sf, si and present back into robot b's state rows."""
-    for i in range(sf.shape[0]):
-        st.sf[b, i] = sf[i]
-    for i in range(si.shape[0]):
-        st.si[b, i] = si[i]
-    for i in range(present.shape[0]):
-        st.present[b, i] = present[i]
+        if back:
+            st.present[b, i] = present[i]
+        else:
+            present[i] = st.present[b, i]
 
 
 @nogil
@@ -236,11 +237,11 @@ def drive(
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
     index, recurrent = ctl.index, ctl.recurrent
     for b in range(lo, hi):
-        load_robot(st, b, sf, si, present)
+        copy_robot(st, b, sf, si, present, False)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
         m0 = m1 = 0.0  # the motor commands, held between the controller's updates
         x, y, c, s = sf[X], sf[Y], sf[COS], sf[SIN]  # the pose, carried from step to step
-        forget_all(lists.made)
+        forget(lists.made, sens, ALL)
         visited = work.visited
         visited[:, :] = False
         r = worlds[b]  # the robot's world: its row of the world arrays
@@ -280,7 +281,7 @@ def drive(
                     forget(lists.made, sens, TARGET)
             if rec.on:
                 record_step(rec, b, k, sf, readings, out, motors)
-        store_robot(st, b, sf, si, present)
+        copy_robot(st, b, sf, si, present, True)
 
 
 def rollout(

@@ -97,22 +97,6 @@ def sector_segment(
 
 
 @helper
-def segments_distance(
-    px: float, py: float, urx: float, ury: float, ulx: float, uly: float, seg: np.ndarray,
-    near: np.ndarray, n: int, cut: float, best: float,
-) -> float:  # fmt: skip
-    """The smaller of best and the distance from the apex p to the closest of the segments
-    near[:n] (rows a, b of seg) inside the wedge (see `sector_segment`)."""
-    for q in range(n):
-        g = near[q]
-        d = sector_segment(
-            px, py, urx, ury, ulx, uly, seg[g, 0], seg[g, 1], seg[g, 2], seg[g, 3], min(cut, best)
-        )
-        best = min(best, d)
-    return best
-
-
-@helper
 def wall_distance(
     d: float, nx: float, ny: float, urx: float, ury: float, ulx: float, uly: float, cut: float
 ) -> float:
@@ -145,15 +129,6 @@ def box_distance(
     best = min(best, wall_distance(width - px, 1.0, 0.0, urx, ury, ulx, uly, min(cut, best)))
     best = min(best, wall_distance(py, 0.0, -1.0, urx, ury, ulx, uly, min(cut, best)))
     return min(best, wall_distance(height - py, 0.0, 1.0, urx, ury, ulx, uly, min(cut, best)))
-
-
-@helper
-def inside_polygons(poly: np.ndarray, poly_c: np.ndarray, n: int, px: float, py: float) -> bool:
-    """Whether point p lies inside (or on) one of the first n convex polygons of a world."""
-    for p in range(n):  # noqa: SIM110 (a plain loop compiles to the simplest code)
-        if inside_polygon(poly, poly_c, p, px, py):
-            return True
-    return False
 
 
 @helper

@@ -53,16 +53,16 @@ from huntgather.kernels.constants import (
 from huntgather.kernels.jit import helper, inlined, kernel
 from huntgather.kernels.layout import WorldArrays, WorldRow
 from huntgather.kernels.nearby import (
+    ALL,
     NearLists,
     Wedge,
-    forget_all,
-    margin,
+    forget,
     near_discs,
     near_lists,
     near_segments,
     out_of_date,
 )
-from huntgather.kernels.sectors import box_distance, inside_polygons, sector_disc, segments_distance
+from huntgather.kernels.sectors import box_distance, inside_polygon, sector_disc, sector_segment
 
 INF = math.inf
 
@@ -72,7 +72,10 @@ def buried(px: float, py: float, row: WorldRow) -> bool:
     """Whether a point lies inside a polygon or, in a walled arena, beyond the walls."""
     if row.wi[W_WALLS] and (px < 0.0 or py < 0.0 or px > row.width or py > row.height):
         return True
-    return row.wi[W_POLYS] > 0 and inside_polygons(row.poly, row.poly_c, row.wi[W_POLYS], px, py)
+    for p in range(row.wi[W_POLYS]):  # noqa: SIM110 (a plain loop compiles to the simplest code)
+        if inside_polygon(row.poly, row.poly_c, p, px, py):
+            return True
+    return False
 
 
 @helper
@@ -110,9 +113,10 @@ def sense_robot(
             m0, m1 = sens[k, S_MX], sens[k, S_MY]
             px = x + c * m0 - s * m1
             py = y + s * m0 + c * m1
-            renew = out_of_date(lists.made[k], lists.keep, lists.cos_turn, px, py, c, s)
-            if renew:
-                side = margin(lists.keep, lists.turn, cut)
+            side = out_of_date(
+                lists.made[k], lists.keep, lists.turn, lists.cos_turn, cut, px, py, c, s
+            )  # fmt: skip
+            renew = not math.isnan(side)
             if kind == OBSTACLE:
                 inside = buried(px, py, row)
                 n_s = 0
@@ -155,10 +159,13 @@ def sense_robot(
                         near_d[k, q, 2], min(cut, best),
                     )  # fmt: skip
                     best = min(best, d)
-                if n_s > 0:
-                    best = segments_distance(
-                        px, py, urx, ury, ulx, uly, row.seg, near_s, n_s, cut, best
+                for q in range(n_s):
+                    g = near_s[q]
+                    d = sector_segment(
+                        px, py, urx, ury, ulx, uly, row.seg[g, 0], row.seg[g, 1], row.seg[g, 2],
+                        row.seg[g, 3], min(cut, best),
                     )  # fmt: skip
+                    best = min(best, d)
         else:
             for q in range(n_d):
                 d = sector_disc(
@@ -223,7 +230,7 @@ def sense_rows(
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
-        forget_all(lists.made)
+        forget(lists.made, sens, ALL)
         sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists)
 
 

@@ -154,7 +154,10 @@ def settle(
         ev[2] = gather
         if not wi[W_REPLACE]:
             row.present[gather] = False
-            if not np.any(row.present) and finish(si, step):
+            left = False  # (a loop: np.any would be one more function to compile)
+            for j in range(n_t):
+                left |= row.present[j]
+            if not left and finish(si, step):
                 ev[3] = 1
     if not si[DONE]:
         cover_body(sf, si, visited, wi, bp)
