@@ -10,11 +10,15 @@ sector tests still apply the exact cutoff and wedge, so the readings are those o
 list, bit for bit. A group's lists are made again when the robot has moved or turned further,
 or when their objects have moved or one has gone (`forget`).
 
-Why the widened wedge is enough (`out_of_date`): with the apex within h = KEEP / 2 of where the list
-was made and the heading turned by at most TURN, a point of a disc within the cutoff of the apex
-now is within cutoff + h of the old apex; turning an edge's unit vector by TURN moves it by at
-most TURN, so the point's side of the edge line changes by at most h + TURN * (cutoff + h). A
-disc further than its radius plus that beyond an edge line at the making cannot be seen now.
+Why the widened wedge is enough (`out_of_date`). Say the apex has moved by at most h = KEEP / 2
+since the making and the heading turned by at most TURN. A point q of a disc within the cutoff
+of the apex p now has, against an edge line then (unit vector e0, apex p0) and now (e, p):
+e x (q - p) = e0 x (q - p0) + e0 x (p0 - p) + (e - e0) x (q - p), where the last two terms are
+at most h and TURN * cutoff. A disc lying more than its radius plus h + TURN * (cutoff + h)
+beyond the edge line at the making therefore has no point inside the wedge within the cutoff
+now. Only such discs are left out (and those too far for the cutoff), so a left-out disc could
+at most have given a distance beyond the cutoff, which reads 0 either way. (The fused loop,
+which keeps lists, asks for readings only; raw distances come from fresh lists.)
 """
 
 from __future__ import annotations
@@ -37,7 +41,8 @@ ALL = -1.0
 
 
 class Wedge(NamedTuple):
-    """A sensor group's wedge in the world frame: apex p, right and left edge vectors, slack."""
+    """A sensor's (or its group's) wedge in the world frame: apex p, right and left edge
+    vectors, slack."""
 
     px: float
     py: float
