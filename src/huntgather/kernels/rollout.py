@@ -130,6 +130,18 @@ def log_events(log: EventLog, b: int, ev: np.ndarray, step: int, x: float, y: fl
 
 
 @helper
+def always(timing: Schedule, steps: int) -> bool:
+    """Whether every sensor and the controller sample at each of the first steps."""
+    for k in range(steps):
+        if not timing.controller[k]:
+            return False
+        for i in range(timing.sensors.shape[1]):
+            if not timing.sensors[k, i]:
+                return False
+    return True
+
+
+@helper
 def record_step(
     rec: Record, b: int, k: int, sf: np.ndarray, readings: np.ndarray, out: np.ndarray,
     motors: np.ndarray,
@@ -235,6 +247,7 @@ def drive(
     lists = work.lists
     n_s = sens.shape[0]
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
+    every = always(timing, steps)  # then the schedule need not be read at every step
     index, recurrent = ctl.index, ctl.recurrent
     for b in range(lo, hi):
         copy_robot(st, b, sf, si, present, False)
@@ -257,12 +270,12 @@ def drive(
         for k in range(steps):
             if si[DONE]:
                 break
-            if any_due[k]:
+            if every or any_due[k]:
                 sense_robot(x, y, c, s, sens, row, ranges, work.leads, fresh, lists)
                 for i in range(n_s):
-                    if sens_due[k, i]:
+                    if every or sens_due[k, i]:
                         readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
-            if ctl_due[k]:
+            if every or ctl_due[k]:
                 m0, m1 = act(
                     weights, bias, mm, threshold, index, recurrent, readings, previous, out, motors
                 )  # fmt: skip
