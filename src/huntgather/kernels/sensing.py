@@ -100,8 +100,8 @@ def sense_robot(
 
     sens: the sensor table (S, N_SENSOR_COLUMNS). out gets the distance to the closest object
     inside each sector, or inf when none is within the sensor's cutoff (cuts, (S,): the ranges,
-    for readings, or inf). leads (S,): `group_leads` of sens and cuts. lists: the groups' lists
-    of objects close enough, made again here when out of date.
+    for readings, or inf). leads (S,): `group_leads` of sens and cuts. lists: each sensor's
+    list of the discs or targets it may see (`nearby`), made again here when out of date.
     """
     px = py = side = 0.0
     n_s = 0
