@@ -20,7 +20,7 @@ RANGES = st.floats(min_value=1e-3, max_value=1e3, allow_nan=False, allow_infinit
 
 @numba.njit
 def reading(d, rng, output):
-    return _reading(d, rng, output)  # helpers have no Python entry of their own
+    return _reading(d, rng, 1.0 / rng, output == PRESENCE)  # helpers have no Python entry
 
 
 @given(rng=RANGES, frac=st.floats(min_value=0.0, max_value=1.0))

@@ -39,7 +39,8 @@ def act(
     returned (so that the step need not read them back).
 
     weights (U, I [+ U]), bias (U,), motor_matrix (2, U): the network's rows; index picks its
-    inputs from the readings. previous holds the last outputs (used if recurrent), updated.
+    inputs from the readings. previous holds the last outputs; a recurrent network reads and
+    updates it (others leave it alone).
     """
     n_units, n_in = bias.shape[0], index.shape[0]
     m0 = m1 = 0.0
@@ -56,8 +57,9 @@ def act(
         out[u] = a
         m0 += motor_matrix[0, u] * a
         m1 += motor_matrix[1, u] * a
-    for u in range(n_units):
-        previous[u] = out[u]
+    if recurrent:
+        for u in range(n_units):
+            previous[u] = out[u]
     motors[0], motors[1] = m0, m1
     return m0, m1
 

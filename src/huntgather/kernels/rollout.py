@@ -25,6 +25,7 @@ from huntgather.kernels.constants import (
     DONE,
     EV_GATHER,
     OBSTACLE,
+    PRESENCE,
     REST,
     S_OUTPUT,
     S_RANGE,
@@ -167,6 +168,8 @@ class Scratch(NamedTuple):
     txs: F64  # target centres now
     tys: F64
     ranges: F64  # the sensors' ranges (their cutoffs)
+    inverse: F64  # 1 / range
+    presence: NDArray[np.bool_]  # which sensors' readings are presence (sensing.reading)
     leads: NDArray[np.bool_]  # which sensors lead a group (sensing.group_leads)
     readings: F64
     fresh: F64  # what the sensors see this step, before sample and hold
@@ -219,7 +222,8 @@ def episodes(
     work = Scratch(
         np.empty(st.sf.shape[1]), np.empty(st.si.shape[1], dtype=np.int64),
         np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
-        np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), np.empty(n_s, dtype=np.bool_),
+        np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), 1.0 / sens[:, S_RANGE],
+        sens[:, S_OUTPUT] == PRESENCE, np.empty(n_s, dtype=np.bool_),
         np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2),
         near_lists(n_s, max(n_d, n_t), w.seg.shape[1], KEEP, TURN),
@@ -243,6 +247,7 @@ def drive(
     """
     sf, si, present, readings, fresh = work.sf, work.si, work.present, work.readings, work.fresh
     dxs, dys, txs, tys, ranges = work.dxs, work.dys, work.txs, work.tys, work.ranges
+    inverse, presence = work.inverse, work.presence
     previous, out, motors = work.previous, work.out, work.motors
     lists = work.lists
     n_s = sens.shape[0]
@@ -274,7 +279,7 @@ def drive(
                 sense_robot(x, y, c, s, sens, row, ranges, work.leads, fresh, lists)
                 for i in range(n_s):
                     if every or sens_due[k, i]:
-                        readings[i] = reading(fresh[i], ranges[i], int(sens[i, S_OUTPUT]))
+                        readings[i] = reading(fresh[i], ranges[i], inverse[i], presence[i])
             if every or ctl_due[k]:
                 m0, m1 = act(
                     weights, bias, mm, threshold, index, recurrent, readings, previous, out, motors

@@ -177,15 +177,15 @@ def sense_robot(
 
 
 @helper
-def reading(d: float, rng: float, output: int) -> float:
-    """A distance as a reading: proximity 1 - d/range, or presence 1; 0 beyond the range.
+def reading(d: float, rng: float, inverse: float, presence: bool) -> float:
+    """A distance as a reading: proximity 1 - d/range, or (presence) 1; 0 beyond the range.
 
-    The distance is multiplied by 1/range rather than divided: the division then waits for
-    nothing and the multiplication is quicker, and the reading stays within [0, 1] (rounded,
+    inverse is 1/range, made once per sensor: the distance is multiplied by it rather than
+    divided by the range, which is quicker, and the reading stays within [0, 1] (rounded,
     range * (1/range) never exceeds 1).
     """
     if d <= rng:
-        return 1.0 if output == PRESENCE else 1.0 - d * (1.0 / rng)
+        return 1.0 if presence else 1.0 - d * inverse
     return 0.0
 
 
@@ -240,5 +240,6 @@ def readings_of(dist: np.ndarray, sens: np.ndarray) -> np.ndarray:
     out = np.empty(dist.shape)
     for b in range(dist.shape[0]):
         for k in range(dist.shape[1]):
-            out[b, k] = reading(dist[b, k], sens[k, S_RANGE], int(sens[k, S_OUTPUT]))
+            rng = sens[k, S_RANGE]
+            out[b, k] = reading(dist[b, k], rng, 1.0 / rng, sens[k, S_OUTPUT] == PRESENCE)
     return out
