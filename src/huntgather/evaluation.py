@@ -101,15 +101,10 @@ class MetricSummary:
 
 def metric_values(rows: Iterable[dict[str, Any]], name: str) -> list[float]:
     """The values of one aggregated metric over the placed worlds among rows (None skipped)."""
-    out = []
-    for row in rows:
-        m = row["metrics"]
-        if m is None:
-            continue
-        value = float(m["collisions"] == 0) if name == "collision_free" else m[name]
-        if value is not None:
-            out.append(float(value))
-    return out
+    placed = [m for row in rows if (m := row["metrics"]) is not None]
+    if name == "collision_free":
+        return [float(m["collisions"] == 0) for m in placed]
+    return [float(v) for m in placed if (v := m[name]) is not None]
 
 
 def summarise(rows: Sequence[dict[str, Any]], level: float = 0.95) -> dict[str, MetricSummary]:

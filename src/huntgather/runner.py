@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.engine import Simulator, due
-from huntgather.episode import Episode
-from huntgather.fused import ControllerBank, episode_from, fused_episodes, metrics_from
+from huntgather.episode import Episode, metrics_dict
+from huntgather.fused import ControllerBank, episode_from, fused_episodes, metric_args
 from huntgather.kernels import constants as k
 from huntgather.lazy_episodes import LazyEpisodes
 from huntgather.network import Network
@@ -152,14 +152,15 @@ def _stepwise(
         if sim.done.all():
             break
     episodes = []
-    sf, si, wi = sim.state.sf.tolist(), sim.state.si.tolist(), scene.arrays.wi.tolist()
+    ends = np.where(sim.done, sim.state.si[:, k.END_STEP], last)
+    table = metric_args(sim.state.sf, sim.state.si, scene.arrays.wi, ends)
     for i in range(b):
-        end = int(sim.state.si[i, k.END_STEP]) if sim.done[i] else last
+        end = int(ends[i])
         logs = None
         if record:
             logs = (poses[: end + 1, i], readings[:end, i], outputs[:end, i])
             logs += (motors_log[:end, i], resting[:end, i])
-        metrics = metrics_from(sf[i], si[i], wi[i], end)
+        metrics = metrics_dict(*table[i])
         episodes.append(
             episode_from(concrete[i], metrics, end, sim.events[i], logs, seeds[i], nets[i])
         )
