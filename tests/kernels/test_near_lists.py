@@ -2,9 +2,9 @@
 
 A kept list is made with the cutoff widened by KEEP and the wedge by a turn of TURN, and serves
 while its group's apex stays within KEEP / 2 and the heading within TURN; it must be made again
-when its objects move or a target goes. The stepwise
-Simulator makes fresh lists at every look, so the two paths must give the same episodes bit for
-bit in worlds where each of those things happens.
+when its objects move or a target goes; the body's clearance from the discs is kept the same
+way (bodies.body_overlaps). The stepwise Simulator looks afresh at every step, so the two paths
+must give the same episodes bit for bit in worlds where each of those things happens.
 """
 
 from __future__ import annotations
@@ -91,3 +91,22 @@ def test_kept_lists_are_made_again_as_the_robot_turns_on_the_spot():
     fused = _both_paths(worlds, spin, seeds)
     turned = [abs(e.poses[-1, 2] - e.poses[0, 2]) for e in fused]
     assert min(turned) > 20 * TURN
+
+
+def test_kept_body_clearance_finds_every_collision_with_a_disc():
+    """The body is tested against the discs only once it has moved as far as the clearance
+    found at the last test (bodies.body_overlaps): a robot curving through obstacles, in an
+    arena without walls (every collision is with a disc), static or moving, must collide in
+    the same steps as one tested at every step."""
+    curve = Network("linear", ["obstacle_left", "obstacle_right"], [[0, 0], [0, 0]], [0.6, 0.55])
+    seeds = list(range(6))
+    static = [
+        _static(
+            arena={"width": 4.0, "height": 4.0}, walls=False, random={"obstacles": 10, "targets": 1}
+        )
+        for _ in seeds
+    ]
+    moving = [_moving() for _ in seeds[:3]]
+    fused = _both_paths(static + moving, curve, seeds + seeds[:3])
+    assert min(e.metrics["collisions"] for e in fused[: len(seeds)]) >= 2
+    assert sum(e.metrics["collisions"] for e in fused[len(seeds) :]) >= 2

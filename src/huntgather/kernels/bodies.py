@@ -13,6 +13,9 @@ import math
 import numpy as np
 
 from huntgather.kernels.constants import (
+    BODY_CLEARANCE,
+    BODY_X,
+    BODY_Y,
     CLEARANCE,
     COVERAGE_CELL,
     REST_RADIUS,
@@ -41,14 +44,41 @@ def box_overlaps(cx: float, cy: float, rb: float, width: float, height: float) -
     return min(cx, width - cx, cy, height - cy) < rb
 
 
+@helper
+def disc_overlaps(
+    cx: float, cy: float, rb: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int
+) -> tuple[bool, float]:
+    """Whether a body disc (centre c, radius rb) overlaps one of the first n discs (centres xs,
+    ys, radii rs), and its clearance: how far the centre is from touching the closest (negative
+    when it overlaps one)."""
+    hit, clearance = False, INF
+    for j in range(n):
+        reach = rs[j] + rb
+        ox, oy = xs[j] - cx, ys[j] - cy
+        d2 = ox * ox + oy * oy
+        hit |= d2 < reach * reach
+        clearance = min(clearance, math.sqrt(d2) - reach)
+    return hit, clearance
+
+
 @inlined
-def body_overlaps(cx: float, cy: float, rb: float, row: WorldRow) -> bool:
-    """Whether a body disc (centre c, radius rb) overlaps any obstacle or wall of a world."""
+def body_overlaps(
+    sf: np.ndarray, cx: float, cy: float, rb: float, row: WorldRow, keep: bool
+) -> bool:
+    """Whether a body disc (centre c, radius rb) overlaps any obstacle or wall of a world.
+
+    The discs are looked at only when the centre has moved as far as the clearance found at
+    the last look (sf columns BODY_X, BODY_Y, BODY_CLEARANCE, recorded at every look) since
+    then, or always when keep is False (the discs may have moved): closer than that, none can
+    overlap the body, so the answer is the same as looking, only cheaper.
+    """
     hit = row.wi[W_WALLS] != 0 and box_overlaps(cx, cy, rb, row.width, row.height)
-    for j in range(row.wi[W_DISCS]):
-        reach = row.dr[j] + rb
-        ox, oy = row.dxs[j] - cx, row.dys[j] - cy
-        hit |= ox * ox + oy * oy < reach * reach
+    ox, oy = cx - sf[BODY_X], cy - sf[BODY_Y]
+    margin = sf[BODY_CLEARANCE] - 1e-9
+    if not (keep and margin > 0.0 and ox * ox + oy * oy < margin * margin):
+        near, clearance = disc_overlaps(cx, cy, rb, row.dxs, row.dys, row.dr, row.wi[W_DISCS])
+        hit |= near
+        sf[BODY_X], sf[BODY_Y], sf[BODY_CLEARANCE] = cx, cy, clearance
     seg = row.seg
     for g in range(row.wi[W_SEGS]):
         ax, ay, bx, by = seg[g, 0], seg[g, 1], seg[g, 2], seg[g, 3]

@@ -31,10 +31,12 @@ EV_COLLISION, EV_END_COLLISION, EV_GATHER, EV_END_GATHERED = 0, 1, 2, 3
 EVENT_NAMES = ("collision", "end:collision", "gather", "end:all-gathered")
 
 #: Columns of a robot's float state (layout.State.sf): pose, the heading's cosine and sine,
-#: wheel speeds, clocks and distance, and where coverage was last looked at (bodies.cover).
+#: wheel speeds, clocks and distance, where coverage was last looked at (bodies.cover) and
+#: where the body was last tested against the discs (bodies.body_overlaps).
 X, Y, TH, COS, SIN, WL, WR, CONTACT, REST, ANCHOR_X, ANCHOR_Y = range(11)
 STALL, FIRST_GATHER, DIST, SCAN_X, SCAN_Y, CLEARANCE = range(11, 17)
-N_FLOAT_STATE = 17
+BODY_X, BODY_Y, BODY_CLEARANCE = range(17, 20)
+N_FLOAT_STATE = 20
 #: Columns of a robot's integer state (layout.State.si).
 IN_CONTACT, COLLISIONS, GATHERED, DONE, END_STEP, VISITED = range(6)
 N_INT_STATE = 6

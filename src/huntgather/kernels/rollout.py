@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from huntgather.kernels import chunks, pool
 from huntgather.kernels.constants import (
+    BODY_CLEARANCE,
     COS,
     DONE,
     EV_GATHER,
@@ -260,6 +261,7 @@ def drive(
         m0 = m1 = 0.0  # the motor commands, held between the controller's updates
         x, y, c, s = sf[X], sf[Y], sf[COS], sf[SIN]  # the pose, carried from step to step
         forget(lists.made, sens, ALL)
+        sf[BODY_CLEARANCE] = 0.0  # the body is tested against the discs afresh
         visited = work.visited
         visited[:, :] = False
         r = worlds[b]  # the robot's world: its row of the world arrays
@@ -292,7 +294,7 @@ def drive(
             if t_move:
                 locate(targets, r, (k + 1) * dt, width, height, txs, tys)
                 forget(lists.made, sens, TARGET)
-            settle(sf, si, visited, row, bp, live, k + 1, dt, c, s, work.ev)
+            settle(sf, si, visited, row, bp, live, k + 1, dt, c, s, work.ev, not d_move)
             if any_event(work.ev):
                 log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
                 if work.ev[EV_GATHER] >= 0:

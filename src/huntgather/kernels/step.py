@@ -102,20 +102,21 @@ def cover_start(
 @inlined
 def settle(
     sf: np.ndarray, si: np.ndarray, visited: np.ndarray, row: WorldRow, bp: np.ndarray,
-    live: bool, step: int, dt: float, c: float, s: float, ev: np.ndarray,
+    live: bool, step: int, dt: float, c: float, s: float, ev: np.ndarray, keep: bool,
 ) -> None:  # fmt: skip
     """Collisions, the rest clock, gathering and coverage after one robot's move to `step`.
 
     sf, si, visited: the robot's state rows; row: its world, with discs and targets where they
     are at the step's end. live says whether the robot was running when the step began (one
     whose episode a collision ends may still gather in the same step); c, s: cosine and sine
-    of its heading.
+    of its heading. keep: whether the discs stood still since the last step, so that the
+    clearance found then still holds (`bodies.body_overlaps`).
     """
     ev[0], ev[1], ev[2], ev[3] = 0, 0, -1, 0
     wi, rb, n_t = row.wi, bp[B_RADIUS], row.wi[W_TARGETS]
     x, y = sf[X], sf[Y]
     cx, cy = x + bp[B_OFFSET] * c, y + bp[B_OFFSET] * s
-    overlap = live and body_overlaps(cx, cy, rb, row)
+    overlap = live and body_overlaps(sf, cx, cy, rb, row, keep)
     if overlap:
         sf[CONTACT] += dt
     if overlap and not si[IN_CONTACT]:
@@ -201,7 +202,7 @@ def settle_rows(
         locate(targets, b, t, width, height, txs, tys)
         row = world_row(w, b, dxs, dys, discs.r[b], txs, tys, targets.r[b], st.present[b])
         c, s = sf[b, COS], sf[b, SIN]
-        settle(sf[b], si[b], st.visited[b], row, bp, live[b], step, dt, c, s, ev[b])
+        settle(sf[b], si[b], st.visited[b], row, bp, live[b], step, dt, c, s, ev[b], False)
 
 
 @kernel
