@@ -45,7 +45,7 @@ from huntgather.kernels.jit import helper, inlined, nogil
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
 from huntgather.kernels.nearby import ALL, KEEP, TURN, NearLists, forget, near_lists
-from huntgather.kernels.sensing import group_leads, reading, sense_robot, world_row
+from huntgather.kernels.sensing import group_leads, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
 
 F64 = NDArray[np.float64]
@@ -173,7 +173,7 @@ class Scratch(NamedTuple):
     presence: NDArray[np.bool_]  # which sensors' readings are presence (sensing.reading)
     leads: NDArray[np.bool_]  # which sensors lead a group (sensing.group_leads)
     readings: F64
-    fresh: F64  # what the sensors see this step, before sample and hold
+    fresh: F64  # what the sensors read this step, before sample and hold
     previous: F64  # unit outputs: the last (recurrence), this step's
     out: F64
     motors: F64
@@ -278,10 +278,14 @@ def drive(
             if si[DONE]:
                 break
             if every or any_due[k]:
-                sense_robot(x, y, c, s, sens, row, ranges, work.leads, fresh, lists)
-                for i in range(n_s):
-                    if every or sens_due[k, i]:
-                        readings[i] = reading(fresh[i], ranges[i], inverse[i], presence[i])
+                sense_robot(
+                    x, y, c, s, sens, row, ranges, work.leads, readings if every else fresh,
+                    lists, inverse, presence, True,
+                )  # fmt: skip
+                if not every:  # sample and hold: only the sensors due take the new readings
+                    for i in range(n_s):
+                        if sens_due[k, i]:
+                            readings[i] = fresh[i]
             if every or ctl_due[k]:
                 m0, m1 = act(
                     weights, bias, mm, threshold, index, recurrent, readings, previous, out, motors

@@ -91,17 +91,33 @@ def group_leads(sens: np.ndarray, cuts: np.ndarray, out: np.ndarray) -> None:
         )
 
 
+@helper
+def reading(d: float, rng: float, inverse: float, presence: bool) -> float:
+    """A distance as a reading: proximity 1 - d/range, or (presence) 1; 0 beyond the range.
+
+    inverse is 1/range, made once per sensor: the distance is multiplied by it rather than
+    divided by the range, which is quicker, and the reading stays within [0, 1] (rounded,
+    range * (1/range) never exceeds 1).
+    """
+    if d <= rng:
+        return 1.0 if presence else 1.0 - d * inverse
+    return 0.0
+
+
 @inlined
 def sense_robot(
     x: float, y: float, c: float, s: float, sens: np.ndarray, row: WorldRow, cuts: np.ndarray,
-    leads: np.ndarray, out: np.ndarray, lists: NearLists,
+    leads: np.ndarray, out: np.ndarray, lists: NearLists, inverse: np.ndarray,
+    presence: np.ndarray, as_readings: bool,
 ) -> None:  # fmt: skip
     """What every sensor of one robot at (x, y), heading cosine c and sine s, sees: out (S,).
 
     sens: the sensor table (S, N_SENSOR_COLUMNS). out gets the distance to the closest object
     inside each sector, or inf when none is within the sensor's cutoff (cuts, (S,): the ranges,
-    for readings, or inf). leads (S,): `group_leads` of sens and cuts. lists: each sensor's
-    list of the discs or targets it may see (`nearby`), made again here when out of date.
+    for readings, or inf); or (as_readings, with the ranges as cutoffs) its `reading`, with
+    inverse and presence (S,) as that takes them. leads (S,): `group_leads` of sens and cuts.
+    lists: each sensor's list of the discs or targets it may see (`nearby`), made again here
+    when out of date.
     """
     px = py = side = 0.0
     n_s = 0
@@ -173,20 +189,7 @@ def sense_robot(
                     min(cut, best),
                 )  # fmt: skip
                 best = min(best, d)
-        out[k] = best
-
-
-@helper
-def reading(d: float, rng: float, inverse: float, presence: bool) -> float:
-    """A distance as a reading: proximity 1 - d/range, or (presence) 1; 0 beyond the range.
-
-    inverse is 1/range, made once per sensor: the distance is multiplied by it rather than
-    divided by the range, which is quicker, and the reading stays within [0, 1] (rounded,
-    range * (1/range) never exceeds 1).
-    """
-    if d <= rng:
-        return 1.0 if presence else 1.0 - d * inverse
-    return 0.0
+        out[k] = reading(best, cut, inverse[k], presence[k]) if as_readings else best
 
 
 @helper
@@ -226,12 +229,13 @@ def sense_rows(
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
     cuts: np.ndarray, leads: np.ndarray, out: np.ndarray, lists: NearLists,
 ) -> None:  # fmt: skip
-    """The loop of `sense_batch`, with its working arrays (lists made afresh for each robot)."""
+    """The loop of `sense_batch`, with its working arrays (lists made afresh for each robot).
+    It asks for distances, so sense_robot's inverse and presence are not read (any arrays do)."""
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
         forget(lists.made, sens, ALL)
-        sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists)
+        sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists, cuts, leads, False)
 
 
 @kernel
