@@ -29,7 +29,7 @@ def _static(**extra):
     )
 
 
-def _moving():
+def _moving(**extra):
     """Discs and targets that move: their lists are out of date at every step."""
     return load_world(
         {
@@ -41,6 +41,7 @@ def _moving():
             "targets": [{"x": 2.5, "y": 2.5, "velocity": [-0.05, -0.05]}],
             "random": {"obstacles": 3, "targets": 2},
             "start": {"x": 0.4, "y": 0.4, "heading_deg": 40},
+            **extra,
         }
     )
 
@@ -106,7 +107,7 @@ def test_kept_body_clearance_finds_every_collision_with_a_disc():
         )
         for _ in seeds
     ]
-    moving = [_moving() for _ in seeds[:3]]
+    moving = [_moving(walls=False) for _ in seeds[:3]]
     fused = _both_paths(static + moving, curve, seeds + seeds[:3])
     assert min(e.metrics["collisions"] for e in fused[: len(seeds)]) >= 2
     assert sum(e.metrics["collisions"] for e in fused[len(seeds) :]) >= 2
