@@ -18,8 +18,11 @@ from numba import njit
 #: Entry points, called from Python (and from other kernels).
 kernel = njit(cache=True, fastmath=False, no_cfunc_wrapper=True)
 
-#: Kernels that run in several Python threads at once (they release the GIL).
-nogil = njit(cache=True, fastmath=False, nogil=True, no_cfunc_wrapper=True)
+#: Whole loops called from Python, without the GIL (so that threads can share a batch) and
+#: without reference counting: like helpers they must not allocate, so their Python callers
+#: hand them working arrays. A kernel wrapped around such a loop would have LLVM optimise and
+#: emit the loop's code again, doubling its compile time.
+loop = njit(cache=True, fastmath=False, nogil=True, _nrt=False, no_cfunc_wrapper=True)
 
 #: Helpers, without reference counting and without wrappers for Python.
 helper = njit(

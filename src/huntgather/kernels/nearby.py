@@ -28,8 +28,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from huntgather.kernels.constants import S_KIND, WEDGE_SLACK
-from huntgather.kernels.jit import helper, inlined
+from huntgather.kernels.constants import OBSTACLE, S_KIND, TARGET, WEDGE_SLACK
+from huntgather.kernels.jit import helper
 
 #: How much wider than the cutoff a kept list of nearby objects is made (m); the list serves
 #: while its group's apex stays within half of this of where it was made.
@@ -38,6 +38,9 @@ KEEP = 0.1
 TURN = 0.1
 #: `forget` every list, whatever its sensor's kind.
 ALL = -1.0
+#: `forget` the lists of the obstacle or the target sensors: their kinds as floats, as the
+#: sensor table holds them (one compiled `forget` serves every kind).
+OBSTACLES, TARGETS = float(OBSTACLE), float(TARGET)
 
 
 class Wedge(NamedTuple):
@@ -66,18 +69,17 @@ class NearLists(NamedTuple):
     cos_turn: float
 
 
-@inlined
 def near_lists(
     n_sensors: int, n_objects: int, n_segments: int, keep: float, turn: float
 ) -> NearLists:
     """Lists for a robot with n_sensors in worlds of up to n_objects discs or targets and
     n_segments segments, to be marked out of date (`forget` ALL) before use; keep, turn: KEEP
-    and TURN to keep them over steps, or 0.0 for lists made afresh at every look. (Inlined into
-    the kernels that allocate.)"""
+    and TURN to keep them over steps, or 0.0 for lists made afresh at every look. (Made in
+    Python and handed to the loops that use them, which do not allocate.)"""
     return NearLists(
         np.empty((n_sensors, n_objects, 3)), np.empty(n_sensors, dtype=np.int64),
-        np.empty((n_sensors, 4)), np.empty(n_segments, dtype=np.uint64), keep, turn,
-        math.cos(turn),
+        np.empty((n_sensors, 4)), np.empty(n_segments, dtype=np.uint64), float(keep),
+        float(turn), math.cos(turn),
     )  # fmt: skip
 
 

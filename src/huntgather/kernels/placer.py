@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from huntgather.kernels import chunks, pool
-from huntgather.kernels.jit import helper, nogil
+from huntgather.kernels.jit import helper, loop
 from huntgather.kernels.pcg import next_double
 
 #: Relative band around a squared limit inside which distances are taken with hypot.
@@ -50,14 +50,14 @@ def clear(
     return True
 
 
-@nogil
+@loop
 def place_range(
     lo: int, hi: int, gens: np.ndarray, width: float, height: float, fixed: np.ndarray,
     segs: np.ndarray, n_obstacles: int, r_lo: float, r_hi: float, n_targets: int,
     r_target: float, gap: float, tries: int, out: np.ndarray, result: np.ndarray,
+    taken: np.ndarray,
 ) -> None:  # fmt: skip
-    """Arenas lo .. hi - 1 of `place`."""
-    taken = np.empty((fixed.shape[0] + out.shape[1], 3))
+    """Arenas lo .. hi - 1 of `place`, with taken (fixed + objects, 3) to work in."""
     for b in range(lo, hi):
         result[b, 0], result[b, 1] = place_one(
             gens[b], width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target,
@@ -85,10 +85,14 @@ def place(
     args = (gens, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets)
     args += (r_target, gap, tries, out, result)
     parts = chunks(gens.shape[0])
+
+    def place_part(part: tuple[int, int]) -> None:
+        place_range(*part, *args, np.empty((fixed.shape[0] + out.shape[1], 3)))
+
     if len(parts) == 1:
-        place_range(*parts[0], *args)
+        place_part(parts[0])
     else:
-        list(pool().map(lambda part: place_range(*part, *args), parts))
+        list(pool().map(place_part, parts))
 
 
 @helper

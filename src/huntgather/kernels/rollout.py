@@ -25,13 +25,11 @@ from huntgather.kernels.constants import (
     COS,
     DONE,
     EV_GATHER,
-    OBSTACLE,
     PRESENCE,
     REST,
     S_OUTPUT,
     S_RANGE,
     SIN,
-    TARGET,
     TH,
     W_CELLS_X,
     W_CELLS_Y,
@@ -41,10 +39,19 @@ from huntgather.kernels.constants import (
     Y,
 )
 from huntgather.kernels.control import Controllers, act
-from huntgather.kernels.jit import helper, inlined, nogil
+from huntgather.kernels.jit import helper, inlined, loop
 from huntgather.kernels.layout import DiscSet, State, WorldArrays
 from huntgather.kernels.motion import locate
-from huntgather.kernels.nearby import ALL, KEEP, TURN, NearLists, forget, near_lists
+from huntgather.kernels.nearby import (
+    ALL,
+    KEEP,
+    OBSTACLES,
+    TARGETS,
+    TURN,
+    NearLists,
+    forget,
+    near_lists,
+)
 from huntgather.kernels.sensing import group_leads, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
 
@@ -205,46 +212,42 @@ def copy_robot(
             present[i] = st.present[b, i]
 
 
-@nogil
-def episodes(
-    lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
-    bp: Body, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
-    steps: int, dt: float, cells_x: int, cells_y: int, worlds: np.ndarray,
-) -> None:  # fmt: skip
-    """The whole episodes of robots lo .. hi - 1, from their starts, for up to `steps` steps.
-
-    Runs without the GIL, so that threads can share a batch. Allocates the working arrays and
-    leaves the steps to `drive`, which needs no reference counting. Coverage is marked in one
-    grid per thread of cells_x by cells_y cells, cleared for each robot (st.visited is not
-    used: only the count is kept). Robot b runs in world worlds[b] (a row of the world, disc
-    and target arrays, which a batch of a few layouts holds once).
-    """
+def scratch(
+    w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray, ctl: Controllers,
+    st: State, cells_x: int, cells_y: int,
+) -> Scratch:  # fmt: skip
+    """Working arrays for one range of robots, run one at a time (`drive`). Coverage is marked
+    in one grid of cells_x by cells_y cells, cleared for each robot (st.visited is not used:
+    only the count is kept)."""
     n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
-    work = Scratch(
+    ranges = np.ascontiguousarray(sens[:, S_RANGE])
+    return Scratch(
         np.empty(st.sf.shape[1]), np.empty(st.si.shape[1], dtype=np.int64),
         np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
-        np.empty(n_t), np.empty(n_t), sens[:, S_RANGE].copy(), 1.0 / sens[:, S_RANGE],
-        sens[:, S_OUTPUT] == PRESENCE, np.empty(n_s, dtype=np.bool_),
+        np.empty(n_t), np.empty(n_t), ranges, 1.0 / ranges,
+        np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE), np.empty(n_s, dtype=np.bool_),
         np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2),
         near_lists(n_s, max(n_d, n_t), w.seg.shape[1], KEEP, TURN),
         np.empty(4, dtype=np.int64),
         np.empty((cells_x, cells_y), dtype=np.bool_),
     )  # fmt: skip
-    group_leads(sens, work.ranges, work.leads)
-    drive(lo, hi, w, discs, targets, sens, bp, ctl, timing, st, rec, log, steps, dt, work, worlds)
 
 
-@helper
+@loop
 def drive(
     lo: int, hi: int, w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray,
     bp: Body, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
     steps: int, dt: float, work: Scratch, worlds: np.ndarray,
 ) -> None:  # fmt: skip
-    """The episodes of robots lo .. hi - 1, one after the other (see `episodes`).
+    """The whole episodes of robots lo .. hi - 1, one after the other, from their starts, for
+    up to `steps` steps.
 
-    Each robot's state is worked on in the scratch copies (no cache lines shared between
-    threads) and written back at the end.
+    Runs without the GIL, so that threads can share a batch, each range in working arrays of
+    its own (`scratch`). Each robot's state is worked on in the scratch copies (no
+    cache lines shared between threads) and written back at the end. Robot b runs in world
+    worlds[b] (a row of the world, disc and target arrays, which a batch of a few layouts
+    holds once).
     """
     sf, si, present, readings, fresh = work.sf, work.si, work.present, work.readings, work.fresh
     dxs, dys, txs, tys, ranges = work.dxs, work.dys, work.txs, work.tys, work.ranges
@@ -253,6 +256,7 @@ def drive(
     lists = work.lists
     n_s = sens.shape[0]
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
+    group_leads(sens, ranges, work.leads)
     every = always(timing, steps)  # then the schedule need not be read at every step
     index, recurrent = ctl.index, ctl.recurrent
     for b in range(lo, hi):
@@ -294,15 +298,15 @@ def drive(
             x, y, c, s = move(sf, si, m0, m1, bp, dt)
             if d_move:
                 locate(discs, r, (k + 1) * dt, width, height, dxs, dys)
-                forget(lists.made, sens, OBSTACLE)
+                forget(lists.made, sens, OBSTACLES)
             if t_move:
                 locate(targets, r, (k + 1) * dt, width, height, txs, tys)
-                forget(lists.made, sens, TARGET)
+                forget(lists.made, sens, TARGETS)
             settle(sf, si, visited, row, bp, live, k + 1, dt, c, s, work.ev, not d_move)
             if any_event(work.ev):
                 log_events(log, b, work.ev, k + 1, sf[X], sf[Y])
                 if work.ev[EV_GATHER] >= 0:
-                    forget(lists.made, sens, TARGET)
+                    forget(lists.made, sens, TARGETS)
             if rec.on:
                 record_step(rec, b, k, sf, readings, out, motors)
         copy_robot(st, b, sf, si, present, True)
@@ -321,9 +325,13 @@ def rollout(
     cells = int(w.wi[:, W_CELLS_X].max(initial=0)), int(w.wi[:, W_CELLS_Y].max(initial=0))
     rows = np.arange(st.sf.shape[0]) if worlds is None else np.asarray(worlds, dtype=np.int64)
     body = tuple(float(v) for v in bp)  # a tuple of numbers: held in registers, not reloaded
-    args = (w, discs, targets, sens, body, ctl, timing, st, rec, log, steps, dt, *cells, rows)
+    args = (w, discs, targets, sens, body, ctl, timing, st, rec, log, steps, dt)
     parts = chunks(st.sf.shape[0])
+
+    def run_part(part: tuple[int, int]) -> None:
+        drive(*part, *args, scratch(w, discs, targets, sens, ctl, st, *cells), rows)
+
     if len(parts) == 1:
-        episodes(*parts[0], *args)
+        run_part(parts[0])
     else:
-        list(pool().map(lambda part: episodes(*part, *args), parts))
+        list(pool().map(run_part, parts))

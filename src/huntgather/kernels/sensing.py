@@ -50,7 +50,7 @@ from huntgather.kernels.constants import (
     W_WALLS,
     WEDGE_SLACK,
 )
-from huntgather.kernels.jit import helper, inlined, kernel
+from huntgather.kernels.jit import helper, inlined, kernel, loop
 from huntgather.kernels.layout import WorldArrays, WorldRow
 from huntgather.kernels.nearby import (
     ALL,
@@ -208,7 +208,6 @@ def world_row(
     )  # fmt: skip
 
 
-@kernel
 def sense_batch(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
@@ -217,13 +216,12 @@ def sense_batch(
     """`sense_robot` for every robot; frame (B, 4): x, y and the heading's cosine and sine."""
     out = np.empty((frame.shape[0], sens.shape[0]))
     leads = np.empty(sens.shape[0], dtype=np.bool_)
-    group_leads(sens, cuts, leads)
     lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0, 0.0)
     sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists)
     return out
 
 
-@helper
+@loop
 def sense_rows(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
@@ -231,6 +229,7 @@ def sense_rows(
 ) -> None:  # fmt: skip
     """The loop of `sense_batch`, with its working arrays (lists made afresh for each robot).
     It asks for distances, so sense_robot's inverse and presence are not read (any arrays do)."""
+    group_leads(sens, cuts, leads)
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]

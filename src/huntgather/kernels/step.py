@@ -48,7 +48,7 @@ from huntgather.kernels.constants import (
     X,
     Y,
 )
-from huntgather.kernels.jit import helper, inlined, kernel
+from huntgather.kernels.jit import helper, inlined, kernel, loop
 from huntgather.kernels.kinematics import drive
 from huntgather.kernels.layout import DiscSet, State, WorldArrays, WorldRow
 from huntgather.kernels.motion import locate
@@ -175,7 +175,6 @@ def move_batch(st: State, motors: np.ndarray, bp: np.ndarray, dt: float) -> np.n
     return live
 
 
-@kernel
 def settle_batch(
     w: WorldArrays, discs: DiscSet, targets: DiscSet, bp: np.ndarray, st: State,
     live: np.ndarray, step: int, dt: float,
@@ -188,7 +187,7 @@ def settle_batch(
     return ev
 
 
-@helper
+@loop
 def settle_rows(
     w: WorldArrays, discs: DiscSet, targets: DiscSet, bp: np.ndarray, st: State,
     live: np.ndarray, step: int, dt: float, ev: np.ndarray, dxs: np.ndarray, dys: np.ndarray,
