@@ -12,7 +12,16 @@ import numpy as np
 import pytest
 
 import huntgather as hg
-from huntgather.bench import BENCH_SCHEMA_VERSION, QUICK, distinct_layouts, layouts, machine
+from huntgather import kernels
+from huntgather.bench import (
+    BENCH_SCHEMA_VERSION,
+    QUICK,
+    cold_start,
+    distinct_layouts,
+    layouts,
+    machine,
+    run_benchmarks,
+)
 from huntgather.cli import main
 
 
@@ -59,7 +68,9 @@ def test_quick_bench_writes_every_field(tmp_path: Path, capsys) -> None:
     assert set(data["machine"]) >= {"cpu", "cores", "numba_threads", "versions"}
     assert set(data["machine"]["versions"]) == {"python", "numpy", "numba", "huntgather"}
     assert _number(data["single"]["robot_steps_per_second"]) and data["single"]["steps"] > 0
-    assert [b["robots"] for b in data["batches"]] == list(QUICK.batches)
+    counts = sorted({1, kernels.threads()})
+    assert [b["robots"] for b in data["batches"]] == list(QUICK.batches) * len(counts)
+    assert [b["threads"] for b in data["batches"]] == [n for n in counts for _ in QUICK.batches]
     assert all(_number(b["robot_steps_per_second"]) and b["steps"] > 0 for b in data["batches"])
     assert all(0 < b["robot_steps"] <= b["robots"] * b["steps"] for b in data["batches"])
     learning = data["learning"]
@@ -69,10 +80,42 @@ def test_quick_bench_writes_every_field(tmp_path: Path, capsys) -> None:
     ev = data["evaluation"]
     assert ev["worlds"] == QUICK.eval_worlds and ev["steps"] == QUICK.eval_steps
     assert _number(ev["episodes_per_second"]) and _number(ev["placement_seconds"])
-    assert set(data["compile"]) == {
+    assert ev["threads"] == kernels.threads()
+    times = {
         "run_first_call_seconds",
         "run_warm_call_seconds",
         "learning_first_call_seconds",
         "learning_warm_call_seconds",
     }
-    assert all(_number(v) for v in data["compile"].values())
+    assert set(data["compile"]) == times | {"run_first_call_compiled", "cold_start"}
+    assert all(_number(data["compile"][k]) for k in times)
+    assert isinstance(data["compile"]["run_first_call_compiled"], bool)
+    assert data["compile"]["cold_start"] is None  # not timed by --quick unless asked
+    assert "best batch" in out
+
+
+def test_bench_measures_batches_on_the_thread_counts_asked() -> None:
+    before = kernels.threads()
+    result = run_benchmarks(quick=True, threads=[1])
+    assert {b["threads"] for b in result["batches"]} == {1}
+    assert kernels.threads() == before  # the thread count is put back
+
+
+@pytest.mark.parametrize("bad", ["0", "1,x", ","])
+def test_bench_refuses_bad_thread_counts(bad: str, capsys) -> None:
+    with pytest.raises(SystemExit) as stop:
+        main(["bench", "--quick", "--threads", bad])
+    assert stop.value.code == 2
+    assert "--threads" in capsys.readouterr().err
+
+
+def test_cold_start_compiles_in_a_fresh_process_with_an_empty_cache() -> None:
+    """The cold start finds no cached kernels (so the first run compiles) and leaves the
+    package's own cache alone."""
+    cache = Path(kernels.__file__).parent / "__pycache__"
+    before = sorted(p.name for p in cache.glob("*.nbi")) if cache.is_dir() else []
+    started = cold_start()
+    assert started["compiled"] is True
+    assert 0 < started["run_first_call_seconds"] < started["process_seconds"]
+    after = sorted(p.name for p in cache.glob("*.nbi")) if cache.is_dir() else []
+    assert after == before

@@ -5,27 +5,35 @@ Robot-steps per second for one robot (``huntgather.run``) and for batches of 1 t
 arena of 20 objects (12 random obstacles, 4 targets and the 4 walls), under a preset
 controller; learning updates per second, one sample at a time with ``partial_fit`` and batched
 (``huntgather.batch_learning``); evaluation episodes per second; and the first call
-(compilation, or loading compiled code) against a warm call. Numbers only: what they mean
-depends on the machine, which the result describes. Each timing of the engine and of
-evaluations is the best of a few runs (`BenchSettings.repeats`).
+(compilation, or loading compiled code) against a warm call. Batches are measured on one
+thread and on every thread (`kernels.set_threads`), and the full run also times a cold start:
+the first ``run`` in a fresh process with an empty kernel cache, as after installing. Numbers
+only: what they mean depends on the machine, which the result describes. Each timing of the
+engine and of evaluations is the best of a few runs (`BenchSettings.repeats`).
 """
 
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import platform
+import subprocess
+import sys
+import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather import __version__
+from huntgather import __version__, kernels
 from huntgather.batch_learning import batch_partial_fit
 from huntgather.evaluation import evaluate_controller, random_world
+from huntgather.kernels.rollout import drive
 from huntgather.learning import WidrowHoff
 from huntgather.network import Network
 from huntgather.presets import load_controller
@@ -34,10 +42,25 @@ from huntgather.runner import run, run_layouts
 from huntgather.world import PlacementError, World, random_discs_of_seeds
 
 #: Version of the benchmark JSON layout; bump when a field changes meaning.
-BENCH_SCHEMA_VERSION = 2
+BENCH_SCHEMA_VERSION = 3
 OBSTACLES, TARGETS = 12, 4
 CONTROLLER = "paper-fig2"
 T = TypeVar("T")
+#: What the cold-start process runs: the one-robot figure's first call, timed, and whether it
+#: compiled the fused loop (rather than finding it cached), as JSON.
+COLD_START = """
+import json, time
+from huntgather.bench import CONTROLLER, layouts
+from huntgather.kernels.rollout import drive
+from huntgather.presets import load_controller
+from huntgather.robot import DT, load_robot
+from huntgather.runner import run
+robot, net, arena = load_robot(), load_controller(CONTROLLER), layouts(1)[0]
+start = time.perf_counter()
+run(arena, robot, net, 5 * DT, 0)
+seconds = time.perf_counter() - start
+print(json.dumps({"seconds": seconds, "compiled": sum(drive.stats.cache_misses.values()) > 0}))
+"""
 
 
 @dataclass(frozen=True)
@@ -170,23 +193,38 @@ def distinct_layouts(count: int) -> tuple[World, NDArray[np.float64], list[int]]
         n *= 2
 
 
+@contextlib.contextmanager
+def threads_in_use(n: int) -> Iterator[int]:
+    """Run batches on n threads inside the block, then on as many as before."""
+    before = kernels.threads()
+    try:
+        yield kernels.set_threads(n)
+    finally:
+        kernels.set_threads(before)
+
+
 def bench_batches(
-    s: BenchSettings, robot: Robot, net: Network, note: Callable[[str], None]
+    s: BenchSettings, robot: Robot, net: Network, note: Callable[[str], None], threads: int
 ) -> list[dict[str, Any]]:
-    """Robot-steps per second of the batched engine for each batch size in s.batches, one
-    robot per arena (`distinct_layouts`); laying the arenas out is not timed."""
+    """Robot-steps per second of the batched engine on a number of threads, for each batch
+    size in s.batches, one robot per arena (`distinct_layouts`); laying arenas out is not
+    timed."""
     out = []
     for size in s.batches:
-        note(f"batch: {size} robots")
+        note(f"batch: {size} robots, {threads} thread" + ("s" if threads > 1 else ""))
         steps = max(s.min_steps, min(s.max_steps, s.robot_steps // size))
         world, placed, seeds = distinct_layouts(size)
-        seconds, eps = _best(
-            s.repeats,
-            lambda w=world, p=placed, n=steps, b=seeds: run_layouts(w, p, robot, net, n * DT, b),
-        )
+        with threads_in_use(threads):
+            seconds, eps = _best(
+                s.repeats,
+                lambda w=world, p=placed, n=steps, b=seeds: run_layouts(
+                    w, p, robot, net, n * DT, b
+                ),
+            )
         ran = sum(round(m["seconds"] / DT) for m in eps.metrics_list())
         out.append(
             {
+                "threads": threads,
                 "robots": size,
                 "steps": steps,
                 "robot_steps": ran,
@@ -227,21 +265,62 @@ def bench_learning(s: BenchSettings, rng: np.random.Generator) -> dict[str, Any]
     }
 
 
-def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = None) -> dict:
-    """Every measurement, as a JSON-ready dict; note is told what is being measured."""
+def cold_start(timeout: float = 900.0) -> dict[str, Any]:
+    """The first `run` of a fresh Python process whose kernel cache is empty (a temporary
+    NUMBA_CACHE_DIR), as after installing: its seconds, the whole process's, and whether it
+    compiled."""
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory(prefix="huntgather-cold-") as cache:
+        env["NUMBA_CACHE_DIR"] = cache
+        here = str(Path(__file__).resolve().parents[1])  # this huntgather, wherever it is
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, [here, env.get("PYTHONPATH")]))
+        start = time.perf_counter()
+        done = subprocess.run(
+            [sys.executable, "-c", COLD_START],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            check=True,
+        )
+        process = time.perf_counter() - start
+    child = json.loads(done.stdout.strip().splitlines()[-1])
+    return {
+        "run_first_call_seconds": float(child["seconds"]),
+        "process_seconds": process,
+        "compiled": bool(child["compiled"]),
+    }
+
+
+def run_benchmarks(
+    quick: bool = False,
+    note: Callable[[str], None] | None = None,
+    threads: Sequence[int] | None = None,
+    cold: bool | None = None,
+) -> dict:
+    """Every measurement, as a JSON-ready dict; note is told what is being measured.
+
+    threads: the thread counts batches are measured on (default: 1 and all of them); cold:
+    whether to time a cold start too (default: not when quick).
+    """
     s = QUICK if quick else FULL
     note = note or (lambda _: None)
+    counts = sorted(set(threads or (1, kernels.threads())))
+    if counts[0] < 1:
+        raise ValueError(f"thread counts must be at least 1, not {counts[0]}")
     robot, net = load_robot(), load_controller(CONTROLLER)
     rng = np.random.default_rng(0)
     note("an arena")
     arena = layouts(1)[0]  # for the one-robot figures; batches lay out their own
     note("first call of run")
+    misses = sum(drive.stats.cache_misses.values())
     first, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
+    compiled = sum(drive.stats.cache_misses.values()) > misses
     warm, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
     note("run: one robot")
     single, ep = _best(s.repeats, lambda: run(arena, robot, net, s.single_steps * DT, 0))
     single_steps = round(ep.metrics["seconds"] / DT)
-    batches = bench_batches(s, robot, net, note)
+    batches = [row for n in counts for row in bench_batches(s, robot, net, note, n)]
     note("learning updates")
     learning = bench_learning(s, rng)
     note(f"evaluation: {s.eval_worlds} worlds")
@@ -251,6 +330,11 @@ def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = Non
         s.repeats,
         lambda: evaluate_controller(net, robot, s.eval_worlds, seconds, 0, OBSTACLES, TARGETS),
     )
+    if not quick if cold is None else cold:
+        note("cold start: the first run in a fresh process with an empty cache")
+        started = cold_start()
+    else:
+        started = None
     return {
         "schema_version": BENCH_SCHEMA_VERSION,
         "huntgather_version": __version__,
@@ -269,11 +353,14 @@ def run_benchmarks(quick: bool = False, note: Callable[[str], None] | None = Non
             "steps": s.eval_steps,
             "seconds": evaluating,
             "episodes_per_second": _rate(s.eval_worlds, evaluating),
+            "threads": kernels.threads(),
             "placement_seconds": placing,
         },
         "compile": {
             "run_first_call_seconds": first,
+            "run_first_call_compiled": compiled,
             "run_warm_call_seconds": warm,
+            "cold_start": started,
             "learning_first_call_seconds": learning["first_call_seconds"],
             "learning_warm_call_seconds": learning["warm_call_seconds"],
         },

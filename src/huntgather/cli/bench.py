@@ -10,11 +10,16 @@ from rich.console import Console
 from rich.table import Table
 
 from huntgather.cli.common import app
-from huntgather.cli.evaluate import JsonOption, wide_console
+from huntgather.cli.evaluate import JsonOption, check_count, wide_console
+from huntgather.cli.sweep import parse_list
 
 
 def _rate(value: float) -> str:
     return f"{value:,.0f}"
+
+
+def _on(threads: int) -> str:
+    return f", {threads} thread" + ("s" if threads > 1 else "")
 
 
 def throughput_table(result: dict) -> Table:
@@ -31,7 +36,7 @@ def throughput_table(result: dict) -> Table:
     )
     for b in result["batches"]:
         table.add_row(
-            f"batch: {b['robots']} robot" + ("s" if b["robots"] > 1 else ""),
+            f"batch: {b['robots']} robot" + ("s" if b["robots"] > 1 else "") + _on(b["threads"]),
             f"{b['robot_steps']:,} robot-steps",
             f"{b['seconds']:.3f}",
             _rate(b["robot_steps_per_second"]) + " robot-steps",
@@ -47,14 +52,16 @@ def throughput_table(result: dict) -> Table:
         )
     ev = result["evaluation"]
     table.add_row(
-        f"evaluation: {ev['worlds']} worlds × {ev['steps']} steps",
+        f"evaluation: {ev['worlds']} worlds × {ev['steps']} steps" + _on(ev["threads"]),
         f"(layouts alone: {ev['placement_seconds']:.2f} s)",
         f"{ev['seconds']:.2f}",
         f"{ev['episodes_per_second']:,.1f} episodes",
     )
     c = result["compile"]
     table.add_row(
-        "run: first call / warm",
+        "run: first call "
+        + ("(compiled)" if c["run_first_call_compiled"] else "(from the cache)")
+        + " / warm",
         "5 steps",
         f"{c['run_first_call_seconds']:.3f} / {c['run_warm_call_seconds']:.4f}",
         "",
@@ -65,6 +72,28 @@ def throughput_table(result: dict) -> Table:
         f"{c['learning_first_call_seconds']:.3f} / {c['learning_warm_call_seconds']:.5f}",
         "",
     )
+    if c["cold_start"] is not None:
+        cold = c["cold_start"]
+        table.add_row(
+            "cold start: first run / whole process",
+            "empty cache, 5 steps",
+            f"{cold['run_first_call_seconds']:.1f} / {cold['process_seconds']:.1f}",
+            "",
+        )
+    return table
+
+
+def best_table(result: dict) -> Table:
+    """The fastest batch on each thread count: the figures the engine is judged by."""
+    table = Table(title="best batch")
+    for name in ("threads", "robots", "robot-steps per second"):
+        table.add_column(name, justify="right")
+    for n in sorted({b["threads"] for b in result["batches"]}):
+        best = max(
+            (b for b in result["batches"] if b["threads"] == n),
+            key=lambda b: b["robot_steps_per_second"],
+        )
+        table.add_row(str(n), str(best["robots"]), _rate(best["robot_steps_per_second"]))
     return table
 
 
@@ -89,15 +118,35 @@ def bench_command(
     quick: Annotated[
         bool, typer.Option("--quick", help="A seconds-long run with tiny sizes (for tests).")
     ] = False,
+    threads: Annotated[
+        str | None,
+        typer.Option(
+            help="Thread counts to measure batches on, comma-separated (default: 1 and all)."
+        ),
+    ] = None,
+    cold: Annotated[
+        bool | None,
+        typer.Option(
+            "--cold/--no-cold",
+            help="Also time the first run in a fresh process with an empty kernel cache "
+            "(default: yes, except with --quick).",
+        ),
+    ] = None,
 ) -> None:
     """Measure robot-steps/s (1 to 16384 robots), learning updates/s and evaluations/s."""
     from huntgather.bench import run_benchmarks
     from huntgather.evaluation import write_json
 
+    counts = None
+    if threads is not None:
+        counts = [check_count("--threads", n, 1) for n in parse_list("--threads", threads, int)]
     with Console(stderr=True).status("benchmarking") as status:
-        result = run_benchmarks(quick, note=lambda what: status.update(f"benchmarking: {what}"))
+        result = run_benchmarks(
+            quick, lambda what: status.update(f"benchmarking: {what}"), counts, cold
+        )
     console = wide_console()
     console.print(throughput_table(result))
+    console.print(best_table(result))
     console.print(machine_table(result))
     if json_path is not None:
         console.print(f"wrote {write_json(Path(json_path), result)}")
