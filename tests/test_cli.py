@@ -150,3 +150,20 @@ def test_resolve_names() -> None:
     assert resolve(["claims"]) == ["experience", "separable"]
     with pytest.raises(UnknownExperiment, match="did you mean 'fig2'"):
         resolve(["fgi2"])
+
+
+def test_compile_notice_tells_only_when_the_engine_must_compile(monkeypatch, capsys) -> None:
+    """At a terminal (forced here) the notice is one line on stderr when the loops are not in
+    the cache, and nothing otherwise; away from a terminal it stays quiet."""
+    from huntgather import kernels
+    from huntgather.cli.common import COMPILING, compile_notice
+
+    monkeypatch.setattr(kernels, "compiled_on_disk", lambda fused, stepwise: False)
+    assert compile_notice(force=True) is True
+    out, err = capsys.readouterr()
+    assert out == "" and err.strip() == COMPILING
+    assert compile_notice() is False  # stderr is captured, not a terminal
+    for cached in (True, None):
+        monkeypatch.setattr(kernels, "compiled_on_disk", lambda fused, stepwise, c=cached: c)
+        assert compile_notice(force=True) is False
+    assert capsys.readouterr() == ("", "")

@@ -8,6 +8,8 @@ give identical episodes (they share the compiled physics, so bit for bit).
 
 from __future__ import annotations
 
+import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -242,3 +244,20 @@ def test_fused_refuses_what_it_cannot_do():
     robot = load_robot(NOISY_REPLACE)
     with pytest.raises(ValueError, match="stepwise"):
         run_batch([every_kind()], robot, load_controller("paper-fig2"), 1.0, [0], fused=True)
+
+
+def test_compiled_on_disk_tells_a_cache_with_the_loops_from_an_empty_one(tmp_path):
+    """True once the loops have run (this process compiled or loaded them, and the cache
+    keeps them); False in a fresh process whose kernel cache is empty."""
+    world = load_world({"arena": {"width": 3.0, "height": 3.0}, "targets": [{"x": 2.0, "y": 2.0}]})
+    robot = load_robot()
+    run_batch([world], robot, load_controller("paper-fig2"), 5 * DT, [0], fused=True)
+    run_batch([world], robot, load_controller("paper-fig2"), 5 * DT, [0], fused=False)
+    assert kernels.compiled_on_disk() is True
+    assert kernels.compiled_on_disk(stepwise=True) is True
+    assert kernels.compiled_on_disk(fused=False, stepwise=True) is True
+    code = "from huntgather.kernels import compiled_on_disk; print(compiled_on_disk())"
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["False"]

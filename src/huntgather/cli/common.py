@@ -67,6 +67,24 @@ def _fail(message: str) -> None:
     sys.exit(EXIT_USER_ERROR)
 
 
+#: Shown at a terminal when the engine is about to compile (the first run after installing).
+COMPILING = "compiling the engine for this machine, once: some 10 to 25 s (later runs reuse it)"
+
+
+def compile_notice(fused: bool = True, stepwise: bool = False, force: bool = False) -> bool:
+    """Tell a person at a terminal (or anyone, with force) that the engine compiles now, so the
+    first run's wait is not a silent one: the loops a command uses (see
+    kernels.compiled_on_disk) are not in the cache. Returns whether it told."""
+    if not (force or sys.stderr.isatty()):
+        return False
+    from huntgather.kernels import compiled_on_disk
+
+    if compiled_on_disk(fused, stepwise) is not False:
+        return False
+    typer.secho(COMPILING, err=True, dim=True)
+    return True
+
+
 TEACHERS = ("demonstrator", "tapping", "route")
 DRIVE_MODES = ("teach", "watch")
 #: The paper's settings for each rule (§3.2): initial weights, learning rate.

@@ -19,6 +19,7 @@ from huntgather.cli.common import (
     WorldOption,
     _console,
     app,
+    compile_notice,
 )
 from huntgather.presets import PRESETS, load_controller, preset_names
 from huntgather.robot import load_robot
@@ -43,6 +44,7 @@ def run_command(
     if not seconds > 0:
         raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
     w, r, net = load_world(world), load_robot(robot), load_controller(controller)
+    compile_notice()
     episode = run_episode(w, r, net, seconds, seed)
     out.mkdir(parents=True, exist_ok=True)
     json_path = episode.save_json(out / "episode.json")
@@ -88,6 +90,7 @@ def reproduce_command(
 
     keys = resolve(list(names or ["all"]))
     out.mkdir(parents=True, exist_ok=True)
+    compile_notice(stepwise=True)
     console = _console()
     started = time.perf_counter()
     results: dict[str, object] = {}

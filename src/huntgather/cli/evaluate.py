@@ -24,7 +24,7 @@ from rich.progress import (
 )
 from rich.table import Table
 
-from huntgather.cli.common import RobotOption, _console, app
+from huntgather.cli.common import RobotOption, _console, app, compile_notice
 from huntgather.evaluation import (
     AGGREGATED,
     INTERVAL_METHOD,
@@ -145,6 +145,7 @@ def eval_command(
     check_count("--targets", targets, 0)
     check_count("--jobs", jobs, 1)
     net, bot = load_pair(controller, robot)
+    compile_notice()
     with progress_bar(f"eval {net.name or controller}", worlds) as done:
         result = evaluate_controller(
             net, bot, worlds, seconds, seed, density, targets, jobs, progress=done

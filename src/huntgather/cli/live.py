@@ -23,6 +23,7 @@ from huntgather.cli.common import (
     _console,
     _fail,
     app,
+    compile_notice,
 )
 from huntgather.learning import RULES
 from huntgather.network import Network
@@ -103,6 +104,7 @@ def drive_command(
 
     from huntgather.live.render import Renderer
 
+    compile_notice(fused=False, stepwise=True)
     try:
         open_window(Renderer.DEFAULT_SIZE)
     except NoDisplay as exc:

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from huntgather.cli.common import RobotOption, _fail, app
+from huntgather.cli.common import RobotOption, _fail, app, compile_notice
 from huntgather.cli.evaluate import (
     JobsOption,
     JsonOption,
@@ -94,6 +94,7 @@ def sweep_command(
     for name in names:
         nets[name], bot = load_pair(name, robot)
     total = len(nets) * len(grid_densities) * len(grid_ranges) * seeds
+    compile_notice()
     try:
         with progress_bar("sweep", total) as done:
             result = run_sweep(

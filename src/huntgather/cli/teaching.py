@@ -27,6 +27,7 @@ from huntgather.cli.common import (
     _parse_route,
     _weights_table,
     app,
+    compile_notice,
 )
 from huntgather.learning import RULES
 from huntgather.network import Network
@@ -180,6 +181,7 @@ def teach_command(
 
     out.mkdir(parents=True, exist_ok=True)
     record.parent.mkdir(parents=True, exist_ok=True)
+    compile_notice(stepwise=True)
     session = teach(
         w, r, net, guide, rule, eta, samples, seed=seed, init=init, record=record, rounds=rounds
     )

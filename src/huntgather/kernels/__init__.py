@@ -96,4 +96,26 @@ def _drop_stale_cache() -> None:
         return
 
 
+def compiled_on_disk(fused: bool = True, stepwise: bool = False) -> bool | None:
+    """Whether the engine's loops are in the on-disk cache, compiled for this machine, so that
+    a first call loads them instead of compiling (None: the cache cannot be read).
+
+    fused: the whole-episode loop (`run`, `run_batch`, evaluations); stepwise: the Simulator's
+    sensing and settling (teaching, the live window).
+    """
+    try:
+        from numba.core.registry import cpu_target
+
+        from huntgather.kernels import rollout, sensing, step
+
+        magic = cpu_target.target_context.codegen().magic_tuple()
+        loops = [rollout.drive] if fused else []
+        loops += [sensing.sense_rows, step.settle_rows] if stepwise else []
+        return all(
+            any(key[1] == magic for key in loop._cache._cache_file._load_index()) for loop in loops
+        )
+    except Exception:  # numba's cache layout is not a public interface
+        return None
+
+
 _drop_stale_cache()
