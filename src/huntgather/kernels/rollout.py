@@ -139,18 +139,6 @@ def log_events(log: EventLog, b: int, ev: np.ndarray, step: int, x: float, y: fl
 
 
 @helper
-def always(timing: Schedule, steps: int) -> bool:
-    """Whether every sensor and the controller sample at each of the first steps."""
-    for k in range(steps):
-        if not timing.controller[k]:
-            return False
-        for i in range(timing.sensors.shape[1]):
-            if not timing.sensors[k, i]:
-                return False
-    return True
-
-
-@helper
 def record_step(
     rec: Record, b: int, k: int, sf: np.ndarray, readings: np.ndarray, out: np.ndarray,
     motors: np.ndarray,
@@ -187,6 +175,7 @@ class Scratch(NamedTuple):
     lists: NearLists  # objects close enough to matter, kept over steps (nearby.NearLists)
     ev: I64  # a step's events
     visited: NDArray[np.bool_]  # coverage cells of the robot being run
+    always: bool  # every sensor and the controller sample at every step: no schedule to read
 
 
 @helper
@@ -214,23 +203,24 @@ def copy_robot(
 
 def scratch(
     w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray, ctl: Controllers,
-    st: State, cells_x: int, cells_y: int,
+    st: State, timing: Schedule, steps: int, cells_x: int, cells_y: int,
 ) -> Scratch:  # fmt: skip
-    """Working arrays for one range of robots, run one at a time (`drive`). Coverage is marked
-    in one grid of cells_x by cells_y cells, cleared for each robot (st.visited is not used:
-    only the count is kept)."""
+    """Working arrays for one range of robots, run one at a time (`drive`) for up to steps
+    steps. Coverage is marked in one grid of cells_x by cells_y cells, cleared for each robot
+    (st.visited is not used: only the count is kept)."""
     n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
     ranges = np.ascontiguousarray(sens[:, S_RANGE])
     return Scratch(
         np.empty(st.sf.shape[1]), np.empty(st.si.shape[1], dtype=np.int64),
         np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
         np.empty(n_t), np.empty(n_t), ranges, 1.0 / ranges,
-        np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE), np.empty(n_s, dtype=np.bool_),
+        np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE), group_leads(sens, ranges),
         np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2),
         near_lists(n_s, max(n_d, n_t), w.seg.shape[1], KEEP, TURN),
         np.empty(4, dtype=np.int64),
         np.empty((cells_x, cells_y), dtype=np.bool_),
+        bool(timing.controller[:steps].all() and timing.sensors[:steps].all()),
     )  # fmt: skip
 
 
@@ -256,8 +246,7 @@ def drive(
     lists = work.lists
     n_s = sens.shape[0]
     sens_due, ctl_due, any_due = timing.sensors, timing.controller, timing.any_sensor
-    group_leads(sens, ranges, work.leads)
-    every = always(timing, steps)  # then the schedule need not be read at every step
+    every = work.always
     index, recurrent = ctl.index, ctl.recurrent
     for b in range(lo, hi):
         copy_robot(st, b, sf, si, present, False)
@@ -329,7 +318,8 @@ def rollout(
     parts = chunks(st.sf.shape[0])
 
     def run_part(part: tuple[int, int]) -> None:
-        drive(*part, *args, scratch(w, discs, targets, sens, ctl, st, *cells), rows)
+        work = scratch(w, discs, targets, sens, ctl, st, timing, steps, *cells)
+        drive(*part, *args, work, rows)
 
     if len(parts) == 1:
         run_part(parts[0])

@@ -78,17 +78,18 @@ def buried(px: float, py: float, row: WorldRow) -> bool:
     return False
 
 
-@helper
-def group_leads(sens: np.ndarray, cuts: np.ndarray, out: np.ndarray) -> None:
-    """Which sensors lead a group, into out (S,): those that share no mount, kind and cutoff
-    with the sensor before them. The others reuse the leader's apex and its list of segments."""
-    for k in range(sens.shape[0]):
-        out[k] = k == 0 or not (
-            sens[k, S_MX] == sens[k - 1, S_MX]
-            and sens[k, S_MY] == sens[k - 1, S_MY]
-            and sens[k, S_KIND] == sens[k - 1, S_KIND]
-            and cuts[k] == cuts[k - 1]
-        )
+def group_leads(sens: np.ndarray, cuts: np.ndarray) -> np.ndarray:
+    """Which sensors lead a group, (S,): those that share no mount, kind and cutoff with the
+    sensor before them. The others reuse the leader's apex and its list of segments. (Plain
+    numpy, worked out once before a loop.)"""
+    leads = np.ones(sens.shape[0], dtype=np.bool_)
+    leads[1:] = ~(
+        (sens[1:, S_MX] == sens[:-1, S_MX])
+        & (sens[1:, S_MY] == sens[:-1, S_MY])
+        & (sens[1:, S_KIND] == sens[:-1, S_KIND])
+        & (cuts[1:] == cuts[:-1])
+    )
+    return leads
 
 
 @helper
@@ -215,7 +216,7 @@ def sense_batch(
 ) -> np.ndarray:  # fmt: skip
     """`sense_robot` for every robot; frame (B, 4): x, y and the heading's cosine and sine."""
     out = np.empty((frame.shape[0], sens.shape[0]))
-    leads = np.empty(sens.shape[0], dtype=np.bool_)
+    leads = group_leads(sens, cuts)
     lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0, 0.0)
     sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists)
     return out
@@ -229,7 +230,6 @@ def sense_rows(
 ) -> None:  # fmt: skip
     """The loop of `sense_batch`, with its working arrays (lists made afresh for each robot).
     It asks for distances, so sense_robot's inverse and presence are not read (any arrays do)."""
-    group_leads(sens, cuts, leads)
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
