@@ -46,20 +46,14 @@ BENCH_SCHEMA_VERSION = 3
 OBSTACLES, TARGETS = 12, 4
 CONTROLLER = "paper-fig2"
 T = TypeVar("T")
-#: What the cold-start process runs: the one-robot figure's first call, timed, and whether it
-#: compiled the fused loop (rather than finding it cached), as JSON.
+#: What the cold-start process runs: `short_run` (its first call), printed as JSON.
 COLD_START = """
-import json, time
-from huntgather.bench import CONTROLLER, layouts
-from huntgather.kernels.rollout import drive
+import json
+from huntgather.bench import CONTROLLER, layouts, short_run
 from huntgather.presets import load_controller
-from huntgather.robot import DT, load_robot
-from huntgather.runner import run
-robot, net, arena = load_robot(), load_controller(CONTROLLER), layouts(1)[0]
-start = time.perf_counter()
-run(arena, robot, net, 5 * DT, 0)
-seconds = time.perf_counter() - start
-print(json.dumps({"seconds": seconds, "compiled": sum(drive.stats.cache_misses.values()) > 0}))
+from huntgather.robot import load_robot
+seconds, compiled = short_run(layouts(1)[0], load_robot(), load_controller(CONTROLLER))
+print(json.dumps({"seconds": seconds, "compiled": compiled}))
 """
 
 
@@ -193,6 +187,14 @@ def distinct_layouts(count: int) -> tuple[World, NDArray[np.float64], list[int]]
         n *= 2
 
 
+def short_run(arena: World, robot: Robot, net: Network) -> tuple[float, bool]:
+    """Seconds of a 5-step `run`, and whether it compiled the fused loop (rather than loading
+    it from the cache or finding it loaded)."""
+    misses = sum(drive.stats.cache_misses.values())
+    seconds, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
+    return seconds, sum(drive.stats.cache_misses.values()) > misses
+
+
 @contextlib.contextmanager
 def threads_in_use(n: int) -> Iterator[int]:
     """Run batches on n threads inside the block, then on as many as before."""
@@ -313,10 +315,8 @@ def run_benchmarks(
     note("an arena")
     arena = layouts(1)[0]  # for the one-robot figures; batches lay out their own
     note("first call of run")
-    misses = sum(drive.stats.cache_misses.values())
-    first, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
-    compiled = sum(drive.stats.cache_misses.values()) > misses
-    warm, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
+    first, compiled = short_run(arena, robot, net)
+    warm, _ = short_run(arena, robot, net)
     note("run: one robot")
     single, ep = _best(s.repeats, lambda: run(arena, robot, net, s.single_steps * DT, 0))
     single_steps = round(ep.metrics["seconds"] / DT)

@@ -139,7 +139,8 @@ def bench_command(
 
     counts = None
     if threads is not None:
-        counts = [check_count("--threads", n, 1) for n in parse_list("--threads", threads, int)]
+        listed = parse_list("--threads", threads, int, "1,2")
+        counts = [check_count("--threads", n, 1) for n in listed]
     with Console(stderr=True).status("benchmarking") as status:
         result = run_benchmarks(
             quick, lambda what: status.update(f"benchmarking: {what}"), counts, cold

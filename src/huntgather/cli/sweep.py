@@ -21,8 +21,9 @@ from huntgather.cli.evaluate import (
 )
 
 
-def parse_list(option: str, text: str, kind: type) -> list:
-    """A comma-separated list of kind (int or float), each finite; a ValueError naming option."""
+def parse_list(option: str, text: str, kind: type, example: str = "0,6,12") -> list:
+    """A comma-separated list of kind (int or float), each finite; a ValueError naming option
+    (and showing example)."""
     items = [part.strip() for part in text.split(",") if part.strip()]
     if not items:
         raise ValueError(f"{option}: expected a comma-separated list, got {text!r}")
@@ -35,7 +36,7 @@ def parse_list(option: str, text: str, kind: type) -> list:
         except ValueError:
             what = "whole numbers" if kind is int else "numbers"
             raise ValueError(
-                f"{option}: expected {what} like 0,6,12, could not read {item!r}"
+                f"{option}: expected {what} like {example}, could not read {item!r}"
             ) from None
         out.append(value)
     return out
