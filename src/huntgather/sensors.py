@@ -45,7 +45,7 @@ def sense_scene(
     tx, ty = targets.positions(t, scene.width, scene.height)
     table = robot.sensor_table
     cuts = table[:, S_RANGE].copy() if as_readings else np.full(len(table), np.inf)
-    dist = sensing.sense_batch(
+    return sensing.sense_batch(
         scene.arrays,
         scene.discs.r,
         targets.r,
@@ -57,8 +57,8 @@ def sense_scene(
         np.ascontiguousarray(ty),
         np.ascontiguousarray(present, dtype=bool),
         cuts,
+        as_readings,
     )
-    return sensing.readings_of(dist, table) if as_readings else dist
 
 
 def sensor_distances(

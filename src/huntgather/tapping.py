@@ -28,7 +28,7 @@ from huntgather.engine import Simulator
 from huntgather.network import Network
 from huntgather.presets import INPUTS
 from huntgather.robot import DT, Robot
-from huntgather.sensors import readings_from_distances, sensor_distances
+from huntgather.sensors import frame, sense_scene
 
 #: The intent's weights, rows (left wheel, right wheel), columns as `presets.INPUTS`. A target
 #: eases off the wheel on its own side (-1.11, so the meant speeds reach 0 with the front about
@@ -120,10 +120,10 @@ class TappingDemonstrator:
 
     def meant(self, sim: Simulator) -> np.ndarray:
         """The wheel speeds meant now, each in [0, 1], from the robot's noise-free readings."""
-        dist = sensor_distances(
-            sim.scene, self.robot, sim.pose[:1], sim.time, sim.targets, sim.present
-        )
-        readings = readings_from_distances(self.robot, dist)[0]
+        where = frame(sim.pose[:1])
+        readings = sense_scene(
+            sim.scene, self.robot, where, sim.time, sim.targets, sim.present, True
+        )[0]
         return np.clip(self.intent.motors @ self.intent.outputs(readings), 0.0, 1.0)
 
     def command(self, sim: Simulator) -> str:

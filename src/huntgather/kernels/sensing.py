@@ -212,13 +212,19 @@ def world_row(
 def sense_batch(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
-    cuts: np.ndarray,
+    cuts: np.ndarray, as_readings: bool,
 ) -> np.ndarray:  # fmt: skip
-    """`sense_robot` for every robot; frame (B, 4): x, y and the heading's cosine and sine."""
+    """`sense_robot` for every robot, (B, S); frame (B, 4): x, y and the heading's cosine and
+    sine. as_readings: readings, with the sensors' ranges as cuts; else distances."""
     out = np.empty((frame.shape[0], sens.shape[0]))
     leads = group_leads(sens, cuts)
+    inverse = 1.0 / np.ascontiguousarray(sens[:, S_RANGE])
+    presence = np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE)
     lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0, 0.0)
-    sense_rows(w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists)
+    sense_rows(
+        w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists,
+        inverse, presence, bool(as_readings),
+    )  # fmt: skip
     return out
 
 
@@ -226,15 +232,17 @@ def sense_batch(
 def sense_rows(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
-    cuts: np.ndarray, leads: np.ndarray, out: np.ndarray, lists: NearLists,
+    cuts: np.ndarray, leads: np.ndarray, out: np.ndarray, lists: NearLists, inverse: np.ndarray,
+    presence: np.ndarray, as_readings: bool,
 ) -> None:  # fmt: skip
-    """The loop of `sense_batch`, with its working arrays (lists made afresh for each robot).
-    It asks for distances, so sense_robot's inverse and presence are not read (any arrays do)."""
+    """The loop of `sense_batch`, with its working arrays (lists made afresh for each robot)."""
     for b in range(frame.shape[0]):
         row = world_row(w, b, dx[b], dy[b], disc_r[b], tx[b], ty[b], target_r[b], present[b])
         x, y, c, s = frame[b, 0], frame[b, 1], frame[b, 2], frame[b, 3]
         forget(lists.made, sens, ALL)
-        sense_robot(x, y, c, s, sens, row, cuts, leads, out[b], lists, cuts, leads, False)
+        sense_robot(
+            x, y, c, s, sens, row, cuts, leads, out[b], lists, inverse, presence, as_readings
+        )  # fmt: skip
 
 
 @kernel
