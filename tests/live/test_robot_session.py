@@ -136,6 +136,23 @@ def test_pause_stops_the_motors_and_reset_keeps_the_weights(tmp_path):
     s.close()
 
 
+def test_a_controller_the_rule_cannot_train_leaves_the_session_as_it_was(tmp_path):
+    _io, s = make(record=tmp_path / "r.jsonl")
+    run_seconds(s, 0.5, "forward")
+    held, w = s.samples, s.network.weights.copy()
+    with pytest.raises(ValueError, match="trains linear units"):
+        s.load_controller("paper-fig4b")  # widrow-hoff cannot train threshold units
+    assert s.samples == held and s.recording == tmp_path / "r.jsonl"
+    np.testing.assert_array_equal(s.network.weights, w)
+    run_seconds(s, 0.5, "forward")  # and teaching goes on in the same recording
+    taken = s.samples
+    assert taken > held
+    s.reset()
+    assert s.recording == tmp_path / "r-2.jsonl"
+    s.close()
+    assert len(load_recording(tmp_path / "r.jsonl").t) == taken
+
+
 def test_a_robot_centred_frame_is_drawn_without_a_map():
     _io, s = make()
     run_seconds(s, 0.5, "forward")

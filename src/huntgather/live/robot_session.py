@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import math
 import os
-from collections import deque
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +30,7 @@ from huntgather.network import Network
 from huntgather.presets import load_controller as _load_network
 from huntgather.robot import Robot
 
-from .session import ERROR_WINDOW, MAX_CATCH_UP, MODES, TAKEOVER_TAG, ModeSwitch, _numbered
+from .session import MAX_CATCH_UP, TAKEOVER_TAG, ModeSwitch
 
 __all__ = ["RobotSession"]
 
@@ -58,23 +57,13 @@ class RobotSession(ModeSwitch):
         mode: str = "teach",
         seed: int = 0,
     ) -> None:
-        if mode not in MODES:
-            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
         if not (math.isfinite(rate_hz) and rate_hz > 0):
             raise ValueError(f"rate_hz must be a finite number > 0, got {rate_hz}")
+        record_to = self._begin(mode, record)
         self.io, self.robot, self.rule, self.eta, self.seed = io, robot, rule, eta, seed
         self.rate_hz, self.dt = float(rate_hz), 1.0 / float(rate_hz)
         self._has_pose = hasattr(io, "pose")
-        self._record_base = None if record is None else Path(record)
-        self._record_count = 1
-        self.learning = self._learning(network, init, self._record_base)
-        self._recording = self._record_base
-        self.mode = mode
-        self.paused = False
-        self.speed = 1.0
-        self.takeover = False
-        self.command: str | None = None
-        self.errors: deque[float] = deque(maxlen=ERROR_WINDOW)
+        self.learning = self._learning(network, init, record_to)
         self.world = None
         self.sim = None
         self.gathered = 0
@@ -163,8 +152,7 @@ class RobotSession(ModeSwitch):
         self._previous = self._outputs = out
         learned = len(self.learning) > n
         if learned:
-            zeta, v = self.learning.log["zeta"][-1], self.learning.log["v"][-1]
-            self.errors.append(float(np.abs(zeta - v).sum()))
+            self._note_error()
         return learned
 
     def advance(self, real_seconds: float, command: str | None, takeover: bool = False) -> int:
@@ -209,27 +197,12 @@ class RobotSession(ModeSwitch):
             raise ValueError("a real robot runs in real time")
         self.speed = 1.0
 
-    def _restart(self, network: Network) -> None:
-        """A new learning from the network's weights; the robot stays where it is."""
-        record = None
-        if self._record_base is not None:
-            n = self._record_count + 1
-            while _numbered(self._record_base, n).exists():
-                n += 1
-            record = _numbered(self._record_base, n)
-        learning = self._learning(network, "network", record)  # a bad network changes nothing
-        if record is not None:
-            self._record_count = n
-        self.learning.close()
-        self.learning, self._recording = learning, record
-        self.command = None
-        self.errors.clear()
+    def _new_learning(self, network: Network, record: Path | None) -> Learning:
+        return self._learning(network, "network", record)  # the robot stays where it is
+
+    def _started_again(self) -> None:
         self._stop()
         self._start_clock()
-
-    def reset(self) -> None:
-        """Start again (time, samples, a new recording), keeping the weights learned so far."""
-        self._restart(self.network)
 
     def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
         """Replace the network by a preset or controller file and start again from it."""

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import os
+from abc import ABC, abstractmethod
 from collections import deque
 from datetime import UTC, datetime
 from pathlib import Path
@@ -63,14 +64,71 @@ def _numbered(path: Path, n: int) -> Path:
     return path.with_name(f"{path.stem}-{n}{path.suffix}")
 
 
-class ModeSwitch:
-    """What the simulated and the real robot's live sessions share: the modes, and what the
-    learning behind them shows (the network, the targets, samples, recording, saving)."""
+class ModeSwitch(ABC):
+    """What the simulated and the real robot's live sessions share: the modes, what the
+    learning behind them shows (the network, the targets, samples, recording, saving), and
+    starting again from a network, recorded to a new file.
 
-    mode: str
-    command: str | None
+    A session calls `_begin` first, and provides `_new_learning` and `_started_again`.
+    """
+
     learning: Learning
-    _recording: Path | None
+
+    def _begin(self, mode: str, record: str | os.PathLike[str] | None) -> Path | None:
+        """Set the state every session starts in; returns where its first run is recorded."""
+        self.set_mode(mode)
+        self.paused = False
+        self.speed = 1.0
+        self.takeover = False
+        self.command: str | None = None
+        self.errors: deque[float] = deque(maxlen=ERROR_WINDOW)
+        self._record_base = None if record is None else Path(record)
+        self._recording = self._record_base
+        return self._record_base
+
+    @abstractmethod
+    def _new_learning(self, network: Network, record: Path | None) -> Learning:
+        """A fresh learning from the network's weights, recorded to record."""
+
+    @abstractmethod
+    def _started_again(self) -> None:
+        """What else a session puts back when it starts again (time, clocks, paths)."""
+
+    def _next_recording(self) -> Path | None:
+        """Where the next run is recorded: the first free ``<name>-2.jsonl``, ``-3``, ...;
+        None when the session is not recorded."""
+        if self._record_base is None:
+            return None
+        n = 2
+        while _numbered(self._record_base, n).exists():
+            n += 1
+        return _numbered(self._record_base, n)
+
+    def _restart(self, network: Network) -> None:
+        """Start again from the network's weights, recorded to a new file.
+
+        The new learning is made before the old one is closed: a network the rule cannot
+        train raises and leaves the session as it was.
+        """
+        record = self._next_recording()
+        learning = self._new_learning(network, record)
+        self.learning.close()
+        self.learning, self._recording = learning, record
+        self.command = None
+        self.errors.clear()
+        self._started_again()
+
+    def _note_error(self) -> None:
+        """Add the last sample's error, the sum of |zeta - v| over the units, to the trace."""
+        zeta, v = self.learning.log["zeta"][-1], self.learning.log["v"][-1]
+        self.errors.append(float(np.abs(zeta - v).sum()))
+
+    def reset(self) -> None:
+        """Start again, keeping the weights learned so far.
+
+        When recording, the new run goes to a new file: ``<name>-2.jsonl``, ``-3``, ...
+        """
+        self._restart(self.network)
 
     @property
     def network(self) -> Network:
@@ -125,21 +183,11 @@ class LiveSession(ModeSwitch):
         record: str | os.PathLike[str] | None = None,
         mode: str = "teach",
     ) -> None:
-        if mode not in MODES:
-            raise ValueError(f"unknown mode {mode!r}; known: {', '.join(MODES)}")
+        record_to = self._begin(mode, record)
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
-        self._record_base = None if record is None else Path(record)
-        self._record_count = 1
-        self.lesson = Lesson(
-            world, robot, network, rule, eta, seed, init, self._record_base, notes=_NOTES
+        self.learning: Lesson = Lesson(
+            world, robot, network, rule, eta, seed, init, record_to, notes=_NOTES
         )
-        self._recording = self._record_base
-        self.mode = mode
-        self.paused = False
-        self.speed = 1.0
-        self.takeover = False
-        self.command: str | None = None
-        self.errors: deque[float] = deque(maxlen=ERROR_WINDOW)
         self._carry = 0.0
         self._path = np.zeros((0, 3))
 
@@ -155,9 +203,9 @@ class LiveSession(ModeSwitch):
         return self.lesson.sim
 
     @property
-    def learning(self) -> Learning:
-        """The lesson (a Learning driven by the simulator)."""
-        return self.lesson
+    def lesson(self) -> Lesson:
+        """The current lesson (the Learning, driven by the simulator)."""
+        return self.learning
 
     @property
     def readings(self) -> F64:
@@ -211,8 +259,7 @@ class LiveSession(ModeSwitch):
         self.command = command
         learned = len(lesson) > n
         if learned:
-            zeta, v = lesson.log["zeta"][-1], lesson.log["v"][-1]
-            self.errors.append(float(np.abs(zeta - v).sum()))
+            self._note_error()
         return learned
 
     def _hold_still(self) -> None:
@@ -259,40 +306,16 @@ class LiveSession(ModeSwitch):
             raise ValueError(f"speed must be one of 0.25, 1, 4, got {speed!r}")
         self.speed = float(speed)
 
-    def _restart(self, network: Network) -> None:
+    def _new_learning(self, network: Network, record: Path | None) -> Lesson:
         """A new lesson from the same world and seed, starting from the network's weights."""
-        record = None
-        if self._record_base is not None:
-            n = self._record_count + 1
-            while _numbered(self._record_base, n).exists():
-                n += 1
-            record = _numbered(self._record_base, n)
-        lesson = Lesson(
-            self._world,
-            self.robot,
-            network,
-            self.rule,
-            self.eta,
-            self.seed,
-            "network",
-            record,
+        return Lesson(
+            self._world, self.robot, network, self.rule, self.eta, self.seed, "network", record,
             notes=_NOTES,
-        )  # built before the old one is closed: a bad network leaves the session as it was
-        if record is not None:
-            self._record_count = n
-        self.lesson.close()
-        self.lesson, self._recording = lesson, record
-        self.command = None
-        self.errors.clear()
+        )  # fmt: skip
+
+    def _started_again(self) -> None:
         self._carry = 0.0
         self._path = np.zeros((0, 3))
-
-    def reset(self) -> None:
-        """Start again from the world's start, keeping the weights learned so far.
-
-        When recording, the new run goes to a new file: ``<name>-2.jsonl``, ``-3``, ...
-        """
-        self._restart(self.network)
 
     def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
         """Replace the network by a preset or controller file and restart the lesson from it.
