@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
-from huntgather.kernels.layout import WorldArrays, world_arrays
+from huntgather.kernels.layout import WorldArrays, boundary_walls, world_arrays
 from huntgather.motion import BOUNCE, STATIC, WAYPOINTS, DiscArrays
 from huntgather.world import World
 
@@ -182,8 +182,7 @@ class Scene:
 def _segments(cfg, polys: list[PolygonObstacle]) -> list[tuple[float, float, float, float]]:
     out: list[tuple[float, float, float, float]] = []
     if cfg.walls:
-        w, h = cfg.arena.width, cfg.arena.height
-        out += [(0.0, 0.0, w, 0.0), (w, 0.0, w, h), (w, h, 0.0, h), (0.0, h, 0.0, 0.0)]
+        out += boundary_walls(cfg.arena.width, cfg.arena.height)
     out += [(*o.start, *o.end) for o in cfg.obstacles if isinstance(o, SegmentObstacle)]
     for p in polys:
         pts = p.points

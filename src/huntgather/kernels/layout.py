@@ -28,8 +28,18 @@ if TYPE_CHECKING:
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
 Bool = NDArray[np.bool_]
-#: A walled world's first segments: its boundary walls (scene._segments).
+#: How many segments a walled world's list begins with: its boundary walls (`boundary_walls`).
 WALLS = 4
+
+
+def boundary_walls(width: float, height: float) -> list[tuple[float, float, float, float]]:
+    """An arena's boundary walls as segments (ax, ay, bx, by), which a walled world's segments
+    begin with. The kernels leave them out and test the arena's box instead
+    (sectors.box_distance)."""
+    return [
+        (0.0, 0.0, width, 0.0), (width, 0.0, width, height), (width, height, 0.0, height),
+        (0.0, height, 0.0, 0.0),
+    ]  # fmt: skip
 
 
 class WorldArrays(NamedTuple):
