@@ -45,7 +45,8 @@ OBSTACLES, TARGETS = float(OBSTACLE), float(TARGET)
 
 class Wedge(NamedTuple):
     """A sensor's (or its group's) wedge in the world frame: apex p, right and left edge
-    vectors, slack."""
+    vectors, and the slack: how far beyond an edge line an object may lie and still count as
+    near (`near_discs`, `near_segments`)."""
 
     px: float
     py: float
@@ -115,13 +116,14 @@ def out_of_date(
 
 @helper
 def near_discs(
-    g: Wedge, cut: float, side: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray,
-    present: np.ndarray, n: int, out: np.ndarray,
+    g: Wedge, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, present: np.ndarray,
+    n: int, out: np.ndarray,
 ) -> int:  # fmt: skip
     """The first n discs present (present: their flags, or an empty array for all) that may
-    come within cut of the wedge g's apex and do not lie wholly more than side beyond one of its
-    edge lines, into out (rows x, y, r, in order); how many."""
+    come within cut of the wedge g's apex and do not lie wholly more than its slack beyond one
+    of its edge lines, into out (rows x, y, r, in order); how many."""
     m = 0
+    side = g.slack
     for j in range(n):
         if present.shape[0] > 0 and not present[j]:
             continue

@@ -48,7 +48,6 @@ from huntgather.kernels.constants import (
     W_SEGS,
     W_TARGETS,
     W_WALLS,
-    WEDGE_SLACK,
 )
 from huntgather.kernels.jit import helper, inlined, kernel, loop
 from huntgather.kernels.layout import WorldArrays, WorldRow
@@ -150,17 +149,16 @@ def sense_robot(
         ulx = c * sens[k, S_LX] - s * sens[k, S_LY]
         uly = s * sens[k, S_LX] + c * sens[k, S_LY]
         if renew:  # the group's lists are out of date: this sensor's too
-            own = Wedge(px, py, urx, ury, ulx, uly, WEDGE_SLACK)
+            own = Wedge(px, py, urx, ury, ulx, uly, side)
             wide = cut + lists.keep
             if kind == OBSTACLE:
                 lists.count[k] = near_discs(
-                    own, wide, side, row.dxs, row.dys, row.dr, row.present[:0], row.wi[W_DISCS],
+                    own, wide, row.dxs, row.dys, row.dr, row.present[:0], row.wi[W_DISCS],
                     near_d[k],
                 )  # fmt: skip
             else:
                 lists.count[k] = near_discs(
-                    own, wide, side, row.txs, row.tys, row.tr, row.present, row.wi[W_TARGETS],
-                    near_d[k],
+                    own, wide, row.txs, row.tys, row.tr, row.present, row.wi[W_TARGETS], near_d[k]
                 )  # fmt: skip
         n_d = lists.count[k]
         best = INF
