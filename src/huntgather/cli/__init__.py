@@ -1,7 +1,7 @@
 """The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
 teach a network by driving it (scripted, or live in a window), replay a teaching recording,
-drive or teach a real robot, export a recording as a dataset, and evaluate, sweep and benchmark
-at scale. Each group of commands lives in its own module.
+drive or teach a real robot, export a recording as a dataset, evaluate, sweep and benchmark
+at scale, and compile the engine ahead. Each group of commands lives in its own module.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import sys
 
 import typer
 
-from huntgather.cli import bench, data, episodes, evaluate, live, robot, sweep, teaching
+from huntgather.cli import bench, data, engine, episodes, evaluate, live, robot, sweep, teaching
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
 
 __all__ = [
@@ -18,6 +18,7 @@ __all__ = [
     "app",
     "bench",
     "data",
+    "engine",
     "episodes",
     "evaluate",
     "live",
