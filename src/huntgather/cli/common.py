@@ -68,7 +68,10 @@ def _fail(message: str) -> None:
 
 
 #: Shown at a terminal when the engine is about to compile (the first run after installing).
-COMPILING = "compiling the engine for this machine, once: some 10 to 25 s (later runs reuse it)"
+COMPILING = (
+    "compiling the engine for this machine, once: some 10 to 25 s (later runs reuse it; "
+    "`huntgather compile` does every part ahead)"
+)
 
 
 def compile_notice(fused: bool = True, stepwise: bool = False, force: bool = False) -> bool:
