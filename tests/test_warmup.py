@@ -47,23 +47,20 @@ print(json.dumps(names))
 
 
 #: Prints every entry point of the package's kernels (a compiled function callable from Python)
-#: that the on-disk cache does not hold for this machine. Read from numba's cache index, which
-#: is not a public interface (as in kernels.compiled_on_disk).
+#: that the on-disk cache does not hold for this machine (kernels.on_disk).
 UNCACHED = """
 import importlib, json, pkgutil
-from numba.core.registry import CPUDispatcher, cpu_target
-import huntgather, huntgather.kernels
+from numba.core.registry import CPUDispatcher
+import huntgather.kernels as kernels
 
 names = ["huntgather.batch_learning"] + [
-    "huntgather.kernels." + m.name for m in pkgutil.iter_modules(huntgather.kernels.__path__)
+    "huntgather.kernels." + m.name for m in pkgutil.iter_modules(kernels.__path__)
 ]
-magic = cpu_target.target_context.codegen().magic_tuple()
 missing = set()
 for name in names:
     for value in vars(importlib.import_module(name)).values():
         if isinstance(value, CPUDispatcher) and not value.targetoptions.get("no_cpython_wrapper"):
-            index = value._cache._cache_file._load_index()
-            if not any(key[1] == magic for key in index):
+            if not kernels.on_disk(value):
                 missing.add(value.py_func.__module__ + "." + value.py_func.__name__)
 print(json.dumps(sorted(missing)))
 """

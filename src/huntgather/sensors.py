@@ -14,7 +14,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.kernels import sensing
-from huntgather.kernels.constants import S_RANGE
 from huntgather.motion import DiscArrays
 from huntgather.robot import Robot
 from huntgather.scene import Scene
@@ -43,20 +42,17 @@ def sense_scene(
     """
     dx, dy = scene.discs.positions(t, scene.width, scene.height)
     tx, ty = targets.positions(t, scene.width, scene.height)
-    table = robot.sensor_table
-    cuts = table[:, S_RANGE].copy() if as_readings else np.full(len(table), np.inf)
     return sensing.sense_batch(
         scene.arrays,
         scene.discs.r,
         targets.r,
-        table,
+        robot.sensor_table,
         np.ascontiguousarray(where, dtype=float),
         np.ascontiguousarray(dx),
         np.ascontiguousarray(dy),
         np.ascontiguousarray(tx),
         np.ascontiguousarray(ty),
         np.ascontiguousarray(present, dtype=bool),
-        cuts,
         as_readings,
     )
 

@@ -29,6 +29,7 @@ import itertools
 import os
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Any
 
 import numba
 
@@ -96,24 +97,29 @@ def _drop_stale_cache() -> None:
         return
 
 
+def on_disk(dispatcher: Any) -> bool:
+    """Whether the on-disk cache holds this compiled function for this machine's CPU, so that a
+    first call loads it instead of compiling. Reads numba's cache index, which is not a public
+    interface: it may raise when numba changes."""
+    from numba.core.registry import cpu_target
+
+    magic = cpu_target.target_context.codegen().magic_tuple()
+    return any(key[1] == magic for key in dispatcher._cache._cache_file._load_index())
+
+
 def compiled_on_disk(fused: bool = True, stepwise: bool = False) -> bool | None:
-    """Whether the engine's loops are in the on-disk cache, compiled for this machine, so that
-    a first call loads them instead of compiling (None: the cache cannot be read).
+    """Whether the engine's loops are `on_disk`, so that a first call loads them instead of
+    compiling (None: the cache cannot be read).
 
     fused: the whole-episode loop (`run`, `run_batch`, evaluations); stepwise: the Simulator's
     sensing and settling (teaching, the live window).
     """
     try:
-        from numba.core.registry import cpu_target
-
         from huntgather.kernels import rollout, sensing, step
 
-        magic = cpu_target.target_context.codegen().magic_tuple()
         loops = [rollout.drive] if fused else []
         loops += [sensing.sense_rows, step.settle_rows] if stepwise else []
-        return all(
-            any(key[1] == magic for key in loop._cache._cache_file._load_index()) for loop in loops
-        )
+        return all(on_disk(loop) for loop in loops)
     except Exception:  # numba's cache layout is not a public interface
         return None
 

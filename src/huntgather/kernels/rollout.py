@@ -25,10 +25,7 @@ from huntgather.kernels.constants import (
     COS,
     DONE,
     EV_GATHER,
-    PRESENCE,
     REST,
-    S_OUTPUT,
-    S_RANGE,
     SIN,
     TH,
     W_CELLS_X,
@@ -52,7 +49,7 @@ from huntgather.kernels.nearby import (
     forget,
     near_lists,
 )
-from huntgather.kernels.sensing import group_leads, sense_robot, world_row
+from huntgather.kernels.sensing import group_leads, reading_terms, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
 
 F64 = NDArray[np.float64]
@@ -209,12 +206,11 @@ def scratch(
     steps. Coverage is marked in one grid of cells_x by cells_y cells, cleared for each robot
     (st.visited is not used: only the count is kept)."""
     n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
-    ranges = np.ascontiguousarray(sens[:, S_RANGE])
+    ranges, inverse, presence = reading_terms(sens)
     return Scratch(
         np.empty(st.sf.shape[1]), np.empty(st.si.shape[1], dtype=np.int64),
         np.empty(st.present.shape[1], dtype=np.bool_), np.empty(n_d), np.empty(n_d),
-        np.empty(n_t), np.empty(n_t), ranges, 1.0 / ranges,
-        np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE), group_leads(sens, ranges),
+        np.empty(n_t), np.empty(n_t), ranges, inverse, presence, group_leads(sens, ranges),
         np.empty(n_s), np.empty(n_s),
         np.empty(n_u), np.empty(n_u), np.empty(2),
         near_lists(n_s, max(n_d, n_t), w.seg.shape[1], KEEP, TURN),

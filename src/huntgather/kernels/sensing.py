@@ -91,6 +91,13 @@ def group_leads(sens: np.ndarray, cuts: np.ndarray) -> np.ndarray:
     return leads
 
 
+def reading_terms(sens: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """What `reading` takes of each sensor in a sensor table, (S,) each: its range (the
+    cutoff), 1 / range and whether it reads presence. (Plain numpy, once before a loop.)"""
+    ranges = np.ascontiguousarray(sens[:, S_RANGE])
+    return ranges, 1.0 / ranges, np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE)
+
+
 @helper
 def reading(d: float, rng: float, inverse: float, presence: bool) -> float:
     """A distance as a reading: proximity 1 - d/range, or (presence) 1; 0 beyond the range.
@@ -210,14 +217,15 @@ def world_row(
 def sense_batch(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
-    cuts: np.ndarray, as_readings: bool,
+    as_readings: bool,
 ) -> np.ndarray:  # fmt: skip
     """`sense_robot` for every robot, (B, S); frame (B, 4): x, y and the heading's cosine and
-    sine. as_readings: readings, with the sensors' ranges as cuts; else distances."""
+    sine. as_readings: readings (searches cut off at the sensors' ranges); else distances at any
+    range (inf where nothing is in sight)."""
     out = np.empty((frame.shape[0], sens.shape[0]))
+    ranges, inverse, presence = reading_terms(sens)
+    cuts = ranges if as_readings else np.full(sens.shape[0], np.inf)
     leads = group_leads(sens, cuts)
-    inverse = 1.0 / np.ascontiguousarray(sens[:, S_RANGE])
-    presence = np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE)
     lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0, 0.0)
     sense_rows(
         w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists,

@@ -63,7 +63,7 @@ class RobotSession(ModeSwitch):
         self.io, self.robot, self.rule, self.eta, self.seed = io, robot, rule, eta, seed
         self.rate_hz, self.dt = float(rate_hz), 1.0 / float(rate_hz)
         self._has_pose = hasattr(io, "pose")
-        self.learning = self._learning(network, init, record_to)
+        self.learning = self._new_learning(network, record_to, init)
         self.world = None
         self.sim = None
         self.gathered = 0
@@ -72,7 +72,10 @@ class RobotSession(ModeSwitch):
         self._closed = False
         self._start_clock()
 
-    def _learning(self, network: Network, init: str, record: Path | None) -> Learning:
+    def _new_learning(
+        self, network: Network, record: Path | None, init: str = "network"
+    ) -> Learning:
+        """A learning on the robot; when it starts again, the robot stays where it is."""
         notes = {
             "driver": "live-robot",
             "pose": "simulated" if self._has_pose else "unknown (zeros)",
@@ -196,9 +199,6 @@ class RobotSession(ModeSwitch):
         if speed != 1.0:
             raise ValueError("a real robot runs in real time")
         self.speed = 1.0
-
-    def _new_learning(self, network: Network, record: Path | None) -> Learning:
-        return self._learning(network, "network", record)  # the robot stays where it is
 
     def _started_again(self) -> None:
         self._stop()

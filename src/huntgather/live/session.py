@@ -87,8 +87,11 @@ class ModeSwitch(ABC):
         return self._record_base
 
     @abstractmethod
-    def _new_learning(self, network: Network, record: Path | None) -> Learning:
-        """A fresh learning from the network's weights, recorded to record."""
+    def _new_learning(
+        self, network: Network, record: Path | None, init: str = "network"
+    ) -> Learning:
+        """A fresh learning, starting from the network's weights (or init's), recorded to
+        record: the session's first, and each one it starts again with."""
 
     @abstractmethod
     def _started_again(self) -> None:
@@ -185,9 +188,7 @@ class LiveSession(ModeSwitch):
     ) -> None:
         record_to = self._begin(mode, record)
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
-        self.learning: Lesson = Lesson(
-            world, robot, network, rule, eta, seed, init, record_to, notes=_NOTES
-        )
+        self.learning: Lesson = self._new_learning(network, record_to, init)
         self._carry = 0.0
         self._path = np.zeros((0, 3))
 
@@ -306,10 +307,10 @@ class LiveSession(ModeSwitch):
             raise ValueError(f"speed must be one of 0.25, 1, 4, got {speed!r}")
         self.speed = float(speed)
 
-    def _new_learning(self, network: Network, record: Path | None) -> Lesson:
-        """A new lesson from the same world and seed, starting from the network's weights."""
+    def _new_learning(self, network: Network, record: Path | None, init: str = "network") -> Lesson:
+        """A lesson from the session's world and seed."""
         return Lesson(
-            self._world, self.robot, network, self.rule, self.eta, self.seed, "network", record,
+            self._world, self.robot, network, self.rule, self.eta, self.seed, init, record,
             notes=_NOTES,
         )  # fmt: skip
 
