@@ -92,21 +92,52 @@ def test_some_seeds_cannot_be_laid_out():
     assert any(isinstance(m, str) and "does not fit" in m for m in small)
 
 
-def test_scene_from_layouts_equals_the_scene_of_the_worlds():
+#: Worlds whose layouts are packed straight into scenes: fixed objects of every kind, moving
+#: fixed discs, and no random obstacles at all (the disc arrays' padding).
+SCENE_WORLDS = {
+    "fixed objects": WORLDS["fixed objects"],
+    "bench": WORLDS["bench"],
+    "moving discs": load_world(
+        {
+            "arena": {"width": 4.0, "height": 4.0},
+            "obstacles": [
+                {"shape": "disc", "x": 2.0, "y": 2.0, "radius": 0.2, "velocity": [0.1, 0.05]},
+                {
+                    "shape": "disc",
+                    "x": 3.0,
+                    "y": 1.0,
+                    "radius": 0.2,
+                    "waypoints": [[3.0, 3.0]],
+                    "speed": 0.2,
+                },
+            ],
+            "random": {"obstacles": 4, "targets": 2},
+        }
+    ),
+    "targets only": load_world(
+        {"arena": {"width": 3.0, "height": 3.0}, "random": {"obstacles": 0, "targets": 2}}
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(SCENE_WORLDS))
+def test_scene_from_layouts_equals_the_scene_of_the_worlds(name):
     """Layout arrays packed straight into a scene give the arrays of the populated worlds."""
-    world = WORLDS["fixed objects"]
+    world = SCENE_WORLDS[name]
     placed = [random_discs(world.config, np.random.default_rng(s)) for s in (1, 2, 5)]
     direct = Scene.from_layouts(world, np.stack(placed))
     worlds = Scene.from_worlds([world.with_discs(p) for p in placed])
     for got, want in zip(direct.arrays, worlds.arrays, strict=True):
+        assert got.dtype == want.dtype
         np.testing.assert_array_equal(got, want)
-    for name in ("discs", "targets"):
+    for part in ("discs", "targets"):
         for field in dataclasses.fields(DiscArrays):
             got, want = (
-                getattr(getattr(direct, name), field.name),
-                getattr(getattr(worlds, name), field.name),
+                getattr(getattr(direct, part), field.name),
+                getattr(getattr(worlds, part), field.name),
             )
-            np.testing.assert_array_equal(got, want, err_msg=f"{name}.{field.name}")
+            assert got.dtype == want.dtype, f"{part}.{field.name}"
+            np.testing.assert_array_equal(got, want, err_msg=f"{part}.{field.name}")
     np.testing.assert_array_equal(direct.starts, worlds.starts)
 
 
