@@ -78,6 +78,13 @@ class Episode:
         return path
 
 
+def rounded(value: float) -> float:
+    """value rounded to 9 decimals, as round(value, 9) gives it: the times in the metrics are sums
+    of 10 ms steps. A whole number (a run's seconds, and the zeros of most runs' contact and stall
+    times) is its own rounding, which spares the decimal conversion (some 0.4 µs a call)."""
+    return value if value.is_integer() else round(value, 9)
+
+
 def metrics_dict(
     seconds: float,
     gathered: int,
@@ -92,15 +99,15 @@ def metrics_dict(
     """The SPEC metrics as plain JSON-ready numbers."""
     minutes = seconds / 60.0 if seconds > 0 else math.nan
     return {
-        "seconds": round(float(seconds), 9),
+        "seconds": rounded(float(seconds)),
         "gathered": int(gathered),
         "targets": int(targets),
-        "first_gather_time": None if math.isnan(first_gather) else round(float(first_gather), 9),
+        "first_gather_time": None if math.isnan(first_gather) else rounded(float(first_gather)),
         "collisions": int(collisions),
-        "contact_time": round(float(contact_time), 9),
+        "contact_time": rounded(float(contact_time)),
         "distance": float(distance),
         "coverage": float(coverage),
-        "longest_stall": round(float(longest_stall), 9),
+        "longest_stall": rounded(float(longest_stall)),
         "gathered_per_minute": float(gathered / minutes) if minutes == minutes else 0.0,
         "collisions_per_minute": float(collisions / minutes) if minutes == minutes else 0.0,
     }

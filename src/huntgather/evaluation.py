@@ -101,15 +101,25 @@ class MetricSummary:
 
 def metric_values(rows: Iterable[dict[str, Any]], name: str) -> list[float]:
     """The values of one aggregated metric over the placed worlds among rows (None skipped)."""
-    placed = [m for row in rows if (m := row["metrics"]) is not None]
+    return [float(v) for v in _values(_placed(rows), name)]
+
+
+def _placed(rows: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The metrics of the placed worlds among rows."""
+    return [m for row in rows if (m := row["metrics"]) is not None]
+
+
+def _values(placed: list[dict[str, Any]], name: str) -> list[float | int | bool]:
+    """One aggregated metric's values over placed worlds' metrics, as they are held."""
     if name == "collision_free":
-        return [float(m["collisions"] == 0) for m in placed]
-    return [float(v) for m in placed if (v := m[name]) is not None]
+        return [m["collisions"] == 0 for m in placed]
+    return [v for m in placed if (v := m[name]) is not None]
 
 
 def summarise(rows: Sequence[dict[str, Any]], level: float = 0.95) -> dict[str, MetricSummary]:
-    """Every aggregated metric over rows, by name."""
-    return {name: MetricSummary.of(metric_values(rows, name), level) for name in AGGREGATED}
+    """Every aggregated metric over rows, by name (MetricSummary takes the values as floats)."""
+    placed = _placed(rows)
+    return {name: MetricSummary.of(_values(placed, name), level) for name in AGGREGATED}
 
 
 def _row(seed: int, episode: Episode | None) -> dict[str, Any]:

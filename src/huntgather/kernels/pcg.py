@@ -9,7 +9,12 @@ A generator is four uint64 words: the 128-bit state and increment, high word fir
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
 
 from huntgather.kernels.jit import helper, inlined, kernel
 
@@ -42,13 +47,19 @@ def mix(x: np.uint64, y: np.uint64) -> np.uint64:
     return result ^ (result >> XSHIFT)
 
 
-@inlined
-def mulhi(a: np.uint64, b: np.uint64) -> np.uint64:
-    """The high 64 bits of the 128-bit product a * b."""
-    a_lo, a_hi, b_lo, b_hi = a & M32, a >> S32, b & M32, b >> S32
-    p1, p2 = a_lo * b_hi, a_hi * b_lo
-    mid = ((a_lo * b_lo) >> S32) + (p1 & M32) + (p2 & M32)
-    return a_hi * b_hi + (p1 >> S32) + (p2 >> S32) + (mid >> S32)
+@intrinsic
+def mulhi(typingctx: Any, a: Any, b: Any) -> Any:
+    """The high 64 bits of the 128-bit product a * b of two uint64: one widening multiply
+    (numba has no 128-bit integers; this is LLVM's, which x86 does in one instruction)."""
+    if a != types.uint64 or b != types.uint64:
+        return None
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        wide = ir.IntType(128)
+        product = builder.mul(builder.zext(args[0], wide), builder.zext(args[1], wide))
+        return builder.trunc(builder.lshr(product, ir.Constant(wide, 64)), ir.IntType(64))
+
+    return types.uint64(types.uint64, types.uint64), codegen
 
 
 @inlined
