@@ -433,12 +433,15 @@ def test_robot_command_drives_a_fake_udp_robot(capsys):
             capsys,
         )
         helper.join(timeout=2.0)
+        # The host stops the motors as it leaves; the board's thread reads that datagram
+        # after the command has returned, so give it the time to.
+        stopped = wait_for(lambda: bool(robot.messages(Stop)), 2.0)
     finally:
         robot.close()
     assert code == 0, err
     assert "motor commands" in out and "frames accepted" in out
     cmds = robot.messages(MotorCommand)
-    assert cmds and robot.messages(Stop)
+    assert cmds and stopped
     for _, cmd in cmds:
         assert -1.0 <= cmd.left <= 1.0 and -1.0 <= cmd.right <= 1.0
 
