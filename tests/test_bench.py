@@ -101,6 +101,22 @@ def test_bench_measures_batches_on_the_thread_counts_asked() -> None:
     assert kernels.threads() == before  # the thread count is put back
 
 
+def test_bench_takes_the_best_of_as_many_runs_as_asked() -> None:
+    result = run_benchmarks(quick=True, threads=[1], repeats=2)
+    assert result["settings"]["repeats"] == 2
+    with pytest.raises(ValueError, match="repeats"):
+        run_benchmarks(quick=True, threads=[1], repeats=0)
+
+
+@pytest.mark.parametrize("bad", ["0", "-2"])
+def test_bench_refuses_bad_repeat_counts(bad: str, capsys) -> None:
+    with pytest.raises(SystemExit) as stop:
+        main(["bench", "--quick", "--repeats", bad])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "--repeats" in err and len(err.strip().splitlines()) == 1
+
+
 @pytest.mark.parametrize("bad", ["0", "1,x", ","])
 def test_bench_refuses_bad_thread_counts(bad: str, capsys) -> None:
     with pytest.raises(SystemExit) as stop:

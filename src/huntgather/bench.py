@@ -23,7 +23,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -299,13 +299,19 @@ def run_benchmarks(
     note: Callable[[str], None] | None = None,
     threads: Sequence[int] | None = None,
     cold: bool | None = None,
+    repeats: int | None = None,
 ) -> dict:
     """Every measurement, as a JSON-ready dict; note is told what is being measured.
 
     threads: the thread counts batches are measured on (default: 1 and all of them); cold:
-    whether to time a cold start too (default: not when quick).
+    whether to time a cold start too (default: not when quick); repeats: how many runs each
+    timing of the engine and of evaluations is the best of (default: the settings').
     """
     s = QUICK if quick else FULL
+    if repeats is not None:
+        if repeats < 1:
+            raise ValueError(f"repeats must be at least 1, not {repeats}")
+        s = replace(s, repeats=repeats)
     note = note or (lambda _: None)
     counts = sorted(set(threads or (1, kernels.threads())))
     if counts[0] < 1:

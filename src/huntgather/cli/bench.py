@@ -132,6 +132,13 @@ def bench_command(
             "(default: yes, except with --quick).",
         ),
     ] = None,
+    repeats: Annotated[
+        int | None,
+        typer.Option(
+            help="Take each engine and evaluation timing as the best of this many runs "
+            "(default: 3, or 1 with --quick; more on a busy machine).",
+        ),
+    ] = None,
 ) -> None:
     """Measure robot-steps/s (1 to 16384 robots), learning updates/s and evaluations/s."""
     from huntgather.bench import run_benchmarks
@@ -141,9 +148,11 @@ def bench_command(
     if threads is not None:
         listed = parse_list("--threads", threads, int, "1,2")
         counts = [check_count("--threads", n, 1) for n in listed]
+    if repeats is not None:
+        check_count("--repeats", repeats, 1)
     with Console(stderr=True).status("benchmarking") as status:
         result = run_benchmarks(
-            quick, lambda what: status.update(f"benchmarking: {what}"), counts, cold
+            quick, lambda what: status.update(f"benchmarking: {what}"), counts, cold, repeats
         )
     console = wide_console()
     console.print(throughput_table(result))
