@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from numba import njit
 
 from huntgather import kernels
 from huntgather.evaluation import random_world
@@ -13,6 +16,22 @@ from huntgather.world import World, random_discs_of_seeds
 
 SEEDS = [0, 1, 7, 12345, 2**32 - 1, 2**32, 2**40 + 7, 2**63 + 5, 2**64 - 1, *range(100, 140)]
 WORD = (1 << 64) - 1
+
+
+@njit
+def high_word(a: np.uint64, b: np.uint64) -> np.uint64:
+    return pcg.mulhi(a, b)
+
+
+@given(st.integers(0, WORD), st.integers(0, WORD))
+def test_mulhi_is_the_high_word_of_the_whole_product(a, b):
+    """Against Python's unbounded integers (the generator's 128-bit step rests on it)."""
+    assert int(high_word(np.uint64(a), np.uint64(b))) == (a * b) >> 64
+
+
+def test_mulhi_at_the_extremes():
+    for a, b in [(0, WORD), (WORD, WORD), (1 << 63, 2), (1 << 32, 1 << 32), (WORD, 1)]:
+        assert int(high_word(np.uint64(a), np.uint64(b))) == (a * b) >> 64
 
 
 def test_seeded_states_and_draws_equal_numpys():
