@@ -23,11 +23,11 @@ def test_rounded_is_round_to_nine_decimals(value):
     assert same(rounded(value), round(value, 9))
 
 
-@given(st.integers(0, 10**7), st.integers(0, 10**4))
-def test_sums_of_steps_round_as_round_does(steps, more):
-    """The metrics' times: whole and partial sums of 10 ms steps."""
+@given(st.integers(0, 10**7), st.integers(0, 50))
+def test_sums_of_steps_round_as_round_does(steps, added):
+    """The metrics' times: steps times DT, and DT added up step by step."""
     total = 0.0
-    for _ in range(more % 50):
+    for _ in range(added):
         total += DT
     for value in (steps * DT, total, -steps * DT, float(steps)):
         assert same(rounded(value), round(value, 9))
