@@ -12,15 +12,19 @@ import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, NamedTuple
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
 from huntgather.config import ConfigError
+from huntgather.learning import RULES
 from huntgather.network import Network
 from huntgather.world import PlacementError, World
+
+if TYPE_CHECKING:
+    from huntgather.live.controls import Bindings
 
 #: Exceptions that mean "the input was wrong", reported as one line and exit status 2.
 USER_ERRORS = (ConfigError, ValueError, OSError, PlacementError)
@@ -116,6 +120,41 @@ def _check_eta(eta: float) -> float:
     if not (math.isfinite(eta) and eta > 0):
         raise ValueError(f"--eta must be a finite number > 0, got {eta:g}")
     return eta
+
+
+class TeachingOptions(NamedTuple):
+    """The live window's teaching options (`drive`, `robot --teach`), checked."""
+
+    rule: str
+    mode: str
+    eta: float
+    record: Path | None  # None: --no-record
+    keys: Bindings
+
+
+def teaching_options(
+    rule: str, mode: str, eta: float | None, record: Path | None, no_record: bool,
+    bindings: Path | None,
+) -> TeachingOptions:  # fmt: skip
+    """Check the live window's options: the rule and mode by name, eta (default: the rule's),
+    the recording (default: a new timestamped file here; an existing one is refused) and the
+    bindings (loaded over the defaults)."""
+    from huntgather.live.controls import default_bindings, load_bindings
+    from huntgather.live.session import default_recording_path
+
+    rule = _choice("--rule", rule, list(RULES))
+    mode = _choice("--mode", mode, DRIVE_MODES)
+    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
+    if no_record and record is not None:
+        raise ValueError("give --record FILE or --no-record, not both")
+    if not no_record:
+        record = default_recording_path(Path.cwd()) if record is None else record
+        if record.exists():
+            raise ValueError(
+                f"--record {record}: already exists; refusing to overwrite a recording"
+            )
+    keys = default_bindings() if bindings is None else load_bindings(bindings)
+    return TeachingOptions(rule, mode, eta, record, keys)
 
 
 def _parse_route(text: str) -> list[tuple[float, float]]:

@@ -10,20 +10,17 @@ import typer
 
 from huntgather.cli.common import (
     DEFAULT_INPUTS,
-    DRIVE_MODES,
-    RULE_DEFAULTS,
     BindingsOption,
     EtaOption,
     NoRecordOption,
     RecordOption,
     RobotOption,
     RuleOption,
-    _check_eta,
-    _choice,
     _console,
     _fail,
     app,
     compile_notice,
+    teaching_options,
 )
 from huntgather.learning import RULES
 from huntgather.network import Network
@@ -73,24 +70,12 @@ def drive_command(
     ] = "teach",
 ) -> None:
     """Open the live window: drive the robot with keys or a joystick while the network learns."""
-    from huntgather.live.controls import default_bindings, load_bindings
-    from huntgather.live.session import LiveSession, default_recording_path
+    from huntgather.live.session import LiveSession
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
 
-    rule = _choice("--rule", rule, list(RULES))
-    mode = _choice("--mode", mode, DRIVE_MODES)
-    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
+    rule, mode, eta, record, keys = teaching_options(rule, mode, eta, record, no_record, bindings)
     if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
         raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
-    if no_record and record is not None:
-        raise ValueError("give --record FILE or --no-record, not both")
-    if not no_record:
-        record = default_recording_path(Path.cwd()) if record is None else record
-        if record.exists():
-            raise ValueError(
-                f"--record {record}: already exists; refusing to overwrite a recording"
-            )
-    keys = default_bindings() if bindings is None else load_bindings(bindings)
     w = load_world(DRIVE_WORLD if world is None else world)
     r = load_robot(robot)
     if controller is not None:

@@ -9,19 +9,16 @@ from typing import Annotated
 import typer
 
 from huntgather.cli.common import (
-    DRIVE_MODES,
-    RULE_DEFAULTS,
     BindingsOption,
     EtaOption,
     NoRecordOption,
     RecordOption,
     RobotOption,
     RuleOption,
-    _check_eta,
-    _choice,
     _console,
     _fail,
     app,
+    teaching_options,
 )
 from huntgather.learning import RULES
 from huntgather.network import Network
@@ -71,7 +68,7 @@ def robot_command(
     With --teach, open the live window over the link and teach the robot as `drive` teaches the
     simulated one (the controller's weights are the start; --seconds does not apply).
     """
-    from huntgather.bridge import SerialLink, UdpLink, drive_loop, parse_udp_address
+    from huntgather.bridge import drive_loop
 
     if (port is None) == (udp is None):
         raise ValueError("give exactly one of --port DEV and --udp HOST:PORT")
@@ -100,13 +97,7 @@ def robot_command(
             mode,
         )
         return
-    if udp is not None:
-        host, udp_port = parse_udp_address(udp)
-        link = UdpLink(host, udp_port, local_port=local_port, names=r.names)
-        where = f"udp {host}:{udp_port}"
-    else:
-        link = SerialLink(port, baud=baud, names=r.names)
-        where = f"serial {port}"
+    link, where = _open_link(r.names, port, udp, baud, local_port)
     try:
         counters = drive_loop(link, net, seconds, rate_hz=rate_hz)
     finally:
@@ -150,24 +141,11 @@ def _teach_robot(
     mode: str,
 ) -> None:
     """`robot --teach`: the live window over the link, with a RobotSession."""
-    from huntgather.live.controls import default_bindings, load_bindings
     from huntgather.live.render import Renderer
     from huntgather.live.robot_session import RobotSession
-    from huntgather.live.session import default_recording_path
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
 
-    rule = _choice("--rule", rule, list(RULES))
-    mode = _choice("--mode", mode, DRIVE_MODES)
-    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
-    if no_record and record is not None:
-        raise ValueError("give --record FILE or --no-record, not both")
-    if not no_record:
-        record = default_recording_path(Path.cwd()) if record is None else record
-        if record.exists():
-            raise ValueError(
-                f"--record {record}: already exists; refusing to overwrite a recording"
-            )
-    keys = default_bindings() if bindings is None else load_bindings(bindings)
+    rule, mode, eta, record, keys = teaching_options(rule, mode, eta, record, no_record, bindings)
     if RULES[rule][0] != net.units:
         raise ValueError(
             f"--rule {rule} trains {RULES[rule][0]} units; the controller has {net.units}"
