@@ -3,7 +3,7 @@
 World i of an evaluation is the random arena with seed K + i, run exactly as ``huntgather.run``
 would run it alone; worlds go through ``run_batch`` in chunks (optionally in parallel processes),
 which changes nothing but speed. Aggregates are means with a two-sided Student-t interval
-(``confidence_interval``, from huntgather.intervals), computed without scipy.
+(``confidence_interval``, from huntgather.intervals).
 """
 
 from __future__ import annotations
