@@ -1,4 +1,5 @@
-"""Evaluation at scale: the t-interval, per-world metrics equal to direct runs, JSON, the CLI."""
+"""Evaluation at scale: the t and Wilson intervals, per-world metrics equal to direct runs, JSON,
+the CLI."""
 
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ from statistics import NormalDist
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import huntgather as hg
 from huntgather.cli import main
@@ -19,7 +22,9 @@ from huntgather.evaluation import (
     confidence_interval,
     evaluate_controller,
     random_world,
+    summarise,
     t_quantile,
+    wilson_interval,
 )
 from huntgather.world import PlacementError
 
@@ -62,6 +67,55 @@ def test_confidence_interval_by_hand() -> None:
         confidence_interval([1, 2], level=1.5)
 
 
+@given(
+    st.integers(1, 5000).flatmap(lambda n: st.tuples(st.integers(0, n), st.just(n))),
+    st.sampled_from([0.5, 0.8, 0.9, 0.95, 0.99, 0.999]),
+)
+def test_wilson_interval_agrees_with_scipy(kn: tuple[int, int], level: float) -> None:
+    from scipy.stats import binomtest
+
+    k, n = kn
+    low, high = wilson_interval(k, n, level)
+    oracle = binomtest(k, n).proportion_ci(confidence_level=level, method="wilson")
+    assert (low, high) == pytest.approx((oracle.low, oracle.high), rel=1e-12, abs=1e-15)
+    assert 0.0 <= low <= k / n <= high <= 1.0
+
+
+def test_wilson_interval_ends_and_refusals() -> None:
+    """No collisions in 50 worlds: the share lies in [0.929, 1], not at 1 for certain (a
+    t-interval of fifty ones has no width); the textbook 3/10 case; no trials, no interval."""
+    assert wilson_interval(0, 50) == (0.0, pytest.approx(0.0713, abs=1e-4))
+    assert wilson_interval(50, 50) == (pytest.approx(0.9287, abs=1e-4), 1.0)
+    assert confidence_interval([1.0] * 50) == (1.0, 1.0)
+    assert wilson_interval(3, 10) == pytest.approx((0.1078, 0.6032), abs=1e-4)
+    assert all(math.isnan(v) for v in wilson_interval(0, 0))
+    for args in ((1, 2, 1.0), (3, 2, 0.95), (-1, 2, 0.95)):
+        with pytest.raises(ValueError):
+            wilson_interval(*args)
+
+
+def test_a_proportion_summary_takes_the_wilson_interval() -> None:
+    free = [True] * 48 + [False] * 2
+    s = MetricSummary.of(free, proportion=True)
+    assert (s.n, s.mean, s.min, s.max) == (50, 0.96, 0.0, 1.0)
+    assert (s.ci_low, s.ci_high) == wilson_interval(48, 50)
+    assert MetricSummary.of(free).ci_low == confidence_interval(free)[0]
+
+
+def test_a_t_interval_is_cut_at_the_least_value_the_metric_takes() -> None:
+    """One long stall among 49 worlds without: mean − t·s/√n is below 0, the mean is not."""
+    stalls = [0.0] * 49 + [5.0]
+    low, high = confidence_interval(stalls)
+    assert low < 0.0
+    s = MetricSummary.of(stalls, lowest=0.0)
+    assert (s.ci_low, s.ci_high) == (0.0, high)
+    zeros = {name: 0.0 for name in AGGREGATED if name != "collision_free"}
+    got = summarise([{"metrics": zeros | {"longest_stall": v}} for v in stalls])["longest_stall"]
+    assert (got.ci_low, got.ci_high) == (0.0, high)
+    above = [2.0, 2.5, 3.0]
+    assert MetricSummary.of(above, lowest=0.0).ci_low == confidence_interval(above)[0] > 0.0
+
+
 def test_t_interval_covers_the_true_mean_95_percent_of_the_time() -> None:
     rng = np.random.default_rng(11)
     samples = rng.normal(10.0, 3.0, (4000, 6))
@@ -89,9 +143,12 @@ def test_per_world_metrics_equal_direct_runs() -> None:
     gathered = [r["metrics"]["gathered_per_minute"] for r in result.rows]
     agg = result.aggregates["gathered_per_minute"]
     assert agg.n == 5 and agg.mean == pytest.approx(np.mean(gathered), rel=1e-12)
-    assert (agg.ci_low, agg.ci_high) == pytest.approx(confidence_interval(gathered))
+    low, high = confidence_interval(gathered)
+    assert (agg.ci_low, agg.ci_high) == pytest.approx((max(low, 0.0), high))
     free = [r["metrics"]["collisions"] == 0 for r in result.rows]
-    assert result.aggregates["collision_free"].mean == pytest.approx(np.mean(free))
+    agg = result.aggregates["collision_free"]
+    assert agg.mean == pytest.approx(np.mean(free))
+    assert (agg.ci_low, agg.ci_high) == wilson_interval(sum(free), len(free))
     assert set(result.aggregates) == set(AGGREGATED)
 
 
@@ -134,7 +191,12 @@ def test_json_is_strict_and_atomic(tmp_path: Path) -> None:
     assert data["schema_version"] == EVALUATION_SCHEMA_VERSION
     assert data["huntgather_version"] == hg.__version__
     assert data["seed"] == 9 and data["settings"]["worlds"] == 2
-    assert data["interval"] == {"method": "student-t", "level": 0.95}
+    assert data["interval"] == {
+        "method": "student-t",
+        "level": 0.95,
+        "floor": 0.0,
+        "proportions": {"method": "wilson", "metrics": ["collision_free"]},
+    }
     assert [w["seed"] for w in data["worlds"]] == [9, 10]
     assert data["aggregates"]["first_gather_time"]["mean"] is None
     assert sorted(p.name for p in path.parent.iterdir()) == ["eval.json"]

@@ -3,7 +3,9 @@
 World i of an evaluation is the random arena with seed K + i, run exactly as ``huntgather.run``
 would run it alone; worlds go through ``run_batch`` in chunks (optionally in parallel processes),
 which changes nothing but speed. Aggregates are means with a two-sided Student-t interval
-(``confidence_interval``, from huntgather.intervals).
+(``confidence_interval``, from huntgather.intervals); a proportion (``collision_free``) takes the
+Wilson score interval instead (``wilson_interval``), which stays in [0, 1] and keeps its width
+when every world or none counts.
 """
 
 from __future__ import annotations
@@ -21,14 +23,14 @@ import numpy as np
 
 from huntgather import __version__
 from huntgather.episode import Episode
-from huntgather.intervals import confidence_interval, t_quantile
+from huntgather.intervals import confidence_interval, t_quantile, wilson_interval
 from huntgather.network import Network
 from huntgather.robot import Robot
 from huntgather.runner import fusable, run_batch, run_layouts
 from huntgather.world import PlacementError, World, load_world, random_discs_of_seeds
 
 #: Version of the evaluation JSON layout; bump when a field changes meaning.
-EVALUATION_SCHEMA_VERSION = 1
+EVALUATION_SCHEMA_VERSION = 2
 #: Metrics aggregated over worlds: the episode metrics, and whether a run had no collision.
 AGGREGATED = (
     "gathered",
@@ -42,23 +44,30 @@ AGGREGATED = (
     "coverage",
     "longest_stall",
 )
-#: The interval the aggregates carry, for reports and JSON.
+#: The interval the aggregates carry, for reports and JSON; and the one of the proportions.
 INTERVAL_METHOD = "student-t"
+PROPORTION_METHOD = "wilson"
+#: The aggregated metrics that are proportions (a share of the worlds): Wilson intervals.
+PROPORTIONS = ("collision_free",)
 T = TypeVar("T")
 __all__ = [
     "AGGREGATED",
     "EVALUATION_SCHEMA_VERSION",
     "INTERVAL_METHOD",
+    "PROPORTIONS",
+    "PROPORTION_METHOD",
     "Evaluation",
     "MetricSummary",
     "chunks",
     "confidence_interval",
     "evaluate_controller",
+    "interval_record",
     "metric_values",
     "random_world",
     "run_seeds",
     "summarise",
     "t_quantile",
+    "wilson_interval",
     "with_threads",
     "worker_threads",
     "write_json",
@@ -89,12 +98,24 @@ class MetricSummary:
     max: float
 
     @classmethod
-    def of(cls, values: Sequence[float], level: float = 0.95) -> MetricSummary:
-        """The summary of some values (NaN fields where there are too few)."""
+    def of(
+        cls, values: Sequence[float], level: float = 0.95, proportion: bool = False,
+        lowest: float = -math.inf,
+    ) -> MetricSummary:  # fmt: skip
+        """The summary of some values (NaN fields where there are too few).
+
+        proportion: the values are 0 or 1 (True or False), and the interval is Wilson's.
+        lowest: the least value the metric can take; the t interval's lower end is cut there
+        (the mean of counts or times is never negative, though mean − t·s/√n can be).
+        """
         x = np.asarray(values, dtype=float)
         if x.size == 0:
             return cls(0, *([math.nan] * 6))
-        low, high = confidence_interval(x, level)
+        if proportion:
+            low, high = wilson_interval(int(np.count_nonzero(x)), x.size, level)
+        else:
+            low, high = confidence_interval(x, level)
+            low = max(low, lowest) if math.isfinite(low) else low
         std = float(x.std(ddof=1)) if x.size > 1 else math.nan
         return cls(x.size, float(x.mean()), std, low, high, float(x.min()), float(x.max()))
 
@@ -117,9 +138,26 @@ def _values(placed: list[dict[str, Any]], name: str) -> list[float | int | bool]
 
 
 def summarise(rows: Sequence[dict[str, Any]], level: float = 0.95) -> dict[str, MetricSummary]:
-    """Every aggregated metric over rows, by name (MetricSummary takes the values as floats)."""
+    """Every aggregated metric over rows, by name (MetricSummary takes the values as floats).
+
+    Every aggregated metric is a count, rate, time, distance or share: none is below 0.
+    """
     placed = _placed(rows)
-    return {name: MetricSummary.of(_values(placed, name), level) for name in AGGREGATED}
+    return {
+        name: MetricSummary.of(_values(placed, name), level, name in PROPORTIONS, 0.0)
+        for name in AGGREGATED
+    }
+
+
+def interval_record(level: float) -> dict[str, Any]:
+    """How the aggregates' intervals are made, as evaluation and sweep JSON records say it
+    (floor: where a t interval's lower end is cut)."""
+    return {
+        "method": INTERVAL_METHOD,
+        "level": level,
+        "floor": 0.0,
+        "proportions": {"method": PROPORTION_METHOD, "metrics": list(PROPORTIONS)},
+    }
 
 
 def _row(seed: int, episode: Episode | None) -> dict[str, Any]:
@@ -234,7 +272,7 @@ class Evaluation:
             "huntgather_version": __version__,
             "seed": self.settings["seed"],
             "settings": self.settings,
-            "interval": {"method": INTERVAL_METHOD, "level": self.settings["level"]},
+            "interval": interval_record(self.settings["level"]),
             "unplaced": self.unplaced,
             "aggregates": {k: asdict(v) for k, v in self.aggregates.items()},
             "worlds": self.rows,

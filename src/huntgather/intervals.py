@@ -1,8 +1,12 @@
-"""Student-t confidence intervals for means (used by huntgather.evaluation).
+"""Confidence intervals: Student-t for means, Wilson score for proportions.
 
-The t quantile is scipy's inverse of Student's t distribution (`scipy.special.stdtrit`), imported
-on first use: ``scipy.special`` loads in a fifth of the time ``scipy.stats`` takes, and a command
-that never summarises an evaluation does not load it at all.
+A proportion (the share of worlds without a collision, of runs that show a failure) takes the
+Wilson interval: it stays inside [0, 1], and it has width when none or all of the worlds count,
+where mean ± t·s/√n shrinks to a point and would claim a certainty that 50 worlds cannot give.
+
+The quantiles are scipy's (`scipy.special.stdtrit`, `ndtri`), imported on first use:
+``scipy.special`` loads in a fifth of the time ``scipy.stats`` takes, and a command that never
+summarises an evaluation does not load it at all.
 """
 
 from __future__ import annotations
@@ -38,3 +42,25 @@ def confidence_interval(values: Sequence[float], level: float = 0.95) -> tuple[f
     mean = float(x.mean())
     half = t_quantile(0.5 + level / 2.0, x.size - 1) * float(x.std(ddof=1)) / math.sqrt(x.size)
     return mean - half, mean + half
+
+
+def wilson_interval(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
+    """Two-sided Wilson score interval for a proportion of k successes in n trials.
+
+    NaN ends when there are no trials.
+    """
+    if not 0.0 < level < 1.0:
+        raise ValueError(f"level must be between 0 and 1, got {level!r}")
+    if not 0 <= k <= n:
+        raise ValueError(f"expected 0 <= k <= n, got k={k!r}, n={n!r}")
+    if n == 0:
+        return math.nan, math.nan
+    from scipy.special import ndtri
+
+    z = float(ndtri(0.5 + level / 2.0))
+    p, z2 = k / n, z * z
+    scale = 1.0 + z2 / n
+    mid = (p + z2 / (2 * n)) / scale
+    half = z * math.sqrt(p * (1.0 - p) / n + z2 / (4 * n * n)) / scale
+    low = 0.0 if k == 0 else max(0.0, mid - half)  # (exact ends where rounding is not)
+    return low, 1.0 if k == n else min(1.0, mid + half)

@@ -18,9 +18,9 @@ from typing import Any
 
 from huntgather import __version__
 from huntgather.evaluation import (
-    INTERVAL_METHOD,
     MetricSummary,
     chunks,
+    interval_record,
     random_world,
     run_seeds,
     summarise,
@@ -32,7 +32,7 @@ from huntgather.network import Network
 from huntgather.robot import Robot
 
 #: Version of the sweep JSON layout; bump when a field changes meaning.
-SWEEP_SCHEMA_VERSION = 1
+SWEEP_SCHEMA_VERSION = 2
 
 
 def with_sensor_range(robot: Robot, sensor_range: float | None) -> Robot:
@@ -125,7 +125,7 @@ class Sweep:
             "huntgather_version": __version__,
             "seed": self.settings["seed"],
             "settings": self.settings,
-            "interval": {"method": INTERVAL_METHOD, "level": self.settings["level"]},
+            "interval": interval_record(self.settings["level"]),
             "summaries": summaries,
             "cells": self.rows,
         }

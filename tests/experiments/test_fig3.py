@@ -20,12 +20,6 @@ def test_fig3_search_counts_every_failure_and_draws_what_it_found(tmp_path):
     assert "(a) unexplored" in section.body
 
 
-def test_wilson_interval_brackets_the_rate():
-    assert fig3.wilson(0, 200)[0] == 0.0
-    lo, hi = fig3.wilson(50, 200)
-    assert lo < 0.25 < hi and hi - lo < 0.13
-
-
 def test_targets_in_the_beside_family_lie_close_to_an_obstacle():
     w = fig3.beside_world(fig3.Settings(), 7)
     discs = [o for o in w.config.obstacles if o.shape == "disc"]

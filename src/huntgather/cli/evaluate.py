@@ -28,6 +28,8 @@ from huntgather.cli.common import RobotOption, _console, app, compile_notice
 from huntgather.evaluation import (
     AGGREGATED,
     INTERVAL_METHOD,
+    PROPORTION_METHOD,
+    PROPORTIONS,
     Evaluation,
     evaluate_controller,
     write_json,
@@ -151,7 +153,10 @@ def eval_command(
             net, bot, worlds, seconds, seed, density, targets, jobs, progress=done
         )
     level = result.settings["level"]
-    caption = f"{INTERVAL_METHOD} intervals for the mean"
+    caption = (
+        f"{INTERVAL_METHOD} intervals for the mean; {PROPORTION_METHOD} for "
+        f"{', '.join(PROPORTIONS)}"
+    )
     if result.unplaced:
         caption += f"; {result.unplaced} world(s) could not be laid out and are left out"
     title = (

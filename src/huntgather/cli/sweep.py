@@ -19,6 +19,7 @@ from huntgather.cli.evaluate import (
     progress_bar,
     wide_console,
 )
+from huntgather.evaluation import PROPORTIONS
 
 
 def parse_list(option: str, text: str, kind: type, example: str = "0,6,12") -> list:
@@ -43,11 +44,16 @@ def parse_list(option: str, text: str, kind: type, example: str = "0,6,12") -> l
 
 
 def _cell(s: dict, name: str) -> str:
+    """A metric's mean ± the half-width of its t interval (the upper one: the lower end may be
+    cut at 0), or, for a proportion, its mean and Wilson interval."""
     m = s["metrics"][name]
     if not math.isfinite(m.mean):
         return "—"
-    half = (m.ci_high - m.ci_low) / 2 if math.isfinite(m.ci_low) else math.nan
-    return f"{m.mean:.3g} ± {half:.2g}" if math.isfinite(half) else f"{m.mean:.3g}"
+    if not math.isfinite(m.ci_low):
+        return f"{m.mean:.3g}"
+    if name in PROPORTIONS:
+        return f"{m.mean:.3g} [{m.ci_low:.3g}, {m.ci_high:.3g}]"
+    return f"{m.mean:.3g} ± {m.ci_high - m.mean:.2g}"
 
 
 @app.command("sweep")
@@ -116,7 +122,8 @@ def sweep_command(
     table = Table(
         title=f"sweep: {seeds} seeds from {seed}, {seconds:g} s each "
         f"({result.settings['backend']})",
-        caption=f"mean ± half-width of the {level:.0%} Student-t interval",
+        caption=f"mean ± half-width of the {level:.0%} Student-t interval; "
+        "collision-free: mean [Wilson interval]",
     )
     for column in ("controller", "density", "range (m)", "worlds"):
         table.add_column(column, justify="left" if column == "controller" else "right")

@@ -18,6 +18,7 @@ import numpy as np
 from huntgather.analysis import FAILURES, classify
 from huntgather.config import DiscObstacle, TargetConfig
 from huntgather.experiments.base import Progress, Section
+from huntgather.intervals import wilson_interval
 from huntgather.plots.trajectory import plot_episodes, save
 from huntgather.presets import load_controller
 from huntgather.robot import load_robot
@@ -58,17 +59,6 @@ FAMILIES = {
     "random": "obstacles and targets placed at random, at least 0.3 m apart",
     "beside": "every target placed 0.02–0.2 m from an obstacle's edge",
 }
-
-
-def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """Wilson score interval for a proportion k/n (95 % by default)."""
-    if n == 0:
-        return (0.0, 1.0)
-    p = k / n
-    den = 1 + z * z / n
-    mid = (p + z * z / (2 * n)) / den
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
-    return (max(0.0, mid - half), min(1.0, mid + half))
 
 
 def random_world(settings: Settings) -> World:
@@ -144,7 +134,7 @@ def run(
         for family, pairs in results.items():
             hits = [ep.seed for ep, found in pairs if any(f.kind == kind for f in found)]
             n, k = len(pairs), len(hits)
-            lo, hi = wilson(k, n)
+            lo, hi = wilson_interval(k, n)
             cells.append(f"{k}/{n} = {k / n:.1%} ({lo:.1%} – {hi:.1%})")
             metrics.setdefault(family, {})[kind] = {
                 "count": k,
@@ -160,7 +150,7 @@ def run(
             for _, found in pairs
             if any(f.kind == "halted-short" and "line of sight" in f.detail for f in found)
         )
-        lo, hi = wilson(k, len(pairs))
+        lo, hi = wilson_interval(k, len(pairs))
         cells.append(f"{k}/{len(pairs)} = {k / len(pairs):.1%} ({lo:.1%} – {hi:.1%})")
         metrics[family]["halted-short-line-of-sight"] = {"count": k, "ci95": [lo, hi]}
     rows.append(

@@ -18,6 +18,7 @@ from huntgather.experiments import fig3
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM, room
 from huntgather.experiments.taught import random_worlds
+from huntgather.intervals import confidence_interval, wilson_interval
 from huntgather.network import Network
 from huntgather.presets import INPUTS, load_controller, preset_names
 from huntgather.robot import load_robot
@@ -60,10 +61,9 @@ class Settings:
 
 
 def _mean_ci(values: np.ndarray) -> tuple[float, float]:
-    """Mean and the half-width of its normal 95 % interval."""
-    n = len(values)
-    half = 1.96 * float(np.std(values, ddof=1)) / np.sqrt(n) if n > 1 else float("nan")
-    return float(np.mean(values)), half
+    """Mean and the half-width of its Student-t 95 % interval."""
+    low, high = confidence_interval(values)
+    return float(np.mean(values)), (high - low) / 2
 
 
 def _score(net: Network, s: Settings, seeds: list[int]) -> dict[str, tuple[float, float]]:
@@ -158,7 +158,7 @@ def _body(s: Settings, scores: dict, counts: dict, seeds: list[int]) -> str:
         cells = []
         for family in fig3.FAMILIES:
             k = counts[family][kind]
-            lo, hi = fig3.wilson(k, s.fig3_worlds)
+            lo, hi = wilson_interval(k, s.fig3_worlds)
             cells.append(f"{k / s.fig3_worlds:.1%} ({lo:.1%} – {hi:.1%})")
         f3rows.append([kind, *cells])
     return "\n".join(
@@ -168,7 +168,7 @@ def _body(s: Settings, scores: dict, counts: dict, seeds: list[int]) -> str:
             "and one tapping lesson (seed 0, as in the study), "
             f"each drove the same {s.worlds:,} random worlds ({s.obstacles} obstacles, "
             f"{s.targets} targets, seeds {seeds[0]}–{seeds[-1]}, {s.seconds:.0f} s each). "
-            "Means with 95 % intervals (±1.96 standard errors), best gatherer first:",
+            "Means ± the half-widths of their Student-t 95 % intervals, best gatherer first:",
             "",
             table(["controller", *(m.replace("_", " ") for m in METRICS)], rows),
             "",
