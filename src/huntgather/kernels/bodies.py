@@ -38,10 +38,10 @@ INF = math.inf
 def box_overlaps(cx: float, cy: float, rb: float, width: float, height: float) -> bool:
     """Whether a disc (centre c, radius rb) overlaps the boundary walls of a width x height
     arena: comes closer than rb to the boundary, from inside or (driven through) outside."""
-    ox, oy = max(-cx, cx - width, 0.0), max(-cy, cy - height, 0.0)
+    ox, oy = max(max(-cx, cx - width), 0.0), max(max(-cy, cy - height), 0.0)
     if ox > 0.0 or oy > 0.0:
         return ox * ox + oy * oy < rb * rb
-    return min(cx, width - cx, cy, height - cy) < rb
+    return min(min(cx, width - cx), min(cy, height - cy)) < rb  # (two arguments: compiled once)
 
 
 @helper

@@ -18,7 +18,7 @@ from huntgather.kernels.layout import DiscSet
 def fold(u: float, low: float, high: float) -> float:
     """Reflect free motion u into [low, high], as a ball bouncing between two walls."""
     span = max(high - low, 1e-12)
-    w = np.mod(u - low, 2.0 * span)
+    w = (u - low) % (2.0 * span)
     return low + (w if w <= span else 2.0 * span - w)
 
 
@@ -28,7 +28,7 @@ def along_loop(d: DiscSet, b: int, j: int, t: float) -> tuple[float, float]:
     n = d.wp.shape[2]
     cum = d.cum[b, j]
     total = max(cum[n], 1e-12)
-    s = np.mod(d.speed[b, j] * t, total)
+    s = (d.speed[b, j] * t) % total
     # The leg the disc is on: the last waypoint whose cumulative length is at most s.
     leg = 0
     for m in range(1, n):

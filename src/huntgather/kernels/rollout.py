@@ -176,26 +176,18 @@ class Scratch(NamedTuple):
 
 
 @helper
-def copy_robot(
-    st: State, b: int, sf: np.ndarray, si: np.ndarray, present: np.ndarray, back: bool
-) -> None:
-    """Copy robot b's state rows into the working rows sf, si and present, or (back) the
-    working rows back into robot b's."""
+def copy_rows(
+    sf: np.ndarray, si: np.ndarray, present: np.ndarray, to_sf: np.ndarray, to_si: np.ndarray,
+    to_present: np.ndarray,
+) -> None:  # fmt: skip
+    """Copy one robot's state rows (float and integer state, target flags) into others: a
+    robot's rows of the batch into the working rows, or back (one compiled copy serves both)."""
     for i in range(sf.shape[0]):
-        if back:
-            st.sf[b, i] = sf[i]
-        else:
-            sf[i] = st.sf[b, i]
+        to_sf[i] = sf[i]
     for i in range(si.shape[0]):
-        if back:
-            st.si[b, i] = si[i]
-        else:
-            si[i] = st.si[b, i]
+        to_si[i] = si[i]
     for i in range(present.shape[0]):
-        if back:
-            st.present[b, i] = present[i]
-        else:
-            present[i] = st.present[b, i]
+        to_present[i] = present[i]
 
 
 def scratch(
@@ -245,7 +237,7 @@ def drive(
     every = work.always
     index, recurrent = ctl.index, ctl.recurrent
     for b in range(lo, hi):
-        copy_robot(st, b, sf, si, present, False)
+        copy_rows(st.sf[b], st.si[b], st.present[b], sf, si, present)
         readings[:], previous[:], out[:], motors[:] = 0.0, 0.0, 0.0, 0.0
         m0 = m1 = 0.0  # the motor commands, held between the controller's updates
         x, y, c, s = sf[X], sf[Y], sf[COS], sf[SIN]  # the pose, carried from step to step
@@ -294,7 +286,7 @@ def drive(
                     forget(lists.made, sens, TARGETS)
             if rec.on:
                 record_step(rec, b, k, sf, readings, out, motors)
-        copy_robot(st, b, sf, si, present, True)
+        copy_rows(sf, si, present, st.sf[b], st.si[b], st.present[b])
 
 
 def rollout(
