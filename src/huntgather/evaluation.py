@@ -49,10 +49,14 @@ INTERVAL_METHOD = "student-t"
 PROPORTION_METHOD = "wilson"
 #: The aggregated metrics that are proportions (a share of the worlds): Wilson intervals.
 PROPORTIONS = ("collision_free",)
+#: The least value an aggregated metric takes (each is a count, rate, time, distance or
+#: share): where the t intervals' lower ends are cut.
+FLOOR = 0.0
 T = TypeVar("T")
 __all__ = [
     "AGGREGATED",
     "EVALUATION_SCHEMA_VERSION",
+    "FLOOR",
     "INTERVAL_METHOD",
     "PROPORTIONS",
     "PROPORTION_METHOD",
@@ -138,24 +142,21 @@ def _values(placed: list[dict[str, Any]], name: str) -> list[float | int | bool]
 
 
 def summarise(rows: Sequence[dict[str, Any]], level: float = 0.95) -> dict[str, MetricSummary]:
-    """Every aggregated metric over rows, by name (MetricSummary takes the values as floats).
-
-    Every aggregated metric is a count, rate, time, distance or share: none is below 0.
-    """
+    """Every aggregated metric over rows, by name (MetricSummary takes the values as floats;
+    t intervals are cut at FLOOR)."""
     placed = _placed(rows)
     return {
-        name: MetricSummary.of(_values(placed, name), level, name in PROPORTIONS, 0.0)
+        name: MetricSummary.of(_values(placed, name), level, name in PROPORTIONS, FLOOR)
         for name in AGGREGATED
     }
 
 
 def interval_record(level: float) -> dict[str, Any]:
-    """How the aggregates' intervals are made, as evaluation and sweep JSON records say it
-    (floor: where a t interval's lower end is cut)."""
+    """How the aggregates' intervals are made, as evaluation and sweep JSON records say it."""
     return {
         "method": INTERVAL_METHOD,
         "level": level,
-        "floor": 0.0,
+        "floor": FLOOR,
         "proportions": {"method": PROPORTION_METHOD, "metrics": list(PROPORTIONS)},
     }
 
