@@ -8,22 +8,18 @@ engine with it; it shares only huntgather's data classes and the event/schedule 
 from __future__ import annotations
 
 import dataclasses
-import sys
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.engine import Event, due
-from huntgather.episode import Episode, metrics_dict
-from huntgather.network import Network
-from huntgather.robot import DT, Robot
-from huntgather.scene import Scene
-from huntgather.sensors import noisy  # random draws, not geometry: shared with the engine
-from huntgather.world import World
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from huntgather.sim.episode import Episode, metrics_dict
+from huntgather.sim.network import Network
+from huntgather.sim.robot import DT, Robot
+from huntgather.sim.scene import Scene
+from huntgather.sim.sensors import noisy  # random draws, not geometry: shared with the engine
+from huntgather.sim.simulator import Event, due
+from huntgather.sim.world import World
 from reference_geometry import (
     inside_convex,
     integrate,
@@ -32,6 +28,7 @@ from reference_geometry import (
     positions,
     readings_from_distances,
     sensor_distances,
+    walled_segments,
 )
 
 F64 = NDArray[np.float64]
@@ -147,11 +144,11 @@ class Simulator:
         hit = np.any(
             sc.discs.on & (np.hypot(dx - cx[:, None], dy - cy[:, None]) < sc.discs.r + rb), axis=1
         )
-        seg = sc.seg
+        seg, seg_on = walled_segments(sc)
         ds = point_segment_distance(
             cx[:, None], cy[:, None], seg[..., 0], seg[..., 1], seg[..., 2], seg[..., 3]
         )
-        hit |= np.any(sc.seg_on & (ds < rb), axis=1)
+        hit |= np.any(seg_on & (ds < rb), axis=1)
         ex, ey = sc.poly_edges
         inside = inside_convex(
             cx[:, None, None], cy[:, None, None], sc.poly_x, sc.poly_y, ex, ey, sc.poly_v

@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.motion import BOUNCE, WAYPOINTS, DiscArrays
-from huntgather.robot import DT, OBSTACLE, PRESENCE, TARGET, Robot
-from huntgather.scene import Scene
+from huntgather.sim.moving import BOUNCE, WAYPOINTS, DiscArrays
+from huntgather.sim.robot import DT, OBSTACLE, PRESENCE, TARGET, Robot
+from huntgather.sim.scene import Scene
 
 Array = NDArray[np.float64]
 F64 = NDArray[np.float64]
@@ -205,6 +205,26 @@ def mount_frame(robot: Robot, pose: F64) -> tuple[F64, F64, F64]:
     return mx, my, pose[:, 2:3] + robot.direction
 
 
+def walled_segments(scene: Scene) -> tuple[F64, NDArray[np.bool_]]:
+    """The scene's segments with a walled arena's four boundary walls put in front, (B, 4 + G, 4),
+    and which are real: the oracle tests walls as segments, where the kernels test the box."""
+    b = scene.size
+    w, h = scene.width, scene.height
+    z = np.zeros(b)
+    walls = np.stack(
+        [
+            np.stack([z, z, w, z], axis=-1),
+            np.stack([w, z, w, h], axis=-1),
+            np.stack([w, h, z, h], axis=-1),
+            np.stack([z, h, z, z], axis=-1),
+        ],
+        axis=1,
+    )
+    seg = np.concatenate([walls, scene.seg], axis=1)
+    on = np.concatenate([np.repeat(scene.walls[:, None], 4, axis=1), scene.seg_on], axis=1)
+    return seg, on
+
+
 def obstacle_distance(scene: Scene, px: F64, py: F64, phi: F64, half: F64, t: float) -> F64:
     """Distance to the closest obstacle or wall inside each sector; inputs and output (B, K)."""
     ax, ay, az = px[..., None], py[..., None], phi[..., None]
@@ -212,9 +232,10 @@ def obstacle_distance(scene: Scene, px: F64, py: F64, phi: F64, half: F64, t: fl
     dx, dy = positions(scene.discs, t, scene.width, scene.height)
     d = sector_disc_distance(ax, ay, az, h, dx[:, None], dy[:, None], scene.discs.r[:, None])
     best = np.min(np.where(scene.discs.on[:, None], d, np.inf), axis=-1)
-    seg = scene.seg[:, None]
+    seg, seg_on = walled_segments(scene)
+    seg = seg[:, None]
     ds = sector_segment_distance(ax, ay, az, h, seg[..., 0], seg[..., 1], seg[..., 2], seg[..., 3])
-    best = np.minimum(best, np.min(np.where(scene.seg_on[:, None], ds, np.inf), axis=-1))
+    best = np.minimum(best, np.min(np.where(seg_on[:, None], ds, np.inf), axis=-1))
     ex, ey = scene.poly_edges
     inside = inside_convex(
         ax[..., None],

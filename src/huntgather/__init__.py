@@ -4,17 +4,16 @@ After G. Wyeth, "Neural Mechanisms for Training Autonomous Robots". The public s
 listed in ``__all__``; everything else may change.
 """
 
-__version__ = "0.1.0"
-
 from huntgather.config import ConfigError
 from huntgather.envs import register_envs
-from huntgather.episode import Episode
-from huntgather.learning import Perceptron, WidrowHoff, train
-from huntgather.network import Network
-from huntgather.presets import PRESETS, load_controller, preset_names
-from huntgather.robot import DT, Robot, load_robot
-from huntgather.runner import run, run_batch, sense
-from huntgather.world import World, load_world
+from huntgather.sim.episode import Episode
+from huntgather.sim.network import Network
+from huntgather.sim.presets import PRESETS, load_controller, preset_names
+from huntgather.sim.robot import DT, Robot, load_robot
+from huntgather.sim.runner import run, run_batch, sense
+from huntgather.sim.world import World, load_world
+from huntgather.teach.rules import Perceptron, WidrowHoff, train
+from huntgather.version import __version__
 
 register_envs()
 

@@ -1,7 +1,7 @@
 """The Fig 3 search runs end to end on a small budget and reports consistent numbers."""
 
-from huntgather.analysis import FAILURES
 from huntgather.experiments import fig3
+from huntgather.experiments.analysis import FAILURES
 
 
 def test_fig3_search_counts_every_failure_and_draws_what_it_found(tmp_path):

@@ -9,8 +9,8 @@ from matplotlib.figure import Figure
 
 from huntgather import __version__
 from huntgather.experiments.base import Section, table
+from huntgather.experiments.report import write_report
 from huntgather.plots import save
-from huntgather.report import write_report
 
 
 def _sections(tmp_path) -> list[Section]:

@@ -1,7 +1,7 @@
 """The at-scale study runs end to end on a small budget and counts what it should."""
 
-from huntgather.analysis import FAILURES
 from huntgather.experiments import EXPERIMENTS, scale
+from huntgather.experiments.analysis import FAILURES
 
 
 def test_scale_scores_every_fitting_preset_and_the_taught_networks_on_the_same_worlds(tmp_path):

@@ -42,7 +42,7 @@ def test_fig6_one_more_pass_mends_the_unexpected_turn_at_the_first_corner(tmp_pa
 
 def test_turn_at_reads_the_heading_change_near_a_place():
     from huntgather import load_robot, load_world, run
-    from huntgather.network import Network
+    from huntgather.sim.network import Network
 
     world = load_world(
         {

@@ -20,10 +20,10 @@ from huntgather.live.controls import default_bindings
 from huntgather.live.render import Renderer, rgb_array
 from huntgather.live.robot_session import RobotSession
 from huntgather.live.window import run_window
-from huntgather.network import Network
-from huntgather.recording import load_recording
-from huntgather.robot import load_robot
-from huntgather.world import load_world
+from huntgather.sim.network import Network
+from huntgather.sim.robot import load_robot
+from huntgather.sim.world import load_world
+from huntgather.teach.recording import load_recording
 
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
 WORLD = {

@@ -9,8 +9,8 @@ import pytest
 import huntgather as hg
 from huntgather.config import ConfigError
 from huntgather.live.session import LiveSession, default_recording_path
-from huntgather.presets import FIG2_WEIGHTS
-from huntgather.recording import load_recording
+from huntgather.sim.presets import FIG2_WEIGHTS
+from huntgather.teach.recording import load_recording
 
 ROBOT = hg.load_robot()
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]

@@ -16,11 +16,11 @@ from huntgather.live.controls import default_bindings
 from huntgather.live.render import ROBOT_COLOUR, Renderer, rgb_array
 from huntgather.live.session import LiveSession
 from huntgather.live.window import run_window
-from huntgather.network import Network
-from huntgather.presets import load_controller
-from huntgather.recording import load_recording
-from huntgather.robot import load_robot
-from huntgather.world import load_world
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import load_robot
+from huntgather.sim.world import load_world
+from huntgather.teach.recording import load_recording
 
 WORLD = {
     "name": "corridor",

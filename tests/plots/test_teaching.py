@@ -7,8 +7,6 @@ import pytest
 from matplotlib.figure import Figure
 
 import huntgather as hg
-from huntgather.learning_loop import input_names
-from huntgather.network import Network
 from huntgather.plots.demonstration import draw_demonstration, plot_teaching
 from huntgather.plots.teaching import (
     plot_error_trace,
@@ -17,8 +15,10 @@ from huntgather.plots.teaching import (
     unit_names,
 )
 from huntgather.plots.trajectory import save
-from huntgather.teachers import RouteFollower
-from huntgather.teaching import teach
+from huntgather.sim.network import Network
+from huntgather.teach.lesson import teach
+from huntgather.teach.online import input_names
+from huntgather.teach.teachers import RouteFollower
 
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
 WORLD = {
@@ -131,7 +131,7 @@ def test_plot_learning(session, tmp_path) -> None:
 
 
 def test_a_demonstration_taught_in_rounds_is_drawn_with_a_gap_at_each_put_down():
-    from huntgather.tapping import TappingDemonstrator, taught_blank
+    from huntgather.teach.tapping import TappingDemonstrator, taught_blank
 
     robot = hg.load_robot()
     world = hg.load_world("worlds/paper-arena.yaml")

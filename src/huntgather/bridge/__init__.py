@@ -21,7 +21,7 @@ from huntgather.bridge.protocol import (
     encode_stop,
     parse_line,
 )
-from huntgather.bridge.teach import teach_loop
+from huntgather.bridge.teaching_loop import teach_loop
 
 __all__ = [
     "FrameTracker",

@@ -15,11 +15,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.bridge.protocol import SEQ_MODULUS, SensorFrame
-from huntgather.engine import Simulator
-from huntgather.network import Network
-from huntgather.robot import Robot
-from huntgather.scene import Scene
-from huntgather.world import World
+from huntgather.sim.network import Network
+from huntgather.sim.robot import Robot
+from huntgather.sim.scene import Scene
+from huntgather.sim.simulator import Simulator
+from huntgather.sim.world import World
 
 F64 = NDArray[np.float64]
 _EPS = 1e-9

@@ -10,7 +10,17 @@ import sys
 
 import typer
 
-from huntgather.cli import bench, data, engine, episodes, evaluate, live, robot, sweep, teaching
+from huntgather.cli import (
+    bench,
+    data,
+    engine,
+    episodes,
+    evaluate,
+    live,
+    robot_link,
+    sweep,
+    teaching,
+)
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
 
 __all__ = [
@@ -23,7 +33,7 @@ __all__ = [
     "evaluate",
     "live",
     "main",
-    "robot",
+    "robot_link",
     "sweep",
     "teaching",
 ]

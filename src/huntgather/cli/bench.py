@@ -141,8 +141,8 @@ def bench_command(
     ] = None,
 ) -> None:
     """Measure robot-steps/s (1 to 16384 robots), learning updates/s and evaluations/s."""
-    from huntgather.bench import run_benchmarks
-    from huntgather.evaluation import write_json
+    from huntgather.evaluate.benchmarks import run_benchmarks
+    from huntgather.evaluate.evaluation import write_json
 
     counts = None
     if threads is not None:

@@ -19,9 +19,9 @@ from rich.console import Console
 from rich.table import Table
 
 from huntgather.config import ConfigError
-from huntgather.learning import RULES
-from huntgather.network import Network
-from huntgather.world import PlacementError, World
+from huntgather.sim.network import Network
+from huntgather.sim.world import PlacementError, World
+from huntgather.teach.rules import RULES
 
 if TYPE_CHECKING:
     from huntgather.live.controls import Bindings
@@ -203,8 +203,8 @@ def _metric_text(value: object) -> str:
 
 def _weights_table(net: Network, title: str = "trained weights") -> Table:
     """One row per input (and the bias), one column per unit."""
-    from huntgather.learning_loop import input_names
     from huntgather.plots.teaching import unit_names
+    from huntgather.teach.online import input_names
 
     table = Table(title=title)
     table.add_column("input")

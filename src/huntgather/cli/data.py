@@ -24,7 +24,7 @@ def export_command(
 ) -> None:
     """Write a teaching recording as a Minari dataset (needs huntgather[data])."""
     try:
-        from huntgather.datasets import export_minari
+        from huntgather.teach.datasets import export_minari
     except ImportError as exc:
         _fail(str(exc))
     dataset = export_minari(recording, dataset_id, root)

@@ -14,7 +14,7 @@ from huntgather.cli.common import _console, app
 def compile_command() -> None:
     """Compile every part of the engine for this machine now (or find it in the cache), so
     that no later command waits for it. `make setup` runs this once after installing."""
-    from huntgather.warmup import warm_up
+    from huntgather.evaluate.warmup import warm_up
 
     console = _console()
     started = time.perf_counter()

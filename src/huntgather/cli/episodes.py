@@ -13,7 +13,6 @@ from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 from rich.text import Text
 
-from huntgather import __version__
 from huntgather.cli.common import (
     RobotOption,
     WorldOption,
@@ -21,10 +20,11 @@ from huntgather.cli.common import (
     app,
     compile_notice,
 )
-from huntgather.presets import PRESETS, load_controller, preset_names
-from huntgather.robot import load_robot
-from huntgather.runner import run as run_episode
-from huntgather.world import load_world
+from huntgather.sim.presets import PRESETS, load_controller, preset_names
+from huntgather.sim.robot import load_robot
+from huntgather.sim.runner import run as run_episode
+from huntgather.sim.world import load_world
+from huntgather.version import __version__
 
 
 @app.command("run")
@@ -86,7 +86,7 @@ def reproduce_command(
 ) -> None:
     """Reproduce the paper's figures and write DIR/report.md and DIR/results.json."""
     from huntgather.experiments import EXPERIMENTS, resolve
-    from huntgather.report import write_report
+    from huntgather.experiments.report import write_report
 
     keys = resolve(list(names or ["all"]))
     out.mkdir(parents=True, exist_ok=True)

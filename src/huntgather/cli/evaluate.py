@@ -25,7 +25,7 @@ from rich.progress import (
 from rich.table import Table
 
 from huntgather.cli.common import RobotOption, _console, app, compile_notice
-from huntgather.evaluation import (
+from huntgather.evaluate.evaluation import (
     AGGREGATED,
     INTERVAL_METHOD,
     PROPORTION_METHOD,
@@ -34,10 +34,10 @@ from huntgather.evaluation import (
     evaluate_controller,
     write_json,
 )
-from huntgather.network import Network
-from huntgather.presets import load_controller
-from huntgather.robot import Robot, load_robot
-from huntgather.runner import ControllerBank
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import Robot, load_robot
+from huntgather.sim.runner import ControllerBank
 
 #: The sweeps behind ``--plots``: obstacle densities, and sensor ranges (m).
 PLOT_DENSITIES = (0, 2, 4, 6, 8, 10, 12)
@@ -184,8 +184,8 @@ def _plot(
     jobs: int,
 ) -> dict:
     """Run the two sweeps behind the figures, write them, and return their summaries."""
-    from huntgather.plots.evaluation import write_evaluation_plots
-    from huntgather.sweep import run_sweep
+    from huntgather.evaluate.sweep import run_sweep
+    from huntgather.plots.metrics import write_evaluation_plots
 
     seeds = list(range(seed, seed + min(PLOT_WORLDS, result.settings["worlds"])))
     label = net.name or "controller"

@@ -22,11 +22,11 @@ from huntgather.cli.common import (
     compile_notice,
     teaching_options,
 )
-from huntgather.learning import RULES
-from huntgather.network import Network
-from huntgather.presets import load_controller
-from huntgather.robot import load_robot
-from huntgather.world import load_world
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import load_robot
+from huntgather.sim.world import load_world
+from huntgather.teach.rules import RULES
 
 DRIVE_WORLD = {
     "name": "drive-room",

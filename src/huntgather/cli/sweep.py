@@ -19,7 +19,7 @@ from huntgather.cli.evaluate import (
     progress_bar,
     wide_console,
 )
-from huntgather.evaluation import PROPORTIONS
+from huntgather.evaluate.evaluation import PROPORTIONS
 
 
 def parse_list(option: str, text: str, kind: type, example: str = "0,6,12") -> list:
@@ -81,7 +81,7 @@ def sweep_command(
     json_path: JsonOption = None,
 ) -> None:
     """Run the grid in parallel (joblib here, or Dask with --scheduler); print a mean ± CI table."""
-    from huntgather.sweep import run_sweep
+    from huntgather.evaluate.sweep import run_sweep
 
     names = [n.strip() for n in controllers.split(",") if n.strip()]
     if not names or len(set(names)) != len(names):

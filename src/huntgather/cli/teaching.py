@@ -29,12 +29,12 @@ from huntgather.cli.common import (
     app,
     compile_notice,
 )
-from huntgather.learning import RULES
-from huntgather.network import Network
-from huntgather.presets import load_controller
-from huntgather.robot import Robot, load_robot
-from huntgather.runner import run as run_episode
-from huntgather.world import World, load_world
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import Robot, load_robot
+from huntgather.sim.runner import run as run_episode
+from huntgather.sim.world import World, load_world
+from huntgather.teach.rules import RULES
 
 
 @app.command("teach")
@@ -103,18 +103,18 @@ def teach_command(
 ) -> None:
     """Teach a network by driving it; write DIR/controller.yaml, teaching.png, session.json."""
     from huntgather.config import dump_controller_config
-    from huntgather.learning_loop import INITS
     from huntgather.plots.demonstration import plot_teaching
     from huntgather.plots.trajectory import save
-    from huntgather.tapping import (
+    from huntgather.teach.lesson import session_seconds, teach
+    from huntgather.teach.online import INITS
+    from huntgather.teach.tapping import (
         LESSON_ETA,
         LESSON_HZ,
         LESSON_ROUNDS,
         TappingDemonstrator,
         taught_blank,
     )
-    from huntgather.teachers import Demonstrator, RouteFollower
-    from huntgather.teaching import session_seconds, teach
+    from huntgather.teach.teachers import Demonstrator, RouteFollower
 
     rule = _choice("--rule", rule, list(RULES))
     teacher = _choice("--teacher", teacher, TEACHERS)
@@ -263,11 +263,11 @@ def replay_command(
     weights exactly.
     """
     from huntgather.config import dump_controller_config
-    from huntgather.learning_loop import input_names
     from huntgather.plots.teaching import plot_learning
     from huntgather.plots.trajectory import save
-    from huntgather.recording import load_recording
-    from huntgather.replay import replay
+    from huntgather.teach.online import input_names
+    from huntgather.teach.recording import load_recording
+    from huntgather.teach.replay import replay
 
     if rule is not None:
         rule = _choice("--rule", rule, list(RULES))

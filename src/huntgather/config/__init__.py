@@ -6,7 +6,7 @@ naming the file, the field and what was expected.
 """
 
 from huntgather.config.base import ConfigModel, read_yaml, validate
-from huntgather.config.controller import (
+from huntgather.config.controller_file import (
     DEFAULT_INPUTS,
     SCHEMA_VERSION,
     ControllerConfig,
@@ -28,14 +28,14 @@ from huntgather.config.errors import (
     ConfigError,
     FieldProblem,
 )
-from huntgather.config.robot import (
+from huntgather.config.robot_file import (
     DEFAULT_SENSORS,
     MotorConfig,
     RobotConfig,
     SensorConfig,
     load_robot_config,
 )
-from huntgather.config.world import (
+from huntgather.config.world_file import (
     ArenaConfig,
     DiscObstacle,
     Obstacle,

@@ -26,11 +26,11 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from huntgather.engine import Simulator
-from huntgather.network import Network
-from huntgather.robot import DT, Robot, load_robot
-from huntgather.scene import Scene
-from huntgather.world import World, load_world
+from huntgather.sim.network import Network
+from huntgather.sim.robot import DT, Robot, load_robot
+from huntgather.sim.scene import Scene
+from huntgather.sim.simulator import Simulator
+from huntgather.sim.world import World, load_world
 
 #: The default world: a 4 m x 4 m walled arena with 6 obstacles and 3 targets placed per episode.
 RANDOM_WORLD = {

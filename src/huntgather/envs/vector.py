@@ -16,9 +16,9 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
-from huntgather.engine import Simulator
 from huntgather.envs.hunt_gather import NOT_RESET, HuntGatherEnv, motor_commands, target_distance
-from huntgather.scene import Scene
+from huntgather.sim.scene import Scene
+from huntgather.sim.simulator import Simulator
 
 PARTIAL_RESET = "this vector environment resets the whole batch: give no reset_mask, or all True"
 

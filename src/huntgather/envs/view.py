@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.robot import Robot
+from huntgather.sim.robot import Robot
 
 try:
     import pygame

@@ -20,7 +20,6 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from huntgather.config import MotorConfig
-from huntgather.episode import Episode
 from huntgather.experiments.base import Progress, Section, fmt, quiet, table
 from huntgather.experiments.corgi_measures import (
     approach_summary,
@@ -29,15 +28,16 @@ from huntgather.experiments.corgi_measures import (
     turn_shares,
 )
 from huntgather.files import shipped
-from huntgather.network import Network
 from huntgather.plots.demonstration import draw_demonstration
 from huntgather.plots.trajectory import draw_episode, save
-from huntgather.presets import load_controller
-from huntgather.robot import Robot, load_robot
-from huntgather.runner import run_batch
-from huntgather.teachers import Demonstrator
-from huntgather.teaching import TeachingSession, session_seconds, teach, with_start
-from huntgather.world import World, load_world
+from huntgather.sim.episode import Episode
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import Robot, load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import World, load_world
+from huntgather.teach.lesson import TeachingSession, session_seconds, teach, with_start
+from huntgather.teach.teachers import Demonstrator
 
 KEY = "corgi"
 #: Rough seconds it takes here, so that the slowest experiments are started first.

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from huntgather.episode import Episode
 from huntgather.experiments.base import wrap_angle
-from huntgather.network import Network
-from huntgather.robot import DT, OBSTACLE, Robot
+from huntgather.sim.episode import Episode
+from huntgather.sim.network import Network
+from huntgather.sim.robot import DT, OBSTACLE, Robot
 
 #: The last stretch of an approach to a ball that is measured (m, front of the body to its edge).
 APPROACH = 0.5

@@ -7,7 +7,7 @@ random worlds:
 
 - taught: a demonstrator drives the furnished room while the Perceptron (threshold units) or
   Widrow-Hoff (linear units) rule learns, at the paper's settings; and the tapping
-  demonstrator teaches Widrow-Hoff in 30 s rounds (`huntgather.tapping`); experience is the
+  demonstrator teaches Widrow-Hoff in 30 s rounds (`huntgather.teach.tapping`); experience is the
   simulator steps driven;
 - evolved: CMA-ES (the `cma` package) searches the ten weights of threshold units, each
   candidate scored by driving a few training worlds; experience is every step every candidate
@@ -33,20 +33,20 @@ import numpy as np
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM
 from huntgather.experiments.taught import evaluate, random_worlds
-from huntgather.network import Network
-from huntgather.plots.experience import plot_experience
-from huntgather.presets import INPUTS, load_controller
-from huntgather.robot import DT, load_robot
-from huntgather.tapping import (
+from huntgather.plots.experience_curves import plot_experience
+from huntgather.sim.network import Network
+from huntgather.sim.presets import INPUTS, load_controller
+from huntgather.sim.robot import DT, load_robot
+from huntgather.sim.world import load_world
+from huntgather.teach.lesson import teach
+from huntgather.teach.tapping import (
     LESSON_ETA,
     LESSON_HZ,
     LESSON_ROUNDS,
     TappingDemonstrator,
     taught_blank,
 )
-from huntgather.teachers import Demonstrator
-from huntgather.teaching import teach
-from huntgather.world import load_world
+from huntgather.teach.teachers import Demonstrator
 
 KEY = "experience"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
@@ -142,7 +142,7 @@ def evolve(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
 def reinforce(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
     """PPO with a linear actor; its deterministic policy's score at every checkpoint."""
     from huntgather.envs.vector import HuntGatherVectorEnv
-    from huntgather.rl import policy_network, train_ppo
+    from huntgather.experiments.rl import policy_network, train_ppo
 
     env = HuntGatherVectorEnv(
         s.ppo_envs,
@@ -167,7 +167,7 @@ def reinforce(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
 def rl_available() -> bool:
     """Whether stable-baselines3 (the rl extra) is installed."""
     try:
-        import huntgather.rl  # noqa: F401
+        import huntgather.experiments.rl  # noqa: F401
     except ImportError:
         return False
     return True

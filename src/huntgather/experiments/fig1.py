@@ -17,16 +17,16 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from huntgather.engine import REST_SPEED
-from huntgather.episode import Episode
 from huntgather.experiments.base import Progress, Section, fmt, jsonable, quiet, table, wrap_angle
-from huntgather.network import Network
-from huntgather.plots.network import plot_network
 from huntgather.plots.trajectory import plot_episodes, save
-from huntgather.presets import load_controller
-from huntgather.robot import Robot, load_robot
-from huntgather.runner import run_batch
-from huntgather.world import World, load_world
+from huntgather.plots.wiring import plot_network
+from huntgather.sim.episode import Episode
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import Robot, load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.simulator import REST_SPEED
+from huntgather.sim.world import World, load_world
 
 KEY = "fig1"
 TITLE = "Fig 1 — the four basic connection strategies"

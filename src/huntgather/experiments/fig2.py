@@ -13,15 +13,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from huntgather.episode import Episode
 from huntgather.experiments.base import Progress, Section, fmt, jsonable, quiet, table
-from huntgather.network import Network
-from huntgather.plots.network import plot_network
 from huntgather.plots.trajectory import plot_episodes, save
-from huntgather.presets import load_controller
-from huntgather.robot import Robot, load_robot
-from huntgather.runner import run_batch
-from huntgather.world import World, load_world
+from huntgather.plots.wiring import plot_network
+from huntgather.sim.episode import Episode
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import Robot, load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import World, load_world
 
 KEY = "fig2"
 TITLE = "Fig 2 — a robot that uses linear units"

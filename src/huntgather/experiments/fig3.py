@@ -3,8 +3,8 @@
 The paper shows four screen dumps of `paper-fig2` going wrong: (a, c) regions never explored
 so no target is found, (b) stopping too far from a target with an obstacle between, (d) a
 collision when a target lies close to an obstacle. Here random layouts are run in one batch,
-every episode is classified (huntgather.analysis), the first cases of each kind are drawn, and
-the report says how often each failure happens.
+every episode is classified (huntgather.experiments.analysis), the first cases of each kind
+are drawn, and the report says how often each failure happens.
 """
 
 from __future__ import annotations
@@ -15,15 +15,15 @@ from pathlib import Path
 
 import numpy as np
 
-from huntgather.analysis import FAILURES, classify
 from huntgather.config import DiscObstacle, TargetConfig
+from huntgather.evaluate.intervals import wilson_interval
+from huntgather.experiments.analysis import FAILURES, classify
 from huntgather.experiments.base import Progress, Section
-from huntgather.intervals import wilson_interval
 from huntgather.plots.trajectory import plot_episodes, save
-from huntgather.presets import load_controller
-from huntgather.robot import load_robot
-from huntgather.runner import run_batch
-from huntgather.world import World, load_world
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import World, load_world
 
 KEY = "fig3"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
@@ -177,7 +177,8 @@ def run(
             f"`{settings.controller}` ran for {settings.seconds:.0f} s in {settings.worlds} random "
             f"4 m × 4 m worlds of each family ({settings.obstacles} obstacles, {settings.targets} "
             f"targets; seeds {seeds[0]}–{seeds[-1]}). Every episode was classified automatically "
-            "(`huntgather.analysis.classify`); the figure shows the first case of each kind found. "
+            "(`huntgather.experiments.analysis.classify`); the figure shows the first case of each "
+            "kind found. "
             "An episode may show more than one failure.",
             "",
             *rows,

@@ -16,14 +16,14 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from huntgather.episode import Episode
 from huntgather.experiments.base import Progress, Section, fmt, jsonable, quiet, table
-from huntgather.plots.network import plot_network
 from huntgather.plots.trajectory import plot_episodes, save
-from huntgather.presets import load_controller
-from huntgather.robot import Robot, load_robot
-from huntgather.runner import run_batch
-from huntgather.world import load_world
+from huntgather.plots.wiring import plot_network
+from huntgather.sim.episode import Episode
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import Robot, load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import load_world
 
 KEY = "fig4"
 TITLE = "Fig 4 — using threshold units"

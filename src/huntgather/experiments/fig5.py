@@ -24,12 +24,12 @@ from huntgather.experiments.taught import (
     random_worlds,
 )
 from huntgather.files import shipped
-from huntgather.network import Network
-from huntgather.robot import load_robot
-from huntgather.runner import run_batch
-from huntgather.teachers import Demonstrator
-from huntgather.teaching import teach
-from huntgather.world import World, load_world
+from huntgather.sim.network import Network
+from huntgather.sim.robot import load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import World, load_world
+from huntgather.teach.lesson import teach
+from huntgather.teach.teachers import Demonstrator
 
 KEY = "fig5"
 #: Rough seconds it takes here, so that the slowest experiments are started first.

@@ -16,17 +16,17 @@ from pathlib import Path
 
 import numpy as np
 
-from huntgather.episode import Episode
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM
 from huntgather.experiments.taught import evaluate, learning_figure, panels, random_worlds
-from huntgather.network import Network
-from huntgather.presets import INPUTS
-from huntgather.robot import DT, load_robot
-from huntgather.runner import run_batch
-from huntgather.teachers import Demonstrator
-from huntgather.teaching import TeachingSession, teach, with_start
-from huntgather.world import load_world
+from huntgather.sim.episode import Episode
+from huntgather.sim.network import Network
+from huntgather.sim.presets import INPUTS
+from huntgather.sim.robot import DT, load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import load_world
+from huntgather.teach.lesson import TeachingSession, teach, with_start
+from huntgather.teach.teachers import Demonstrator
 
 KEY = "fig6"
 #: Rough seconds it takes here, so that the slowest experiments are started first.

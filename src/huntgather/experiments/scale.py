@@ -13,26 +13,26 @@ from pathlib import Path
 
 import numpy as np
 
-from huntgather.analysis import FAILURES, classify
+from huntgather.evaluate.intervals import confidence_interval, wilson_interval
 from huntgather.experiments import fig3
+from huntgather.experiments.analysis import FAILURES, classify
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM, room
 from huntgather.experiments.taught import random_worlds
-from huntgather.intervals import confidence_interval, wilson_interval
-from huntgather.network import Network
-from huntgather.presets import INPUTS, load_controller, preset_names
-from huntgather.robot import load_robot
-from huntgather.runner import run_batch
-from huntgather.tapping import (
+from huntgather.sim.network import Network
+from huntgather.sim.presets import INPUTS, load_controller, preset_names
+from huntgather.sim.robot import load_robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import load_world
+from huntgather.teach.lesson import teach
+from huntgather.teach.tapping import (
     LESSON_ETA,
     LESSON_HZ,
     LESSON_ROUNDS,
     TappingDemonstrator,
     taught_blank,
 )
-from huntgather.teachers import Demonstrator
-from huntgather.teaching import teach
-from huntgather.world import load_world
+from huntgather.teach.teachers import Demonstrator
 
 KEY = "scale"
 #: Rough seconds it takes here, so that the slowest experiments are started first.

@@ -19,14 +19,14 @@ from sklearn.neural_network import MLPClassifier
 from huntgather.envs.vector import HuntGatherVectorEnv
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM
+from huntgather.experiments.separability import separate_units
 from huntgather.experiments.taught import evaluate, random_worlds
-from huntgather.network import Network
-from huntgather.presets import INPUTS
-from huntgather.robot import DT, load_robot
-from huntgather.separability import separate_units
-from huntgather.teachers import Demonstrator
-from huntgather.teaching import teach
-from huntgather.world import load_world
+from huntgather.sim.network import Network
+from huntgather.sim.presets import INPUTS
+from huntgather.sim.robot import DT, load_robot
+from huntgather.sim.world import load_world
+from huntgather.teach.lesson import teach
+from huntgather.teach.teachers import Demonstrator
 
 KEY = "separable"
 #: Rough seconds it takes here, so that the slowest experiments are started first.

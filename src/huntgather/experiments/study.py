@@ -17,10 +17,12 @@ import numpy as np
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM
 from huntgather.experiments.taught import curve_figure, evaluate, random_worlds
-from huntgather.network import Network
-from huntgather.presets import INPUTS, load_controller
-from huntgather.robot import load_robot
-from huntgather.tapping import (
+from huntgather.sim.network import Network
+from huntgather.sim.presets import INPUTS, load_controller
+from huntgather.sim.robot import load_robot
+from huntgather.sim.world import load_world
+from huntgather.teach.lesson import teach
+from huntgather.teach.tapping import (
     INTENT_BIAS,
     INTENT_WEIGHTS,
     LESSON_ETA,
@@ -30,9 +32,7 @@ from huntgather.tapping import (
     default_intent,
     taught_blank,
 )
-from huntgather.teachers import Demonstrator
-from huntgather.teaching import teach
-from huntgather.world import load_world
+from huntgather.teach.teachers import Demonstrator
 
 KEY = "study"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
@@ -266,8 +266,8 @@ def _report(
         "mean": mean_tapped,
     }
     tapping_text = (
-        f"**Taught by the tapping demonstrator** (`huntgather.tapping`): {len(tapped)} lessons "
-        f"in the furnished room, seeds {min(s.tapping_seeds)}–{max(s.tapping_seeds)}, each "
+        f"**Taught by the tapping demonstrator** (`huntgather.teach.tapping`): {len(tapped)} "
+        f"lessons in the furnished room, seeds {min(s.tapping_seeds)}–{max(s.tapping_seeds)}, each "
         f"{s.samples} pairs at {s.tapping_hz:g} Hz ({s.samples / s.tapping_hz / 60:.0f} minutes) "
         f"in rounds of {s.tapping_rounds:g} s (the robot put down elsewhere and the balls "
         f"scattered again), one Widrow-Hoff pass at η = {s.tapping_eta:g} from small random "

@@ -9,16 +9,16 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from huntgather.episode import Episode
-from huntgather.learning_loop import input_names
-from huntgather.network import Network
 from huntgather.plots.demonstration import draw_demonstration
 from huntgather.plots.teaching import plot_error_trace, plot_weight_history
 from huntgather.plots.trajectory import draw_episode, save
-from huntgather.robot import Robot
-from huntgather.runner import run_batch
-from huntgather.teaching import TeachingSession
-from huntgather.world import World, load_world
+from huntgather.sim.episode import Episode
+from huntgather.sim.network import Network
+from huntgather.sim.robot import Robot
+from huntgather.sim.runner import run_batch
+from huntgather.sim.world import World, load_world
+from huntgather.teach.lesson import TeachingSession
+from huntgather.teach.online import input_names
 
 
 def random_worlds(obstacles: int, targets: int) -> World:

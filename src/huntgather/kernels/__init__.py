@@ -2,6 +2,8 @@
 
 - `layout`: the small tables and named tuples of arrays the kernels read and write.
 - `jit`: how kernels are compiled.
+- `threads`: how many threads a batch runs on, and the pool of them.
+- `learning`: online learning for many networks at once.
 - `motion`: where moving discs are at a time.
 - `kinematics`: motors and exact arcs.
 - `sectors`: what one sensor's wedge sees of one disc, segment or arena box.
@@ -26,49 +28,14 @@ from __future__ import annotations
 
 import hashlib
 import itertools
-import os
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import numba
 
-_threads = int(numba.config.NUMBA_NUM_THREADS)
-_pool: ThreadPoolExecutor | None = None
-_pool_key = (0, 0)
+from huntgather.kernels.threads import set_threads, threads
 
-
-def set_threads(n: int | None = None) -> int:
-    """Run batches on n threads (None: as many as numba's NUMBA_NUM_THREADS, by default the
-    number of CPUs). Returns the number now in use."""
-    global _threads
-    _threads = max(1, int(numba.config.NUMBA_NUM_THREADS if n is None else n))
-    return _threads
-
-
-def threads() -> int:
-    """How many threads batches run on."""
-    return _threads
-
-
-def chunks(n: int) -> list[tuple[int, int]]:
-    """Split robots 0 .. n - 1 into contiguous ranges for the threads (a few per thread, so
-    that robots whose episodes end early do not leave a thread idle)."""
-    parts = max(1, 1 if _threads == 1 else min(n, 4 * _threads))
-    edges = [round(i * n / parts) for i in range(parts + 1)]
-    return [(a, b) for a, b in itertools.pairwise(edges) if b > a] or [(0, 0)]
-
-
-def pool() -> ThreadPoolExecutor:
-    """The worker threads: made on first use, and again when the thread count changes or in a
-    forked child process (which inherits the pool but not its threads)."""
-    global _pool, _pool_key
-    key = (_threads, os.getpid())
-    if _pool is None or _pool_key != key:
-        if _pool is not None and _pool_key[1] == key[1]:
-            _pool.shutdown(wait=False)
-        _pool, _pool_key = ThreadPoolExecutor(_threads, thread_name_prefix="huntgather"), key
-    return _pool
+__all__ = ["compiled_on_disk", "on_disk", "set_threads", "threads"]
 
 
 def _drop_stale_cache() -> None:

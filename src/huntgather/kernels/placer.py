@@ -14,9 +14,9 @@ import math
 
 import numpy as np
 
-from huntgather.kernels import chunks, pool
 from huntgather.kernels.jit import helper, loop
 from huntgather.kernels.pcg import next_double
+from huntgather.kernels.threads import chunks, pool
 
 #: Relative band around a squared limit inside which distances are taken with hypot.
 TIE = 1e-9

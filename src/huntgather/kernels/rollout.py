@@ -19,7 +19,6 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.kernels import chunks, pool
 from huntgather.kernels.constants import (
     BODY_CLEARANCE,
     COS,
@@ -51,6 +50,7 @@ from huntgather.kernels.nearby import (
 )
 from huntgather.kernels.sensing import group_leads, reading_terms, sense_robot, world_row
 from huntgather.kernels.step import cover_start, move, settle
+from huntgather.kernels.threads import chunks, pool
 
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]

@@ -2,7 +2,7 @@
 
 Key names are pygame's ``pygame.key.name()`` strings ("up", "w", "space", "left shift",
 "f1", ...); nothing here imports pygame, so the table can be tested without a display. Drive
-keys map to teacher commands (:data:`huntgather.commands.COMMANDS`); mode keys and joystick
+keys map to teacher commands (:data:`huntgather.teach.commands.COMMANDS`); mode keys and joystick
 buttons map to window actions (:data:`ACTIONS`). A bindings file overrides the defaults::
 
     drive: {i: forward, k: reverse, w: null}   # null unbinds a default key
@@ -18,8 +18,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from huntgather.commands import COMMANDS
 from huntgather.config import ConfigError, read_yaml
+from huntgather.teach.commands import COMMANDS
 
 __all__ = [
     "ACTIONS",

@@ -12,7 +12,6 @@ import numpy as np
 import pygame
 from numpy.typing import NDArray
 
-from huntgather.learning_loop import input_names
 from huntgather.live.palette import (
     ARENA_WIDTH,
     FLOOR,
@@ -28,6 +27,7 @@ from huntgather.live.palette import (
     WATCH_COLOUR,
     Colour,
 )
+from huntgather.teach.online import input_names
 
 #: Glyphs pygame's default font lacks, spelled out.
 _SPELLED = str.maketrans({"↑": "Up", "↓": "Down", "←": "Left", "→": "Right"})

@@ -40,8 +40,8 @@ from huntgather.live.palette import (
     WALL_COLOUR,
 )
 from huntgather.live.panel import PanelDrawing
-from huntgather.robot import OBSTACLE, Robot
-from huntgather.world import World
+from huntgather.sim.robot import OBSTACLE, Robot
+from huntgather.sim.world import World
 
 
 def rgb_array(surface: pygame.Surface) -> NDArray[np.uint8]:

@@ -2,8 +2,8 @@
 
 `RobotSession` offers what the window and the renderer read from a `LiveSession`, but moves a
 robot through the bridge: every control tick (``rate_hz`` a second, on the robot's clock) is
-exactly a tick of `huntgather.bridge.teach.teach_loop` (`teach_tick`), with the command taken
-from the keys held. There is no map: `world` and `sim` are None, and the renderer draws a
+exactly a tick of `huntgather.bridge.teaching_loop.teach_loop` (`teach_tick`), with the command
+taken from the keys held. There is no map: `world` and `sim` are None, and the renderer draws a
 robot-centred view of the readings instead.
 
 Modes, as in the simulator's live session:
@@ -24,11 +24,11 @@ from numpy.typing import NDArray
 
 from huntgather.bridge.io import RobotIO
 from huntgather.bridge.protocol import SensorFrame
-from huntgather.bridge.teach import teach_tick
-from huntgather.learning_loop import Learning
-from huntgather.network import Network
-from huntgather.presets import load_controller as _load_network
-from huntgather.robot import Robot
+from huntgather.bridge.teaching_loop import teach_tick
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller as _load_network
+from huntgather.sim.robot import Robot
+from huntgather.teach.online import Learning
 
 from .session import MAX_CATCH_UP, TAKEOVER_TAG, ModeSwitch
 

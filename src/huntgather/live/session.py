@@ -25,14 +25,14 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.commands import targets_for
 from huntgather.config import dump_controller_config
-from huntgather.learning_loop import Learning
-from huntgather.network import Network
-from huntgather.presets import load_controller as _load_network
-from huntgather.robot import DT, Robot
-from huntgather.teaching import Lesson
-from huntgather.world import World
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller as _load_network
+from huntgather.sim.robot import DT, Robot
+from huntgather.sim.world import World
+from huntgather.teach.commands import targets_for
+from huntgather.teach.lesson import Lesson
+from huntgather.teach.online import Learning
 
 __all__ = [
     "ERROR_WINDOW",

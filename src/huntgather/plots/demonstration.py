@@ -17,8 +17,6 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from huntgather.episode import Episode
-from huntgather.learning_loop import input_names
 from huntgather.plots.teaching import (
     COMMAND_COLOURS,
     ERROR_CMAP,
@@ -27,8 +25,10 @@ from huntgather.plots.teaching import (
     plot_error_trace,
     plot_weight_history,
 )
-from huntgather.robot import Robot
-from huntgather.teaching import TeachingSession
+from huntgather.sim.episode import Episode
+from huntgather.sim.robot import Robot
+from huntgather.teach.lesson import TeachingSession
+from huntgather.teach.online import input_names
 
 
 def draw_demonstration(
@@ -110,7 +110,7 @@ def draw_demonstration(
 
 
 def _demonstration_caption(session: TeachingSession) -> str:
-    from huntgather.teaching import session_seconds
+    from huntgather.teach.lesson import session_seconds
 
     gathers = sum(e.kind == "gather" for e in session.events)
     hits = sum(e.kind == "collision" for e in session.events)

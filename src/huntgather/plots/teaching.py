@@ -18,7 +18,7 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
-from huntgather.teaching import TeachingSession
+from huntgather.teach.lesson import TeachingSession
 
 #: magma, reversed (dark = large error) and cut short of white so small errors stay visible.
 ERROR_CMAP = ListedColormap(colormaps["magma_r"](np.linspace(0.22, 1.0, 256)), name="error")

@@ -19,9 +19,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon, Rectangle, Wedge
 
 from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
-from huntgather.episode import Episode
-from huntgather.robot import DT, OBSTACLE, Robot
-from huntgather.world import World
+from huntgather.sim.episode import Episode
+from huntgather.sim.robot import DT, OBSTACLE, Robot
+from huntgather.sim.world import World
 
 OBSTACLE_COLOUR = "#4a4a4a"
 TARGET_COLOUR = "#f28e1c"

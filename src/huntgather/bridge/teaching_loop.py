@@ -1,0 +1,129 @@
+"""Teaching through the bridge: the same online learning, on any RobotIO (simulator or robot).
+
+A command source (a person's keys or joystick, or a script) is asked for a command at every
+control tick; the robot is driven by that command's unit targets through the network's fixed
+motor matrix while the network learns, exactly as in the simulator's `Lesson`. With no command
+the network drives and nothing is learned (watching). On a real robot the pose is unknown, so
+samples carry (0, 0, 0) and the recording's notes say so.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from huntgather.bridge.io import RobotIO
+from huntgather.sim.network import Network
+from huntgather.sim.robot import Robot
+from huntgather.teach.commands import targets_for
+from huntgather.teach.online import Learning
+
+#: A command source: given the readings and the robot's time, the command to teach, or None.
+CommandSource = Callable[[np.ndarray, float], str | None]
+_EPS = 1e-9
+
+
+def teach_tick(
+    io: RobotIO,
+    learning: Learning,
+    x: np.ndarray,
+    previous: np.ndarray,
+    command: str | None,
+    t: float,
+    tag: str = "robot",
+) -> np.ndarray:
+    """One control tick on a new frame: drive by the command and learn, or let the network drive.
+
+    Args:
+        io: the robot; its motors get ``network.motors @ out``.
+        learning: the learning (its network's shape, command table and samples).
+        x: the frame's readings in the network's input order.
+        previous: the unit outputs of the last tick (the recurrent inputs).
+        command: the command to teach, or None: the network drives and nothing is learned.
+        t: the sample's time, seconds.
+        tag: the sample's tag in the recording.
+
+    Returns:
+        The unit outputs driven this tick (the targets of the command, or the network's).
+    """
+    network = learning.template
+    inputs = np.concatenate([x, previous]) if network.recurrent else x
+    if command is None:
+        out = learning.unit_outputs(inputs)
+    else:
+        out = targets_for(learning.table, command)
+        pose = np.asarray(io.pose, dtype=float) if hasattr(io, "pose") else np.zeros(3)
+        learning.learn(t, pose, inputs, command, out, tag=tag)
+    left, right = network.motors @ out
+    io.write_motors(float(left), float(right))
+    return out
+
+
+def teach_loop(
+    io: RobotIO,
+    robot: Robot,
+    network: Network,
+    rule: str,
+    eta: float,
+    commands: CommandSource,
+    seconds: float,
+    rate_hz: float = 8.0,
+    init: str = "network",
+    record: str | os.PathLike[str] | None = None,
+    seed: int = 0,
+) -> tuple[Learning, dict[str, Any]]:
+    """Teach a network on a robot for `seconds` of the robot's clock, one sample per tick.
+
+    Args:
+        io: the robot (or `SimulatedIO`); its frames' readings are in `robot`'s sensor order.
+        robot: the robot's description (sensor names, the command table).
+        network: the network to teach (and, with init="network", its starting weights).
+        rule, eta: the learning rule and rate, as in `huntgather.teach.lesson.teach`.
+        commands: the command source, asked once per tick.
+        seconds: how long to teach.
+        rate_hz: learning ticks per second (the paper's robot: about 8).
+        init: "network", "zero" or "random" initial weights.
+        record: a recording file written as the session happens.
+        seed: seeds random initial weights.
+
+    Returns:
+        The learning (its `network`, samples and weights history) and counters.
+    """
+    if not seconds > 0 or not rate_hz > 0:
+        raise ValueError("seconds and rate_hz must be > 0")
+    has_pose = hasattr(io, "pose")
+    learning = Learning(
+        robot,
+        network,
+        rule,
+        eta,
+        init,
+        np.random.default_rng(seed),
+        record,
+        seed=seed,
+        notes={"driver": "bridge", "pose": "simulated" if has_pose else "unknown (zeros)"},
+    )
+    counters = {"ticks": 0, "samples": 0, "watched": 0, "stale": 0}
+    previous = np.zeros(network.n_units)
+    period, start, last, n = 1.0 / rate_hz, io.clock(), None, 0
+    try:
+        while start + n * period < start + seconds - _EPS:
+            io.wait_until(start + n * period)
+            n += 1
+            counters["ticks"] += 1
+            frame = io.read_frame()
+            if frame is None or frame is last:
+                counters["stale"] += 1
+                continue
+            last = frame
+            x = np.asarray(frame.readings, dtype=float)[learning.index]
+            command = commands(x, io.clock() - start)
+            previous = teach_tick(io, learning, x, previous, command, io.clock() - start)
+            counters["watched" if command is None else "samples"] += 1
+        io.wait_until(start + seconds)
+    finally:
+        learning.close()
+    return learning, counters

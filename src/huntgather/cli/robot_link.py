@@ -1,0 +1,181 @@
+"""``huntgather robot``: drive or teach a real robot through the bridge."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from huntgather.cli.common import (
+    BindingsOption,
+    EtaOption,
+    NoRecordOption,
+    RecordOption,
+    RobotOption,
+    RuleOption,
+    _console,
+    _fail,
+    app,
+    teaching_options,
+)
+from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import Robot, load_robot
+from huntgather.teach.rules import RULES
+
+
+@app.command("robot")
+def robot_command(
+    port: Annotated[
+        str | None,
+        typer.Option("--port", help="Serial port of the robot board, e.g. /dev/ttyUSB0."),
+    ] = None,
+    udp: Annotated[
+        str | None, typer.Option("--udp", help="HOST:PORT of a robot board on UDP.")
+    ] = None,
+    controller: Annotated[
+        str, typer.Option("--controller", help="Preset name or controller file (YAML).")
+    ] = "paper-fig2",
+    robot: RobotOption = None,
+    seconds: Annotated[float, typer.Option("--seconds", help="Seconds to drive.")] = 60.0,
+    rate_hz: Annotated[float, typer.Option("--rate-hz", help="Control ticks per second.")] = 8.0,
+    baud: Annotated[int, typer.Option("--baud", help="Serial baud rate.")] = 115200,
+    local_port: Annotated[
+        int, typer.Option("--local-port", help="Local UDP port to listen on; 0: any.")
+    ] = 0,
+    teach: Annotated[
+        bool,
+        typer.Option(
+            "--teach", help="Open the live window and teach the robot with keys or a joystick."
+        ),
+    ] = False,
+    rule: RuleOption = "widrow-hoff",
+    eta: EtaOption = None,
+    bindings: BindingsOption = None,
+    record: RecordOption = None,
+    no_record: NoRecordOption = False,
+    mode: Annotated[
+        str,
+        typer.Option(
+            "--mode", help="With --teach: start in teach (you drive) or watch (it drives)."
+        ),
+    ] = "teach",
+) -> None:
+    """Drive a real robot with a network over the line protocol (docs/protocol.md).
+
+    With --teach, open the live window over the link and teach the robot as `drive` teaches the
+    simulated one (the controller's weights are the start; --seconds does not apply).
+    """
+    from huntgather.bridge import drive_loop
+
+    if (port is None) == (udp is None):
+        raise ValueError("give exactly one of --port DEV and --udp HOST:PORT")
+    if not seconds > 0:
+        raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
+    if not (math.isfinite(rate_hz) and rate_hz > 0):
+        raise ValueError(f"--rate-hz: expected a number > 0, got {rate_hz:g}")
+    r, net = load_robot(robot), load_controller(controller)
+    unknown = [n for n in net.inputs if n not in r.names]
+    if unknown:
+        raise ValueError(f"controller input {unknown[0]!r} is not a sensor of this robot")
+    if teach:
+        _teach_robot(
+            r,
+            net,
+            port,
+            udp,
+            baud,
+            local_port,
+            rate_hz,
+            rule,
+            eta,
+            bindings,
+            record,
+            no_record,
+            mode,
+        )
+        return
+    link, where = _open_link(r.names, port, udp, baud, local_port)
+    try:
+        counters = drive_loop(link, net, seconds, rate_hz=rate_hz)
+    finally:
+        link.close()
+    stats = link.stats()
+    console = _console()
+    console.print(
+        f"{net.name or controller} on {where}: {counters['ticks']} ticks, "
+        f"{counters['frames']} frames used, {counters['commands']} motor commands, "
+        f"{counters['stale']} ticks without a new frame"
+    )
+    rejected = ", ".join(f"{k} {v}" for k, v in stats["rejected"].items()) or "none"
+    console.print(f"frames accepted {stats['accepted']}, rejected: {rejected}")
+    for event in stats["events"]:
+        console.print(event)
+
+
+def _open_link(names, port: str | None, udp: str | None, baud: int, local_port: int):
+    """The link to the robot board and where it is, e.g. ("serial /dev/ttyUSB0")."""
+    from huntgather.bridge import SerialLink, UdpLink, parse_udp_address
+
+    if udp is not None:
+        host, udp_port = parse_udp_address(udp)
+        return UdpLink(host, udp_port, local_port=local_port, names=names), f"udp {udp}"
+    return SerialLink(port, baud=baud, names=names), f"serial {port}"
+
+
+def _teach_robot(
+    r: Robot,
+    net: Network,
+    port: str | None,
+    udp: str | None,
+    baud: int,
+    local_port: int,
+    rate_hz: float,
+    rule: str,
+    eta: float | None,
+    bindings: Path | None,
+    record: Path | None,
+    no_record: bool,
+    mode: str,
+) -> None:
+    """`robot --teach`: the live window over the link, with a RobotSession."""
+    from huntgather.live.render import Renderer
+    from huntgather.live.robot_session import RobotSession
+    from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
+
+    rule, mode, eta, record, keys = teaching_options(rule, mode, eta, record, no_record, bindings)
+    if RULES[rule][0] != net.units:
+        raise ValueError(
+            f"--rule {rule} trains {RULES[rule][0]} units; the controller has {net.units}"
+        )
+    try:
+        open_window(Renderer.DEFAULT_SIZE, title="huntgather robot")
+    except NoDisplay as exc:
+        _fail(str(exc))
+    try:
+        link, where = _open_link(r.names, port, udp, baud, local_port)
+    except BaseException:
+        pygame_quit()
+        raise
+    try:
+        try:
+            if record is not None:
+                record.parent.mkdir(parents=True, exist_ok=True)
+            session = RobotSession(
+                link, r, net, rule, eta, rate_hz=rate_hz, record=record, mode=mode
+            )
+        except BaseException:
+            pygame_quit()
+            raise
+        stats = run_window(session, keys, renderer=Renderer(None, r))
+    finally:
+        link.close()
+    console = _console()
+    console.print(
+        f"taught on {where}: {stats['sim_seconds']:.1f} s of control ticks in "
+        f"{stats['wall_seconds']:.1f} s ({stats['fps']:.0f} frames/s); {session.samples} samples"
+    )
+    if session.recording is not None:
+        console.print(f"recording: {session.recording}")

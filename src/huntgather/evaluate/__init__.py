@@ -1,0 +1,1 @@
+"""Evaluation at scale: many worlds, sweeps, confidence intervals, benchmarks and warm-up."""

@@ -1,0 +1,232 @@
+"""Parameter sweeps: controller × obstacle density × sensor range × seed, run in parallel.
+
+Every grid cell is a pure function of its parameters and its seed (``huntgather.run`` on the
+random arena with that many obstacles, the robot with every sensor's range set, that seed), so
+the cells can run anywhere: in this process, in local processes through joblib's loky backend,
+or on a Dask cluster. Seeds of one (controller, density, range) go together through
+``run_batch`` in chunks; the result is the same whichever way, and in grid order.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from huntgather.evaluate.evaluation import (
+    MetricSummary,
+    chunks,
+    interval_record,
+    random_world,
+    run_seeds,
+    summarise,
+    with_threads,
+    worker_threads,
+    write_json,
+)
+from huntgather.sim.network import Network
+from huntgather.sim.robot import Robot
+from huntgather.version import __version__
+
+#: Version of the sweep JSON layout; bump when a field changes meaning.
+SWEEP_SCHEMA_VERSION = 2
+
+
+def with_sensor_range(robot: Robot, sensor_range: float | None) -> Robot:
+    """robot with every sensor's range set to sensor_range (metres); None keeps it as it is."""
+    if sensor_range is None:
+        return robot
+    if not (math.isfinite(sensor_range) and sensor_range > 0):
+        raise ValueError(f"a sensor range must be a finite number > 0, got {sensor_range!r}")
+    sensors = [s.model_copy(update={"range": float(sensor_range)}) for s in robot.config.sensors]
+    return Robot(robot.config.model_copy(update={"sensors": sensors}))
+
+
+@dataclass(frozen=True)
+class Task:
+    """The seeds of one (controller, density, range): what one worker runs in one go."""
+
+    controller: str
+    network: Network
+    robot: Robot
+    density: int
+    sensor_range: float | None
+    targets: int
+    seconds: float
+    seeds: tuple[int, ...]
+
+
+def run_task(task: Task) -> list[dict[str, Any]]:
+    """One row per seed of task (module-level, so that workers can unpickle it)."""
+    world = random_world(task.density, task.targets)
+    robot = with_sensor_range(task.robot, task.sensor_range)
+    rows = run_seeds(world, robot, task.network, task.seconds, task.seeds)
+    cell = {"controller": task.controller, "density": task.density, "range": task.sensor_range}
+    return [cell | row for row in rows]
+
+
+def _serial(tasks: Sequence[Task], done: Callable[[int], None]) -> list[list[dict[str, Any]]]:
+    out = []
+    for task in tasks:
+        out.append(run_task(task))
+        done(len(task.seeds))
+    return out
+
+
+def _joblib(tasks: Sequence[Task], jobs: int, done: Callable[[int], None]) -> list[list]:
+    from joblib import Parallel, delayed
+
+    pool = Parallel(n_jobs=jobs, backend="loky", return_as="generator")
+    threads = worker_threads(jobs)
+    out = []
+    calls = (delayed(with_threads)(threads, run_task, t) for t in tasks)
+    for task, rows in zip(tasks, pool(calls), strict=True):
+        out.append(rows)
+        done(len(task.seeds))
+    return out
+
+
+def _dask(tasks: Sequence[Task], scheduler: str, done: Callable[[int], None]) -> list[list]:
+    from distributed import Client, as_completed
+
+    with Client(scheduler, timeout="10s") as client:
+        futures = client.map(run_task, tasks, pure=False)
+        size = {f.key: len(t.seeds) for f, t in zip(futures, tasks, strict=True)}
+        for future in as_completed(futures):
+            done(size[future.key])
+        return client.gather(futures)
+
+
+@dataclass
+class Sweep:
+    """Rows of every grid cell, in grid order, and a summary per (controller, density, range)."""
+
+    settings: dict[str, Any]
+    rows: list[dict[str, Any]]
+    summaries: list[dict[str, Any]]
+
+    def summary(self, controller: str, density: int, sensor_range: float | None) -> dict:
+        """The summary of one (controller, density, range)."""
+        for s in self.summaries:
+            if (s["controller"], s["density"], s["range"]) == (controller, density, sensor_range):
+                return s
+        raise KeyError((controller, density, sensor_range))
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready record: schema and package versions, settings, summaries, rows."""
+        summaries = [
+            s | {"metrics": {k: asdict(v) for k, v in s["metrics"].items()}} for s in self.summaries
+        ]
+        return {
+            "schema_version": SWEEP_SCHEMA_VERSION,
+            "huntgather_version": __version__,
+            "seed": self.settings["seed"],
+            "settings": self.settings,
+            "interval": interval_record(self.settings["level"]),
+            "summaries": summaries,
+            "cells": self.rows,
+        }
+
+    def save_json(self, path: str | os.PathLike[str]) -> Path:
+        """Write ``to_dict()`` atomically."""
+        return write_json(path, self.to_dict())
+
+
+def _summaries(rows: Sequence[dict[str, Any]], level: float) -> list[dict[str, Any]]:
+    groups: dict[tuple, list[dict[str, Any]]] = {}
+    for row in rows:
+        groups.setdefault((row["controller"], row["density"], row["range"]), []).append(row)
+    out = []
+    for (controller, density, sensor_range), group in groups.items():
+        metrics: dict[str, MetricSummary] = summarise(group, level)
+        out.append(
+            {
+                "controller": controller,
+                "density": density,
+                "range": sensor_range,
+                "worlds": len(group),
+                "unplaced": sum(not r["placed"] for r in group),
+                "metrics": metrics,
+            }
+        )
+    return out
+
+
+def run_sweep(
+    controllers: Mapping[str, Network],
+    robot: Robot,
+    densities: Sequence[int],
+    ranges: Sequence[float | None],
+    seeds: Sequence[int],
+    seconds: float,
+    targets: int = 4,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    chunk: int = 64,
+    level: float = 0.95,
+    progress: Callable[[int], None] | None = None,
+) -> Sweep:
+    """Run the grid controllers × densities × ranges × seeds and summarise each cell group.
+
+    Args:
+        controllers: networks by the label rows carry.
+        robot: the robot; each range in ranges replaces all its sensors' ranges (None: keep).
+        densities: random obstacles per arena.
+        ranges: sensor ranges in metres, or None for the robot's own.
+        seeds: the seeds every (controller, density, range) runs.
+        seconds: simulated seconds per run.
+        targets: random targets per arena.
+        jobs: local processes (joblib, loky backend) when no scheduler is given; 1 runs here.
+        scheduler: address of a Dask scheduler (e.g. tcp://127.0.0.1:8786) to run the tasks on.
+        chunk: most seeds in one task.
+        level: confidence level of the summaries' intervals.
+        progress: called with the number of cells finished so far.
+    """
+    if not (controllers and densities and ranges and seeds):
+        raise ValueError("a sweep needs at least one controller, density, range and seed")
+    if jobs < 1 or chunk < 1 or targets < 0 or any(d < 0 for d in densities):
+        raise ValueError("expected jobs, chunk >= 1 and densities, targets >= 0")
+    if not (math.isfinite(seconds) and seconds > 0):
+        raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
+    for r in ranges:
+        with_sensor_range(robot, r)
+    tasks = [
+        Task(label, net, robot, int(d), r, targets, float(seconds), tuple(part))
+        for label, net in controllers.items()
+        for d in densities
+        for r in ranges
+        for part in chunks([int(s) for s in seeds], chunk)
+    ]
+    finished = 0
+
+    def done(n: int) -> None:
+        nonlocal finished
+        finished += n
+        if progress is not None:
+            progress(finished)
+
+    if scheduler is not None:
+        results, backend = _dask(tasks, scheduler, done), "dask"
+    elif jobs > 1:
+        results, backend = _joblib(tasks, jobs, done), "loky"
+    else:
+        results, backend = _serial(tasks, done), "serial"
+    rows = [row for part in results for row in part]
+    settings = {
+        "controllers": {k: v.name for k, v in controllers.items()},
+        "densities": [int(d) for d in densities],
+        "ranges": list(ranges),
+        "seeds": [int(s) for s in seeds],
+        "seed": int(seeds[0]),
+        "seconds": float(seconds),
+        "targets": targets,
+        "robot": robot.config.model_dump(mode="json"),
+        "backend": backend,
+        "jobs": jobs,
+        "chunk": chunk,
+        "level": level,
+    }
+    return Sweep(settings, rows, _summaries(rows, level))

@@ -1,0 +1,127 @@
+"""Reinforcement learning of the same single layer with PPO (stable-baselines3, CPU).
+
+PPO's policy here has no hidden layer: the logits of two Bernoulli units are a linear map of the
+four readings, so its deterministic policy (a unit fires when its logit is above 0) is exactly a
+pair of threshold units, a `Network` that the engine runs like any taught or evolved one. The
+environments are the batched vector environment, seen by stable-baselines3 through a small
+adapter; episodes all last the time limit (a world whose targets are all gathered stands still
+until then). Needs ``pip install 'huntgather[rl]'``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+try:
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import VecEnv
+except ImportError as exc:  # pragma: no cover - depends on the install
+    raise ImportError("PPO needs stable-baselines3: pip install 'huntgather[rl]'") from exc
+
+from huntgather.envs.vector import HuntGatherVectorEnv
+from huntgather.sim.network import Network
+from huntgather.sim.presets import INPUTS
+
+
+class BatchVecEnv(VecEnv):
+    """stable-baselines3's view of a HuntGatherVectorEnv: one batched engine for every env."""
+
+    def __init__(self, env: HuntGatherVectorEnv, seed: int) -> None:
+        self.env, self._seed, self._episode = env, seed, 0
+        super().__init__(env.num_envs, env.single_observation_space, env.single_action_space)
+
+    def reset(self) -> np.ndarray:
+        seeds = [self._seed + self._episode * self.num_envs + i for i in range(self.num_envs)]
+        self._episode += 1
+        obs, _ = self.env.reset(seed=seeds)
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self):
+        obs, rewards, terminated, truncated, _ = self.env.step(self._actions)
+        done = bool(np.all(terminated | truncated))
+        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        if done:
+            for i in range(self.num_envs):
+                infos[i] = {"terminal_observation": obs[i], "TimeLimit.truncated": True}
+            obs = self.reset()
+        return obs, rewards.astype(np.float32), np.full(self.num_envs, done), infos
+
+    def close(self) -> None:
+        return None
+
+    def get_attr(self, attr_name: str, indices=None) -> list:
+        return [getattr(self.env.template, attr_name)] * self.num_envs
+
+    def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        setattr(self.env.template, attr_name, value)
+
+    def env_method(self, method_name: str, *args, indices=None, **kwargs) -> list:
+        return [getattr(self.env.template, method_name)(*args, **kwargs)] * self.num_envs
+
+    def env_is_wrapped(self, wrapper_class, indices=None) -> list[bool]:
+        return [False] * self.num_envs
+
+    def seed(self, seed: int | None = None) -> list:
+        self._seed = 0 if seed is None else int(seed)
+        return [self._seed] * self.num_envs
+
+
+def policy_network(model: PPO, units: str = "threshold") -> Network:
+    """The deterministic policy of a linear PPO actor as two threshold units."""
+    layer = model.policy.action_net
+    w = layer.weight.detach().cpu().numpy().astype(float)
+    b = layer.bias.detach().cpu().numpy().astype(float)
+    return Network(units, INPUTS, w, b, name="ppo")
+
+
+class _Checkpoints(BaseCallback):
+    def __init__(self, every: int, on_checkpoint: Callable[[int], None]) -> None:
+        super().__init__()
+        self.every, self.on_checkpoint, self.next = every, on_checkpoint, every
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps >= self.next:
+            self.next += self.every
+            self.on_checkpoint(self.num_timesteps)
+        return True
+
+
+def train_ppo(
+    env: HuntGatherVectorEnv,
+    timesteps: int,
+    seed: int,
+    checkpoint_every: int,
+    on_checkpoint: Callable[[PPO, int], None],
+    threads: int = 1,
+) -> PPO:
+    """Train a linear-actor PPO for `timesteps` environment steps, calling back at checkpoints.
+
+    torch runs on `threads` threads (this process-wide setting is left so): the networks are tiny,
+    and more threads only spin against the simulator and the other experiments.
+    """
+    torch.set_num_threads(threads)
+    vec = BatchVecEnv(env, seed=seed * 1_000_003)
+    model = PPO(
+        "MlpPolicy",
+        vec,
+        n_steps=max(16, 2048 // env.num_envs),
+        batch_size=256,
+        learning_rate=3e-3,
+        ent_coef=0.01,
+        policy_kwargs={"net_arch": {"pi": [], "vf": [32, 32]}},
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )
+    model.learn(
+        timesteps, callback=_Checkpoints(checkpoint_every, lambda n: on_checkpoint(model, n))
+    )
+    return model

@@ -1,0 +1,41 @@
+"""Online learning for many independent single-layer networks at once, in parallel.
+
+Each network sees its own samples in order, one update per sample, with the rule
+Δw_ij = η (ζ_i − V_i) V_j and the bias as the weight of a constant input 1; absent
+connections (mask False) stay 0. Arrays only: the rule codes are given by the caller
+(``huntgather.teach.batch``).
+"""
+
+from __future__ import annotations
+
+from numba import njit, prange
+
+
+@njit(cache=True, parallel=True)
+def fit_batch(w, b, x, z, mask, eta, rule, errors):
+    """Update w (N, U, I) and b (N, U) in place over x (N, T, I), z (N, T, U).
+
+    eta (N,) is each network's rate; rule 0 is Widrow-Hoff, 1 the Perceptron rule, 2 its literal
+    form; errors (N, T, U) receives zeta - V before each update.
+    """
+    n_nets, n_samples, n_inputs = x.shape
+    n_units = z.shape[2]
+    for n in prange(n_nets):
+        step_size = eta[n]
+        for t in range(n_samples):
+            for u in range(n_units):
+                act = 0.0
+                for i in range(n_inputs):
+                    act += w[n, u, i] * x[n, t, i]
+                act += b[n, u]
+                out = act if rule == 0 else (1.0 if act > 0.0 else 0.0)
+                err = z[n, t, u] - out
+                errors[n, t, u] = err
+                if rule == 2:
+                    step = step_size * z[n, t, u] if err != 0.0 else 0.0
+                else:
+                    step = step_size * err
+                for i in range(n_inputs):
+                    if mask[n, u, i]:
+                        w[n, u, i] += step * x[n, t, i]
+                b[n, u] += step

@@ -1,0 +1,1 @@
+"""Teaching: the learning rules, the teachers, lessons, recordings, replay and datasets."""

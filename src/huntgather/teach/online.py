@@ -1,0 +1,140 @@
+"""The learning half of teaching: a learner, the samples it saw, and their recording.
+
+Whatever moves the robot (the simulator in a `teaching.Lesson`, a person in the live window,
+a real robot through the bridge) hands each sample to `Learning.learn`, which updates the
+weights online by the rule, keeps the sample and the weights after it, and appends both to the
+recording as it happens.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.sim.network import Network
+from huntgather.sim.robot import Robot
+from huntgather.teach.commands import command_table
+from huntgather.teach.recording import RecordingWriter, make_header
+from huntgather.teach.rules import RULES, Perceptron, WidrowHoff
+
+F64 = NDArray[np.float64]
+INITS = ("zero", "random", "network")
+
+
+def learner_for(network: Network, rule: str, eta: float, init: str, rng: np.random.Generator):
+    """A learner of the rule's kind, starting from zero, small random or the network's weights."""
+    if rule not in RULES:
+        raise ValueError(f"unknown rule {rule!r}; known rules: {', '.join(RULES)}")
+    if init not in INITS:
+        raise ValueError(f"unknown init {init!r}; known: {', '.join(INITS)}")
+    units, variant = RULES[rule]
+    if network.units != units:
+        raise ValueError(f"rule {rule!r} trains {units} units; the network has {network.units}")
+    start: str | Network = network if init == "network" else init
+    if units == "linear":
+        learner = WidrowHoff(eta=eta, init=start, random_state=rng, mask=network.mask)
+    else:
+        learner = Perceptron(eta=eta, init=start, random_state=rng, mask=network.mask, rule=variant)
+    learner.partial_fit(np.zeros((0, network.weights.shape[1])), np.zeros((0, network.n_units)))
+    return learner
+
+
+def input_names(network: Network) -> list[str]:
+    """Names of every column of the weights: the sensors, then previous outputs if recurrent."""
+    extra = [f"previous_V{i}" for i in range(network.n_units)] if network.recurrent else []
+    return [*network.inputs, *extra]
+
+
+class Learning:
+    """The learning half of a teaching session: the learner, the samples, the recording.
+
+    Whatever moves the robot (the simulator in a `Lesson`, a real robot through the bridge)
+    hands each sample to `learn`, which updates the weights online, keeps the sample and the
+    weights after it, and appends it to the recording.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        network: Network,
+        rule: str,
+        eta: float,
+        init: str,
+        rng: np.random.Generator,
+        record: str | os.PathLike[str] | None = None,
+        world_json: dict | None = None,
+        seed: int | None = None,
+        notes: dict | None = None,
+    ) -> None:
+        if not np.isfinite(eta) or eta <= 0:
+            raise ValueError(f"eta must be a finite number > 0, got {eta}")
+        self.robot, self.rule, self.eta, self.template = robot, rule, eta, network
+        self.learner = learner_for(network, rule, eta, init, rng)
+        self.table = command_table(robot, network.n_units)
+        self.index = np.array([robot.names.index(n) for n in network.inputs])
+        self.initial = self.learner.to_network(network, name=network.name)
+        self.log: dict[str, list] = {k: [] for k in ("t", "pose", "x", "cmd", "zeta", "v")}
+        self.weights, self.bias = [self.initial.weights.copy()], [self.initial.bias.copy()]
+        self.writer = None
+        if record is not None:
+            header = make_header(
+                rule=rule,
+                eta=eta,
+                inputs=input_names(network),
+                units=network.units,
+                initial_weights=self.initial.weights,
+                initial_bias=self.initial.bias,
+                mask=network.mask,
+                world=world_json,
+                robot=robot.config.model_dump(mode="json"),
+                seed=seed,
+                notes={**(notes or {}), "motors": network.motors.tolist()},
+            )
+            self.writer = RecordingWriter(record, header)
+
+    def __len__(self) -> int:
+        return len(self.log["t"])
+
+    @property
+    def network(self) -> Network:
+        """The network as it is now."""
+        return self.learner.to_network(self.template, name=self.template.name)
+
+    def unit_outputs(self, inputs: F64) -> F64:
+        """What the units output now for these inputs (no learning)."""
+        act = self.learner.coef_ @ inputs + self.learner.intercept_
+        return (act > 0).astype(float) if self.template.threshold else act
+
+    def learn(
+        self, t: float, pose: F64, inputs: F64, command: str, zeta: F64, tag: str | None = None
+    ) -> None:
+        """Apply the rule to one sample, keep it, and record it."""
+        self.learner.partial_fit(inputs[None], zeta[None])
+        v = zeta - self.learner.errors_[-1]
+        w, b = self.learner.coef_.copy(), self.learner.intercept_.copy()
+        for key, value in zip(self.log, (t, pose, inputs, command, zeta, v), strict=True):
+            self.log[key].append(value)
+        self.weights.append(w)
+        self.bias.append(b)
+        if self.writer is not None:
+            self.writer.write(
+                {
+                    "i": len(self) - 1,
+                    "t": t,
+                    "pose": pose,
+                    "x": inputs,
+                    "command": command,
+                    "zeta": zeta,
+                    "v": v,
+                    "w": w,
+                    "b": b,
+                    **({"tag": tag} if tag else {}),
+                }
+            )
+
+    def close(self) -> None:
+        """Finish the recording, if any."""
+        if self.writer is not None:
+            self.writer.close()

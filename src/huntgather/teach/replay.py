@@ -1,0 +1,93 @@
+"""Re-learning from a recording without the simulator, so one demonstration can be compared
+across rules, learning rates and numbers of passes (and checked: the same rule and rate, in one
+pass, give the same weights)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from huntgather.sim.network import Network
+from huntgather.teach.recording import Recording
+from huntgather.teach.rules import RULES, Perceptron, WidrowHoff
+
+F64 = NDArray[np.float64]
+
+
+@dataclass
+class Replay:
+    """The result of re-learning a recording.
+
+    Attributes:
+        network: the network after the last sample.
+        errors: zeta - V before each update, (n, units).
+        weights, bias: after 0..n updates, (n + 1, units, columns) and (n + 1, units).
+    """
+
+    network: Network
+    errors: F64
+    weights: F64
+    bias: F64
+
+
+def template(recording: Recording, rule: str) -> Network:
+    """The recorded network's shape, with the unit type the rule trains and its first weights."""
+    h = recording.header
+    units = RULES[rule][0] if rule in RULES else h["units"]
+    motors = (h.get("notes") or {}).get("motors")
+    weights = np.array(h["initial_weights"], dtype=float)
+    n_units = weights.shape[0]
+    sensors = [n for n in h["inputs"] if not n.startswith("previous_V")]
+    return Network(
+        units=units,
+        inputs=sensors,
+        weights=weights,
+        bias=np.array(h["initial_bias"], dtype=float),
+        mask=None if h.get("mask") is None else np.array(h["mask"], dtype=bool),
+        motors=None if motors is None else np.array(motors, dtype=float),
+        recurrent=len(h["inputs"]) > len(sensors),
+        name=f"replayed-{rule}" if n_units else None,
+    )
+
+
+def replay(
+    recording: Recording, rule: str | None = None, eta: float | None = None, passes: int = 1
+) -> Replay:
+    """Apply a rule online to a recording's samples, in order, from its initial weights.
+
+    Args:
+        recording: a loaded teaching recording.
+        rule: "widrow-hoff", "perceptron" or "perceptron-literal"; default: the recorded one.
+        eta: learning rate (> 0); default: the recorded one.
+        passes: how many times to go through the samples (epochs), in the same order each time;
+            the session itself made one.
+    """
+    rule = recording.header["rule"] if rule is None else rule
+    eta = float(recording.header["eta"]) if eta is None else eta
+    if rule not in RULES:
+        raise ValueError(f"unknown rule {rule!r}; known rules: {', '.join(RULES)}")
+    if not np.isfinite(eta) or eta <= 0:
+        raise ValueError(f"eta must be a finite number > 0, got {eta}")
+    if isinstance(passes, bool) or not isinstance(passes, int) or passes < 1:
+        raise ValueError(f"passes must be a whole number >= 1, got {passes!r}")
+    start = template(recording, rule)
+    units, variant = RULES[rule]
+    if units == "linear":
+        learner = WidrowHoff(eta=eta, init=start, mask=start.mask)
+    else:
+        learner = Perceptron(eta=eta, init=start, mask=start.mask, rule=variant)
+    weights, bias = [start.weights.copy()], [start.bias.copy()]
+    learner.partial_fit(np.zeros((0, start.weights.shape[1])), np.zeros((0, start.n_units)))
+    xs, zs = np.tile(recording.x, (passes, 1)), np.tile(recording.zeta, (passes, 1))
+    for x, z in zip(xs, zs, strict=True):
+        learner.partial_fit(x[None], z[None])
+        weights.append(learner.coef_.copy())
+        bias.append(learner.intercept_.copy())
+    return Replay(
+        network=learner.to_network(start, name=start.name),
+        errors=np.asarray(learner.errors_),
+        weights=np.array(weights),
+        bias=np.array(bias),
+    )

@@ -1,0 +1,267 @@
+"""The command line's teach and replay: files written, exact replay, one-line errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import huntgather as hg
+from huntgather.cli import main
+from huntgather.teach.recording import load_recording
+
+WORLD = """\
+name: small
+arena: {width: 3.0, height: 3.0}
+obstacles:
+  - {shape: disc, x: 1.5, y: 1.6, radius: 0.2}
+targets:
+  - {x: 2.3, y: 0.7}
+start: {x: 0.6, y: 0.6, heading_deg: 0}
+"""
+
+
+@pytest.fixture(scope="module")
+def world_file(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("world") / "small.yaml"
+    path.write_text(WORLD)
+    return path
+
+
+def _teach(world: Path, out: Path, *extra: str) -> list[str]:
+    return [
+        "teach",
+        "--world",
+        str(world),
+        "--samples",
+        "150",
+        "--try-seconds",
+        "5",
+        "--out",
+        str(out),
+        *extra,
+    ]
+
+
+@pytest.fixture(scope="module")
+def taught(world_file, tmp_path_factory) -> Path:
+    """One tiny route-taught session, shared by the tests that read its files."""
+    out = tmp_path_factory.mktemp("taught")
+    argv = _teach(world_file, out, "--teacher", "route", "--rule", "widrow-hoff", "--eta", "0.05")
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    assert stop.value.code in (0, None)
+    return out
+
+
+def test_teach_writes_a_controller_that_loads_and_learned(taught) -> None:
+    net = hg.load_controller(taught / "controller.yaml")
+    assert net.units == "linear"
+    assert net.weights.shape == (2, 4)
+    assert np.any(net.weights != 0) or np.any(net.bias != 0)
+
+
+def test_teach_writes_a_recording_figure_and_summary(taught) -> None:
+    (recording,) = taught.glob("teaching-*.jsonl")
+    rec = load_recording(recording)
+    assert len(rec) == 150 and rec.complete
+    assert rec.header["rule"] == "widrow-hoff" and rec.header["eta"] == 0.05
+    png = (taught / "teaching.png").read_bytes()
+    assert png[:4] == b"\x89PNG" and len(png) > 20_000
+    summary = json.loads((taught / "session.json").read_text())
+    assert summary["taught"]["samples"] == 150
+    assert summary["taught"]["seconds"] == pytest.approx(1.5)
+    assert {"gathered", "collisions"} <= set(summary["taught"])
+    assert summary["trained"]["metrics"]["seconds"] == pytest.approx(5.0)
+    assert summary["files"]["recording"] == str(recording)
+    net = hg.load_controller(taught / "controller.yaml")
+    w_last, b_last = rec.weights_at(len(rec))
+    assert np.allclose(net.weights, w_last) and np.allclose(net.bias, b_last)
+
+
+def test_replay_with_recorded_rule_is_exact(taught, tmp_path, cli) -> None:
+    (recording,) = taught.glob("teaching-*.jsonl")
+    code, out, err = cli(["replay", str(recording), "--out", str(tmp_path)])
+    assert code == 0, err
+    assert "equal the recorded final weights exactly" in out
+    assert (tmp_path / "learning.png").stat().st_size > 10_000
+    replayed = hg.load_controller(tmp_path / "controller.yaml")
+    original = hg.load_controller(taught / "controller.yaml")
+    assert np.array_equal(replayed.weights, original.weights)
+
+
+def test_replay_several_passes_skips_the_check_and_says_so(taught, cli) -> None:
+    (recording,) = taught.glob("teaching-*.jsonl")
+    code, out, _ = cli(["replay", str(recording), "--passes", "3"])
+    assert code == 0
+    assert "3 passes" in out and "no exactness check" in out
+
+
+def test_replay_with_another_eta_skips_the_check(taught, cli) -> None:
+    (recording,) = taught.glob("teaching-*.jsonl")
+    code, out, _ = cli(["replay", str(recording), "--eta", "0.01"])
+    assert code == 0
+    assert "no exactness check" in out
+
+
+def test_teach_perceptron_with_demonstrator_and_learning_rate(world_file, tmp_path, cli):
+    record = tmp_path / "session.jsonl"
+    argv = _teach(
+        world_file, tmp_path, "--rule", "perceptron", "--learn-hz", "8", "--record", str(record)
+    )
+    argv[argv.index("--samples") + 1] = "20"
+    code, _, err = cli(argv)
+    assert code == 0, err
+    rec = load_recording(record)
+    assert len(rec) == 20 and rec.header["units"] == "threshold"
+    assert rec.header["robot"]["learning_rate_hz"] == 8
+    assert np.allclose(np.diff(rec.t), 0.125, atol=0.0051)  # 8 Hz on the 10 ms step grid
+    assert hg.load_controller(tmp_path / "controller.yaml").units == "threshold"
+
+
+def test_teach_by_tapping_in_rounds_writes_a_masked_controller(world_file, tmp_path, cli):
+    record = tmp_path / "session.jsonl"
+    argv = _teach(
+        world_file,
+        tmp_path,
+        *("--teacher", "tapping", "--rounds", "1", "--learn-hz", "100", "--record", str(record)),
+    )
+    code, _, err = cli(argv)
+    assert code == 0, err
+    net = hg.load_controller(tmp_path / "controller.yaml")
+    assert net.mask.tolist() == [[True, True, True, False], [True, True, False, True]]
+    rec = load_recording(record)
+    steps = np.hypot(*np.diff(rec.pose[:, :2], axis=0).T)
+    assert np.sum(steps > 0.05) == 1  # 150 samples at 100 Hz: put down afresh once, at 1 s
+    assert json.loads((tmp_path / "session.json").read_text())["rounds"] == 1.0
+
+
+def test_teach_refuses_to_overwrite_a_recording(world_file, tmp_path, cli) -> None:
+    record = tmp_path / "old.jsonl"
+    record.write_text("precious\n")
+    code, _, err = cli(_teach(world_file, tmp_path, "--record", str(record)))
+    assert code == 2
+    assert err.strip().splitlines() == [
+        f"error: --record {record}: already exists; refusing to overwrite a recording"
+    ]
+    assert record.read_text() == "precious\n"
+
+
+BAD_TEACH = {
+    "unknown-rule": (["--rule", "widrow-hof"], "did you mean 'widrow-hoff'"),
+    "zero-eta": (["--eta", "0"], "--eta must be a finite number > 0"),
+    "negative-eta": (["--eta", "-0.1"], "--eta must be a finite number > 0"),
+    "nan-eta": (["--eta", "nan"], "--eta must be a finite number > 0"),
+    "no-samples": (["--samples", "0"], "--samples must be at least 1"),
+    "unknown-teacher": (["--teacher", "demonstrater"], "did you mean 'demonstrator'"),
+    "unknown-init": (["--init", "zeros"], "did you mean 'zero'"),
+    "bad-route": (["--teacher", "route", "--route", "1,2;3"], "--route"),
+    "route-letters": (["--teacher", "route", "--route", "a,b"], "--route"),
+    "route-outside": (["--teacher", "route", "--route", "1,1;9,9"], "outside the arena"),
+    "bad-learn-hz": (["--learn-hz", "0"], "--learn-hz"),
+    "zero-rounds": (["--rounds", "0"], "--rounds must be a finite number of seconds > 0"),
+    "nan-rounds": (["--rounds", "nan"], "--rounds must be a finite number of seconds > 0"),
+    "missing-robot": (["--robot", "nowhere.yaml"], "no such file"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_TEACH))
+def test_teach_bad_input_is_one_line(case, world_file, tmp_path, cli) -> None:
+    extra, expected = BAD_TEACH[case]
+    argv = _teach(world_file, tmp_path / "out", *extra)
+    if "--samples" in extra:  # the later value wins in click; drop the default one
+        i = argv.index("--samples")
+        del argv[i : i + 2]
+    code, _, err = cli(argv)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    assert expected in lines[0]
+    assert "Traceback" not in err
+    assert not (tmp_path / "out" / "controller.yaml").exists()
+
+
+def test_teach_missing_world_is_one_line(tmp_path, cli) -> None:
+    missing = tmp_path / "nowhere.yaml"
+    code, _, err = cli(_teach(missing, tmp_path / "out"))
+    assert code == 2
+    assert err.strip().splitlines() == [f"error: {missing}: no such file"]
+
+
+def _recording_lines(taught: Path) -> list[str]:
+    (recording,) = taught.glob("teaching-*.jsonl")
+    return recording.read_text().splitlines()
+
+
+def _bad_schema(lines: list[str]) -> list[str]:
+    header = json.loads(lines[0])
+    header["schema_version"] = 99
+    return [json.dumps(header), *lines[1:]]
+
+
+def _corrupt_sample(lines: list[str]) -> list[str]:
+    return [*lines[:5], lines[5][: len(lines[5]) // 2], *lines[6:]]
+
+
+BAD_REPLAY = {
+    "schema": (_bad_schema, "schema_version 99 is not supported"),
+    "corrupted": (_corrupt_sample, "line 6: not valid JSON"),
+    "not-a-recording": (lambda lines: ["hello", "world"], "not a huntgather teaching recording"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_REPLAY))
+def test_replay_bad_recording_is_one_line(case, taught, tmp_path, cli) -> None:
+    change, expected = BAD_REPLAY[case]
+    path = tmp_path / "bad.jsonl"
+    path.write_text("\n".join(change(_recording_lines(taught))) + "\n")
+    code, _, err = cli(["replay", str(path)])
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"error: {path}: "), err
+    assert expected in lines[0] and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    ("extra", "expected"),
+    [
+        (["--rule", "perceptrn"], "did you mean 'perceptron'"),
+        (["--eta", "nan"], "--eta must be a finite number > 0"),
+        (["--eta", "0"], "--eta must be a finite number > 0"),
+        (["--passes", "0"], "--passes must be at least 1"),
+    ],
+)
+def test_replay_bad_options_are_one_line(extra, expected, taught, cli) -> None:
+    (recording,) = taught.glob("teaching-*.jsonl")
+    code, _, err = cli(["replay", str(recording), *extra])
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and expected in lines[0] and "Traceback" not in err
+
+
+def test_replay_missing_file_is_one_line(tmp_path, cli) -> None:
+    missing = tmp_path / "gone.jsonl"
+    code, _, err = cli(["replay", str(missing)])
+    assert code == 2
+    assert err.strip().splitlines() == [f"error: {missing}: no such file"]
+
+
+def test_teach_from_a_preset_continues_its_weights(world_file, tmp_path, cli) -> None:
+    record = tmp_path / "r.jsonl"
+    argv = _teach(world_file, tmp_path, "--controller", "paper-fig2", "--record", str(record))
+    code, _, err = cli(argv)
+    assert code == 0, err
+    rec = load_recording(record)
+    start = hg.load_controller("paper-fig2")
+    assert np.array_equal(rec.weights_at(0)[0], start.weights)
+    assert json.loads((tmp_path / "session.json").read_text())["init"] == "network"
+
+
+def test_teach_preset_of_the_wrong_unit_type_is_one_line(world_file, tmp_path, cli) -> None:
+    argv = _teach(world_file, tmp_path, "--controller", "paper-fig2", "--rule", "perceptron")
+    code, _, err = cli(argv)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "perceptron" in lines[0] and "Traceback" not in err
