@@ -20,6 +20,7 @@ from huntgather.teach.recording import (
     Recording,
     RecordingError,
     RecordingWriter,
+    _plain,
     load_recording,
     make_header,
 )
@@ -209,14 +210,23 @@ def test_missing_key_names_the_line(tmp_path: Path) -> None:
         load_recording(path)
 
 
-def test_schema_version_2_is_refused(tmp_path: Path) -> None:
+def test_schema_version_3_is_refused(tmp_path: Path) -> None:
     path = tmp_path / "future.jsonl"
-    path.write_text(json.dumps(header(schema_version=2)) + "\n", encoding="utf-8")
+    path.write_text(json.dumps(header(schema_version=3)) + "\n", encoding="utf-8")
     with pytest.raises(
         RecordingError,
-        match=r"schema_version 2 is not supported \(this huntgather reads version 1\)",
+        match=r"schema_version 3 is not supported \(this huntgather reads versions 1 and 2\)",
     ):
         load_recording(path)
+
+
+def test_schema_version_1_still_loads(tmp_path: Path) -> None:
+    path = tmp_path / "old.jsonl"
+    rng = np.random.default_rng(4)
+    lines = [header(schema_version=1), *(sample(rng, i) for i in range(3))]
+    path.write_text("".join(json.dumps(_plain(x)) + "\n" for x in lines), encoding="utf-8")
+    rec = load_recording(path)
+    assert len(rec) == 3 and rec.round == [0, 0, 0] and rec.wheels is None and rec.undone == 0
 
 
 @pytest.mark.parametrize(

@@ -3,6 +3,9 @@
 No drawing happens here (and no pygame): the window reads these attributes every frame and
 calls :meth:`LiveSession.advance` with the command of the keys held and the real time passed.
 
+What drives: a command name ("forward", "left", ...), or graded wheel targets (one number in
+[-1, 1] per motor: the gamepad's stick, or the keyboard's graded scheme), or nothing.
+
 Modes:
     teach: the person's command drives the robot and teaches the network online. With no
         drive key held the robot is held still and nothing is learned: idle time teaches
@@ -26,11 +29,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import dump_controller_config
+from huntgather.live.score import LiveScore, reference_for
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import DT, Robot
 from huntgather.sim.world import World
-from huntgather.teach.commands import targets_for
+from huntgather.teach.commands import targets_for, targets_from_wheels
 from huntgather.teach.lesson import Lesson
 from huntgather.teach.online import Learning
 
@@ -81,6 +85,7 @@ class ModeSwitch(ABC):
         self.speed = 1.0
         self.takeover = False
         self.command: str | None = None
+        self.wheels: NDArray[np.float64] | None = None
         self.errors: deque[float] = deque(maxlen=ERROR_WINDOW)
         self._record_base = None if record is None else Path(record)
         self._recording = self._record_base
@@ -118,6 +123,7 @@ class ModeSwitch(ABC):
         self.learning.close()
         self.learning, self._recording = learning, record
         self.command = None
+        self.wheels = None
         self.errors.clear()
         self._started_again()
 
@@ -141,7 +147,13 @@ class ModeSwitch(ABC):
     @property
     def targets(self) -> NDArray[np.float64] | None:
         """The targets zeta of the command applied last; None when no command was."""
-        return None if self.command is None else targets_for(self.learning.table, self.command)
+        if self.command is None:
+            return None
+        if self.wheels is not None:
+            return targets_from_wheels(
+                self.network.motors, self.network.threshold, np.asarray(self.wheels)
+            )
+        return targets_for(self.learning.table, self.command)
 
     @property
     def samples(self) -> int:
@@ -185,12 +197,22 @@ class LiveSession(ModeSwitch):
         init: str = "network",
         record: str | os.PathLike[str] | None = None,
         mode: str = "teach",
+        rounds: float | None = None,
+        score: LiveScore | bool = False,
     ) -> None:
         record_to = self._begin(mode, record)
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
         self.learning: Lesson = self._new_learning(network, record_to, init)
+        if rounds is not None and not (math.isfinite(rounds) and rounds > 0):
+            raise ValueError(f"rounds must be a finite number of seconds > 0, got {rounds}")
+        self.rounds = rounds
+        if score is True:
+            reference = _load_network(reference_for(robot.config.name))
+            score = LiveScore(robot, reference)
+        self.live_score: LiveScore | None = score or None
         self._carry = 0.0
         self._path = np.zeros((0, 3))
+        self._drivers: list[bool] = [False]
 
     # ------------------------------------------------------------------ what is shown
     @property
@@ -232,6 +254,49 @@ class LiveSession(ModeSwitch):
         return self.lesson.sim.time
 
     @property
+    def round(self) -> int:
+        """The round being taught: 0 at the start, one more at every `new_round`."""
+        return self.lesson.round
+
+    @property
+    def network_outputs(self) -> F64:
+        """What the network itself outputs for the current readings, (units,): its V, beside
+        the teacher's targets zeta while teaching."""
+        lesson = self.lesson
+        x = self.readings[lesson.index]
+        inputs = np.concatenate([x, lesson.previous]) if lesson.template.recurrent else x
+        return lesson.unit_outputs(inputs)
+
+    @property
+    def path_drivers(self) -> list[bool]:
+        """For every pose of `path`, whether the network drove the step that ended there."""
+        return self._drivers
+
+    @property
+    def driver(self) -> str:
+        """Who drove the last step: "network" or "person"."""
+        return "network" if self._drivers[-1] else "person"
+
+    @property
+    def score(self) -> dict | None:
+        """The live score for the window: the current weights' and the reference's gathered
+        and collisions per minute on the same unseen arenas, and the best kept; None before
+        the first evaluation."""
+        live = self.live_score
+        if live is None:
+            return None
+        out: dict = {"reference": reference_for(self.robot.config.name), "busy": live.busy}
+        if live.error:
+            out["error"] = live.error
+        for key in ("current", "reference", "best"):
+            s = getattr(live, key)
+            if s is not None:
+                out[key if key != "reference" else "ref"] = {
+                    "gathered": s.gathered, "collisions": s.collisions, "samples": s.samples,
+                }  # fmt: skip
+        return out
+
+    @property
     def path(self) -> F64:
         """The axle pose at every step so far, (steps + 1, 3) (extended incrementally)."""
         poses = self.lesson.path
@@ -240,13 +305,19 @@ class LiveSession(ModeSwitch):
         return self._path
 
     # ------------------------------------------------------------------ stepping
-    def step(self, command: str | None, takeover: bool = False) -> bool:
-        """One 10 ms step with the command of the keys held; returns whether it learned."""
+    def step(self, command: str | NDArray[np.float64] | None, takeover: bool = False) -> bool:
+        """One 10 ms step with what the person gives: a command name, graded wheel targets
+        (one per motor, in [-1, 1]) or None; returns whether it learned."""
         self.takeover = bool(takeover)
         if self.paused:
             return False
         lesson = self.lesson
+        if self.rounds is not None and lesson.sim.step_index:
+            every = max(1, round(self.rounds / DT))
+            if lesson.sim.step_index % every == 0:
+                self.new_round()
         n = len(lesson)
+        network_drove = False
         if self.mode == "teach":
             if command is None:
                 self._hold_still()
@@ -256,8 +327,13 @@ class LiveSession(ModeSwitch):
             lesson.step(command, TAKEOVER_TAG)
         else:
             command = None
+            network_drove = True
             lesson.step(None)
-        self.command = command
+        self._drivers.append(network_drove)
+        if command is None or isinstance(command, str):
+            self.command, self.wheels = command, None
+        else:
+            self.command, self.wheels = "graded", np.clip(np.asarray(command, float), -1, 1)
         learned = len(lesson) > n
         if learned:
             self._note_error()
@@ -292,7 +368,32 @@ class LiveSession(ModeSwitch):
             self._carry = max(due - steps, 0.0)
         for _ in range(steps):
             self.step(command, takeover)
+        if self.live_score is not None and steps:
+            self.live_score.offer(self.network, self.samples)
         return steps
+
+    def new_round(self) -> None:
+        """Put the robot down somewhere else and scatter the balls: a new round of the lesson,
+        so that it shows the robot many places and many approaches."""
+        self.lesson.new_round()
+
+    def undo(self, seconds: float = 3.0) -> int:
+        """Withdraw the last `seconds` of demonstration and put the weights back to before
+        them (the recording keeps them, marked withdrawn); returns the samples withdrawn."""
+        dropped = self.lesson.undo(seconds)
+        for _ in range(min(dropped, len(self.errors))):
+            self.errors.pop()
+        return dropped
+
+    def save_best(self, path: str | os.PathLike[str]) -> Path | None:
+        """Write the best weights the live score has seen as a controller file; None when
+        nothing has been scored yet."""
+        live = self.live_score
+        if live is None or live.best_network is None:
+            return None
+        target = Path(path)
+        dump_controller_config(live.best_network.to_config(), target)
+        return target
 
     # ------------------------------------------------------------------ controls
     def toggle_pause(self) -> bool:
@@ -317,6 +418,7 @@ class LiveSession(ModeSwitch):
     def _started_again(self) -> None:
         self._carry = 0.0
         self._path = np.zeros((0, 3))
+        self._drivers = [False]
 
     def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
         """Replace the network by a preset or controller file and restart the lesson from it.
@@ -329,8 +431,10 @@ class LiveSession(ModeSwitch):
         self._restart(_load_network(source))
 
     def close(self) -> None:
-        """Finish the recording, if any."""
+        """Finish the recording, if any, and the live score's evaluation."""
         self.lesson.close()
+        if self.live_score is not None:
+            self.live_score.wait()
 
 
 _NOTES = {"driver": "live"}

@@ -65,3 +65,29 @@ def targets_for(table: dict[str, NDArray[np.float64]], name: str) -> NDArray[np.
         hint = f" (did you mean {close[0]!r}?)" if close else ""
         raise ValueError(UNKNOWN_COMMAND.format(name=name, hint=hint, known=", ".join(table)))
     return table[name]
+
+
+#: A threshold unit is taught "on" where its motors' graded targets reach this much.
+ON = 0.5
+
+
+def targets_from_wheels(
+    motors: NDArray[np.float64], threshold: bool, wheels: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """The unit targets zeta that graded wheel targets stand for, through the motor matrix M.
+
+    Linear units learn the graded targets themselves: zeta is the least-norm solution of
+    M zeta = wheels (zeta = wheels for one unit per motor). Threshold units output 0 or 1, so a
+    unit is taught 1 where what it drives is asked for at least ON: (M^T wheels)_i >= 0.5. For
+    the two-units-per-motor robot (paper Fig 7) that is "forward" from half speed ahead and
+    "reverse" from half speed back.
+    """
+    m = np.asarray(motors, dtype=float)
+    w = np.clip(np.asarray(wheels, dtype=float), -1.0, 1.0)
+    if w.shape != (m.shape[0],):
+        raise ValueError(f"wheel targets must be {m.shape[0]} numbers, one per motor")
+    if threshold:
+        return (m.T @ w >= ON).astype(float)
+    if m.shape[0] == m.shape[1] and np.array_equal(m, np.eye(m.shape[0])):
+        return w.copy()
+    return np.linalg.pinv(m) @ w

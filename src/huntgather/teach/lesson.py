@@ -20,7 +20,7 @@ from huntgather.sim.robot import DT, Robot
 from huntgather.sim.scene import Scene
 from huntgather.sim.simulator import Event, Simulator, due
 from huntgather.sim.world import World
-from huntgather.teach.commands import targets_for
+from huntgather.teach.commands import targets_for, targets_from_wheels
 from huntgather.teach.online import Learning
 from huntgather.teach.teachers import Teacher
 
@@ -125,11 +125,19 @@ class Lesson(Learning):
         self.path = [self.sim.pose[0].copy()]
         self.previous = np.zeros(network.n_units)
         self.outputs = np.zeros(network.n_units)
+        #: The round being taught (`new_round` counts them) and the targets of the last step
+        #: taught (None: the network drove it).
+        self.round = 0
+        self.taught: NDArray[np.float64] | None = None
 
-    def step(self, command: str | None, tag: str | None = None) -> bool:
-        """Advance 10 ms: teach with a command, or let the network drive (None).
+    def step(self, command: str | NDArray[np.float64] | None, tag: str | None = None) -> bool:
+        """Advance 10 ms: teach with a command or graded wheel targets, or let the network
+        drive (None).
 
-        Returns whether a learning sample was taken.
+        A command is one of the robot's teacher commands ("forward", "left", ...); graded
+        wheel targets are one number in [-1, 1] per motor, turned into unit targets by
+        `targets_from_wheels` and recorded as command "graded". Returns whether a learning
+        sample was taken.
         """
         sim = self.sim
         x = sim.sense()[0, self.index]
@@ -137,10 +145,19 @@ class Lesson(Learning):
         learned = False
         if command is None:
             out = self.unit_outputs(inputs)
+            self.taught = None
         else:
-            out = targets_for(self.table, command)
+            wheels = None
+            if isinstance(command, str):
+                out = targets_for(self.table, command)
+            else:
+                wheels = np.clip(np.asarray(command, dtype=float), -1.0, 1.0)
+                out = targets_from_wheels(self.template.motors, self.template.threshold, wheels)
+                command = "graded"
+            self.taught = out
             if due(sim.step_index, self.robot.config.learning_rate_hz):
-                self.learn(sim.time, sim.pose[0].copy(), inputs, command, out, tag)
+                pose = sim.pose[0].copy()
+                self.learn(sim.time, pose, inputs, command, out, tag, self.round, wheels)
                 learned = True
         self.previous = self.outputs = out
         sim.step((self.template.motors @ out)[None])
@@ -157,6 +174,19 @@ class Lesson(Learning):
         x, y = self.world.random_target_position(self.rng, reach + 0.02, [])
         self.sim.put_down(0, (x, y, float(self.rng.uniform(-np.pi, np.pi))))
         self.sim.scatter(0)
+        self.round += 1
+
+    def undo(self, seconds: float) -> int:
+        """Withdraw the samples of the last `seconds` of simulated time and put the weights
+        back to before them (`Learning.undo`); the robot stays where it is. Returns how many
+        samples were withdrawn."""
+        if not (np.isfinite(seconds) and seconds >= 0):
+            raise ValueError(f"undo: seconds must be a finite number >= 0, got {seconds}")
+        # Whole steps, so that "the last second" is the last 100 steps' samples exactly.
+        first = self.sim.step_index - round(seconds / DT)
+        steps = np.rint(np.asarray(self.log["t"], dtype=float) / DT)
+        keep = int(np.searchsorted(steps, first))
+        return super().undo(keep, self.sim.time)
 
     def session(self) -> TeachingSession:
         """Everything shown and learned so far."""

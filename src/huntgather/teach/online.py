@@ -72,6 +72,7 @@ class Learning:
             raise ValueError(f"eta must be a finite number > 0, got {eta}")
         self.robot, self.rule, self.eta, self.template = robot, rule, eta, network
         self.learner = learner_for(network, rule, eta, init, rng)
+        self._rng = rng
         self.table = command_table(robot, network.n_units)
         self.index = np.array([robot.names.index(n) for n in network.inputs])
         self.initial = self.learner.to_network(network, name=network.name)
@@ -108,9 +109,21 @@ class Learning:
         return (act > 0).astype(float) if self.template.threshold else act
 
     def learn(
-        self, t: float, pose: F64, inputs: F64, command: str, zeta: F64, tag: str | None = None
+        self,
+        t: float,
+        pose: F64,
+        inputs: F64,
+        command: str,
+        zeta: F64,
+        tag: str | None = None,
+        round_: int = 0,
+        wheels: F64 | None = None,
     ) -> None:
-        """Apply the rule to one sample, keep it, and record it."""
+        """Apply the rule to one sample, keep it, and record it.
+
+        round_ is the lesson's round the sample belongs to; wheels the graded wheel targets a
+        person gave (None for a plain command), recorded beside the unit targets zeta.
+        """
         self.learner.partial_fit(inputs[None], zeta[None])
         v = zeta - self.learner.errors_[-1]
         w, b = self.learner.coef_.copy(), self.learner.intercept_.copy()
@@ -130,9 +143,33 @@ class Learning:
                     "v": v,
                     "w": w,
                     "b": b,
+                    "round": int(round_),
                     **({"tag": tag} if tag else {}),
+                    **({} if wheels is None else {"wheels": wheels}),
                 }
             )
+
+    def undo(self, to: int, t: float) -> int:
+        """Drop the samples from index ``to`` on and put the weights back to before them.
+
+        The learner is made again from the initial weights and shown the samples kept, in
+        order, which gives exactly the weights it had after them. The recording keeps the
+        dropped samples and marks them withdrawn. Returns how many samples were dropped.
+        """
+        to = max(0, min(int(to), len(self)))
+        dropped = len(self) - to
+        if not dropped:
+            return 0
+        for values in self.log.values():
+            del values[to:]
+        del self.weights[to + 1 :]
+        del self.bias[to + 1 :]
+        self.learner = learner_for(self.initial, self.rule, self.eta, "network", self._rng)
+        if to:
+            self.learner.partial_fit(np.array(self.log["x"]), np.array(self.log["zeta"]))
+        if self.writer is not None:
+            self.writer.undo(to, t)
+        return dropped
 
     def close(self) -> None:
         """Finish the recording, if any."""

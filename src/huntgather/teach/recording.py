@@ -21,7 +21,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.teach.recording_checks import SAMPLE_KEYS, header_problem, sample_problem
+from huntgather.teach.recording_checks import (
+    SAMPLE_KEYS,
+    header_problem,
+    sample_problem,
+    undo_problem,
+)
 from huntgather.version import __version__
 
 __all__ = [
@@ -43,11 +48,13 @@ __all__ = [
 ]
 
 FORMAT = "huntgather-teaching"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+#: Versions this huntgather reads: 1 (before graded targets, rounds and undo) and 2.
+READABLE_SCHEMAS = (1, 2)
 
 NOT_A_RECORDING = "not a huntgather teaching recording ({reason})"
 UNSUPPORTED_SCHEMA = (
-    "schema_version {version!r} is not supported (this huntgather reads version {supported})"
+    "schema_version {version!r} is not supported (this huntgather reads versions {supported})"
 )
 BAD_HEADER = "line 1: bad header ({reason})"
 BAD_LINE = "line {line}: {reason}"
@@ -175,6 +182,18 @@ class RecordingWriter:
         """Whether the writer has been closed."""
         return self._file.closed
 
+    def undo(self, to: int, t: float) -> None:
+        """Withdraw the samples from index ``to`` on: a line ``{"undo": to, "t": t}``.
+
+        The withdrawn samples stay in the file (nothing recorded is lost); a loader drops them
+        from the lesson, and the next sample written has index ``to`` again.
+        """
+        if not 0 <= to <= self.count:
+            raise ValueError(f"undo to {to}: expected 0 <= to <= {self.count}")
+        self._write_line(self._dumps({"undo": int(to), "t": float(t)}))
+        self._sync()
+        self.count = int(to)
+
     def write(self, sample: dict[str, Any]) -> None:
         """Append one sample; ``"i"`` defaults to the running index. Bad widths -> ValueError."""
         plain = _plain(dict(sample))
@@ -212,6 +231,9 @@ class Recording:
 
     ``w`` and ``b`` are the weights and bias after each update; ``v`` the outputs before it.
     ``complete`` is False when the last line was cut off mid-write (and was dropped).
+    ``round`` is each sample's round (0 in a schema 1 file), ``wheels`` the graded wheel targets
+    a person gave (None when no sample had any: commands only), ``undone`` how many samples an
+    undo withdrew (they stay in the file, but not in these arrays).
     """
 
     header: dict[str, Any]
@@ -225,6 +247,9 @@ class Recording:
     b: NDArray[np.float64]
     tag: list[str | None] = field(default_factory=list)
     complete: bool = True
+    round: list[int] = field(default_factory=list)
+    wheels: NDArray[np.float64] | None = None
+    undone: int = 0
 
     def __len__(self) -> int:
         return len(self.command)
@@ -274,10 +299,11 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
         raise fail(NOT_A_RECORDING.format(reason="the header line is unterminated"))
     if not isinstance(header, dict) or header.get("format") != FORMAT:
         raise fail(NOT_A_RECORDING.format(reason=f"'format' is not {FORMAT!r}"))
-    if header.get("schema_version") != SCHEMA_VERSION:
+    if header.get("schema_version") not in READABLE_SCHEMAS:
         raise fail(
             UNSUPPORTED_SCHEMA.format(
-                version=header.get("schema_version"), supported=SCHEMA_VERSION
+                version=header.get("schema_version"),
+                supported=" and ".join(map(str, READABLE_SCHEMAS)),
             )
         )
     problem = header_problem(header)
@@ -285,7 +311,7 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
         raise fail(BAD_HEADER.format(reason=problem))
 
     samples: list[dict[str, Any]] = []
-    complete = True
+    complete, undone = True, 0
     body = [(n, line, True) for n, line in enumerate(lines[1:], start=2)]
     if tail:
         body.append((len(lines) + 1, tail, False))
@@ -297,6 +323,13 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
                 complete = False
                 break
             raise fail(BAD_LINE.format(line=number, reason="not valid JSON")) from None
+        if isinstance(sample, dict) and "undo" in sample and header["schema_version"] >= 2:
+            problem = undo_problem(sample, len(samples))
+            if problem:
+                raise fail(BAD_LINE.format(line=number, reason=problem))
+            undone += len(samples) - sample["undo"]
+            del samples[sample["undo"] :]
+            continue
         problem = sample_problem(sample, header, len(samples))
         if problem:
             raise fail(BAD_LINE.format(line=number, reason=problem))
@@ -321,4 +354,17 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
         b=arr("b", units),
         tag=[s.get("tag") for s in samples],
         complete=complete,
+        round=[int(s.get("round", 0)) for s in samples],
+        wheels=_wheels(samples),
+        undone=undone,
     )
+
+
+def _wheels(samples: list[dict[str, Any]]) -> NDArray[np.float64] | None:
+    """Each sample's graded wheel targets, NaN where it had none; None when none had any."""
+    given = [s["wheels"] for s in samples if "wheels" in s]
+    if not given:
+        return None
+    width = len(given[0])
+    nan = [float("nan")] * width
+    return np.array([s.get("wheels", nan) for s in samples], dtype=float).reshape(-1, width)

@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["SAMPLE_KEYS", "header_problem", "sample_problem"]
+__all__ = ["SAMPLE_KEYS", "header_problem", "sample_problem", "undo_problem"]
 
-#: Keys every sample line must have; ``"tag"`` is optional.
+#: Keys every sample line must have; ``"tag"``, and in schema 2 ``"round"`` and ``"wheels"``,
+#: are optional.
 SAMPLE_KEYS = ("i", "t", "pose", "x", "command", "zeta", "v", "w", "b")
 _HEADER_KEYS = ("rule", "eta", "inputs", "units", "initial_weights", "initial_bias")
 
@@ -93,6 +94,18 @@ def sample_problem(sample: dict[str, Any], header: dict[str, Any], index: int) -
         return "'command' must be a string"
     if "tag" in sample and not isinstance(sample["tag"], str):
         return "'tag' must be a string"
+    if "round" in sample and not (
+        isinstance(sample["round"], int)
+        and not isinstance(sample["round"], bool)
+        and sample["round"] >= 0
+    ):
+        return "'round' must be a whole number >= 0"
+    if "wheels" in sample and (
+        not isinstance(sample["wheels"], list)
+        or not sample["wheels"]
+        or not all(_is_number(v) for v in sample["wheels"])
+    ):
+        return "'wheels' must be a non-empty list of finite numbers"
     units = len(header["initial_bias"])
     cols = len(header["initial_weights"][0])
     return (
@@ -103,3 +116,13 @@ def sample_problem(sample: dict[str, Any], header: dict[str, Any], index: int) -
         or _matrix_problem("w", sample["w"], units, cols)
         or _vector_problem("b", sample["b"], units)
     )
+
+
+def undo_problem(line: dict[str, Any], count: int) -> str | None:
+    """What is wrong with an undo line ``{"undo": k, "t": t}`` after count samples, or None."""
+    k = line["undo"]
+    if not isinstance(k, int) or isinstance(k, bool) or not 0 <= k <= count:
+        return f"'undo' must be a sample index from 0 to {count}, got {k!r}"
+    if not _is_number(line.get("t")):
+        return "an undo line's 't' must be a finite number"
+    return None

@@ -1,0 +1,136 @@
+"""The live score: how well the weights being taught would hunt on their own, while teaching.
+
+Every few seconds the current network is run on the same set of unseen random arenas with the
+batched engine, in a background thread (the compiled episode loop releases the GIL, so the
+window keeps drawing), beside a hand-wired reference controller on the very same arenas. The
+arenas' seeds (`SEEDS`) are kept apart from the ones any study tests on, so a score seen while
+teaching never leaks into a test. The best weights so far are kept, by `Score.merit`.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from huntgather.evaluate.evaluation import evaluate_controller
+from huntgather.sim.network import Network
+from huntgather.sim.robot import Robot
+
+__all__ = ["ARENAS", "EVERY", "SECONDS", "SEEDS", "LiveScore", "Score", "reference_for"]
+
+#: Seeds of the live score's arenas: far from the test worlds of every study (which use seeds
+#: below 200,000).
+SEEDS = 900_000
+#: Arenas per evaluation, simulated seconds in each, and wall seconds between evaluations.
+ARENAS, SECONDS, EVERY = 32, 60.0, 5.0
+#: Hand-wired controllers to compare with, by robot file name; any other robot gets paper-fig2.
+REFERENCES = {"corgi": "corgi-handwired"}
+
+
+@dataclass(frozen=True)
+class Score:
+    """One evaluation: rates per simulated minute, averaged over the arenas."""
+
+    gathered: float
+    collisions: float
+    samples: int
+    at: float  # time.monotonic() when it finished
+
+    @property
+    def merit(self) -> float:
+        """What the best weights are chosen by: gathered minus collisions, per minute."""
+        return self.gathered - self.collisions
+
+
+def reference_for(robot_name: str | None) -> str:
+    """The hand-wired preset the live score compares with for a robot."""
+    return REFERENCES.get(robot_name or "", "paper-fig2")
+
+
+def _rates(net: Network, robot: Robot, arenas: int, seconds: float) -> tuple[float, float]:
+    ev = evaluate_controller(net, robot, arenas, seconds, seed=SEEDS)
+    return ev.aggregates["gathered_per_minute"].mean, ev.aggregates["collisions_per_minute"].mean
+
+
+class LiveScore:
+    """Scores networks in a background thread, at most one evaluation at a time.
+
+    Call `offer` as often as you like (every frame): it starts an evaluation of the network
+    when none is running and `every` seconds have passed since the last one started. `current`,
+    `reference` and `best` are read by the window; they change only by whole assignments.
+
+    Args:
+        robot: the robot the networks drive.
+        reference: the hand-wired network to compare with (scored once, first).
+        arenas, seconds, every: as `ARENAS`, `SECONDS`, `EVERY`.
+        clock: wall time in seconds (tests pass a fake one).
+        rates: how a network is scored, returning (gathered, collisions) per minute; default
+            the batched engine on the score's arenas.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        reference: Network,
+        arenas: int = ARENAS,
+        seconds: float = SECONDS,
+        every: float = EVERY,
+        clock: Callable[[], float] = time.monotonic,
+        rates: Callable[[Network], tuple[float, float]] | None = None,
+    ) -> None:
+        self.robot, self.reference_network = robot, reference
+        self.arenas, self.seconds, self.every, self.clock = arenas, seconds, every, clock
+        self._rates = rates or (lambda net: _rates(net, robot, arenas, seconds))
+        self.reference: Score | None = None
+        self.current: Score | None = None
+        self.best: Score | None = None
+        self.best_network: Network | None = None
+        self.error: str | None = None
+        self._thread: threading.Thread | None = None
+        self._started = -float("inf")
+
+    @property
+    def busy(self) -> bool:
+        """Whether an evaluation is running."""
+        return self._thread is not None and self._thread.is_alive()
+
+    def offer(self, network: Network, samples: int) -> bool:
+        """Start scoring network (taught on `samples` samples) if it is time; returns whether
+        an evaluation started."""
+        now = self.clock()
+        if self.busy or self.error or now - self._started < self.every or samples == 0:
+            return False
+        self._started = now
+        self._thread = threading.Thread(
+            target=self._run, args=(network.copy(), samples), daemon=True, name="live-score"
+        )
+        self._thread.start()
+        return True
+
+    def _run(self, network: Network, samples: int) -> None:
+        try:
+            if self.reference is None:
+                g, c = self._rates(self.reference_network)
+                self.reference = Score(g, c, 0, self.clock())
+            g, c = self._rates(network)
+        except Exception as exc:  # shown in the window; the lesson goes on without a score
+            self.error = f"live score stopped: {type(exc).__name__}: {exc}"
+            return
+        score = Score(g, c, samples, self.clock())
+        self.current = score
+        if self.best is None or score.merit > self.best.merit:
+            self.best, self.best_network = score, network
+
+    def wait(self, timeout: float | None = None) -> None:
+        """Wait for a running evaluation to finish (tests, and before saving the best)."""
+        if self._thread is not None:
+            self._thread.join(timeout)
+
+    def forget(self) -> None:
+        """Drop the current and best scores (the weights they scored were undone or replaced);
+        the reference stays."""
+        self.wait()
+        self.current = self.best = None
+        self.best_network = None
