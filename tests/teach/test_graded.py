@@ -152,3 +152,24 @@ def test_threshold_units_learn_graded_input_as_on_or_off(tmp_path):
     lesson.step(np.array([0.7, 0.2]))
     np.testing.assert_array_equal(lesson.log["zeta"][-1], [1.0, 0.0])
     np.testing.assert_array_equal(lesson.outputs, [1.0, 0.0])  # driven as the units would
+
+
+def test_a_reaction_delay_pairs_each_target_with_what_was_seen_before_it():
+    plain = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=7)
+    late = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=7, delay=0.2)
+    seen = []
+    for k in range(60):
+        wheels = np.array([0.6, 0.4 + 0.005 * k])
+        seen.append(plain.sim.sense()[0, plain.index].copy())
+        plain.step(wheels)
+        late.step(wheels)
+    # The same drive: the same path; learning starts once 20 steps have been seen.
+    np.testing.assert_array_equal(np.array(plain.path), np.array(late.path))
+    assert len(plain) == 60 and len(late) == 40
+    np.testing.assert_array_equal(np.array(late.log["x"]), np.array(seen[:40]))
+    np.testing.assert_array_equal(np.array(late.log["zeta"]), np.array(plain.log["zeta"][20:]))
+    late.new_round()  # what was seen before the robot moved does not count
+    late.step(np.array([0.5, 0.5]))
+    assert len(late) == 40
+    with pytest.raises(ValueError, match=r"delay must be from 0 to 2\.0 seconds"):
+        Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, delay=-0.1)

@@ -199,8 +199,10 @@ class LiveSession(ModeSwitch):
         mode: str = "teach",
         rounds: float | None = None,
         score: LiveScore | bool = False,
+        delay: float = 0.0,
     ) -> None:
         record_to = self._begin(mode, record)
+        self.delay = delay
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
         self.learning: Lesson = self._new_learning(network, record_to, init)
         if rounds is not None and not (math.isfinite(rounds) and rounds > 0):
@@ -341,12 +343,7 @@ class LiveSession(ModeSwitch):
 
     def _hold_still(self) -> None:
         """A step with the motors off and no sample: idle time teaches nothing."""
-        lesson = self.lesson
-        stop = np.zeros(lesson.template.n_units)
-        lesson.sim.sense()
-        lesson.previous = lesson.outputs = stop
-        lesson.sim.step(np.zeros((1, 2)))
-        lesson.path.append(lesson.sim.pose[0].copy())
+        self.lesson.hold_still()
 
     def advance(self, real_seconds: float, command: str | None, takeover: bool = False) -> int:
         """Run the steps that real_seconds at the current speed make; returns steps run.
@@ -412,7 +409,7 @@ class LiveSession(ModeSwitch):
         """A lesson from the session's world and seed."""
         return Lesson(
             self._world, self.robot, network, self.rule, self.eta, self.seed, init, record,
-            notes=_NOTES,
+            notes=_NOTES, delay=self.delay,
         )  # fmt: skip
 
     def _started_again(self) -> None:

@@ -9,6 +9,7 @@ recording as it happens.
 from __future__ import annotations
 
 import os
+from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,6 +26,8 @@ from huntgather.teach.online import Learning
 from huntgather.teach.teachers import Teacher
 
 F64 = NDArray[np.float64]
+#: The longest reaction delay a lesson takes, seconds.
+MAX_DELAY = 2.0
 
 
 @dataclass
@@ -104,7 +107,10 @@ class Lesson(Learning):
         init: str = "zero",
         record: str | os.PathLike[str] | None = None,
         notes: dict | None = None,
+        delay: float = 0.0,
     ) -> None:
+        if not (np.isfinite(delay) and 0.0 <= delay <= MAX_DELAY):
+            raise ValueError(f"delay must be from 0 to {MAX_DELAY} seconds, got {delay}")
         self.rng = np.random.default_rng(seed)
         # Gathered targets come back elsewhere, so the teacher always has something to show.
         cfg = world.populate(self.rng).config.model_copy(update={"on_gather": "replace"})
@@ -119,8 +125,12 @@ class Lesson(Learning):
             record,
             world_json=self.world.config.model_dump(mode="json", by_alias=True),
             seed=seed,
-            notes=notes,
+            notes={**(notes or {}), **({"delay": delay} if delay else {})},
         )
+        #: Steps between what the teacher saw and what they did (a person's reaction time):
+        #: each target is learned with the inputs of that many steps before it.
+        self.delay_steps = round(delay / DT)
+        self._seen: deque[NDArray[np.float64]] = deque(maxlen=self.delay_steps + 1)
         self.sim = Simulator(Scene.from_worlds([self.world]), robot, [self.rng])
         self.path = [self.sim.pose[0].copy()]
         self.previous = np.zeros(network.n_units)
@@ -142,6 +152,7 @@ class Lesson(Learning):
         sim = self.sim
         x = sim.sense()[0, self.index]
         inputs = np.concatenate([x, self.previous]) if self.template.recurrent else x
+        self._seen.append(inputs)
         learned = False
         if command is None:
             out = self.unit_outputs(inputs)
@@ -155,9 +166,11 @@ class Lesson(Learning):
                 out = targets_from_wheels(self.template.motors, self.template.threshold, wheels)
                 command = "graded"
             self.taught = out
-            if due(sim.step_index, self.robot.config.learning_rate_hz):
+            seen = len(self._seen) == self._seen.maxlen
+            if seen and due(sim.step_index, self.robot.config.learning_rate_hz):
                 pose = sim.pose[0].copy()
-                self.learn(sim.time, pose, inputs, command, out, tag, self.round, wheels)
+                shown = self._seen[0]  # what the teacher saw delay_steps ago
+                self.learn(sim.time, pose, shown, command, out, tag, self.round, wheels)
                 learned = True
         self.previous = self.outputs = out
         sim.step((self.template.motors @ out)[None])
@@ -175,6 +188,19 @@ class Lesson(Learning):
         self.sim.put_down(0, (x, y, float(self.rng.uniform(-np.pi, np.pi))))
         self.sim.scatter(0)
         self.round += 1
+        self._seen.clear()  # what was seen before the robot was moved does not count
+
+    def hold_still(self) -> None:
+        """A step with the motors off and no sample (a person touching no control): the
+        readings still count as seen, for the reaction delay."""
+        sim = self.sim
+        x = sim.sense()[0, self.index]
+        stop = np.zeros(self.template.n_units)
+        self._seen.append(np.concatenate([x, self.previous]) if self.template.recurrent else x)
+        self.previous = self.outputs = stop
+        self.taught = None
+        sim.step(np.zeros((1, len(self.template.motors))))
+        self.path.append(sim.pose[0].copy())
 
     def undo(self, seconds: float) -> int:
         """Withdraw the samples of the last `seconds` of simulated time and put the weights
@@ -225,6 +251,7 @@ def teach(
     max_seconds: float | None = None,
     tag: str | None = None,
     rounds: float | None = None,
+    delay: float = 0.0,
 ) -> TeachingSession:
     """Drive the robot with a teacher for `samples` learning updates and learn online.
 
@@ -243,6 +270,8 @@ def teach(
         tag: a label written with every sample (e.g. "retrain").
         rounds: every this many simulated seconds, put the robot down somewhere else and
             scatter the targets (`Lesson.new_round`); None: one round from the start pose.
+        delay: the teacher's reaction time, seconds: each command is learned with the inputs
+            of that long before it (0: the same step's).
     """
     if samples < 0:
         raise ValueError(f"samples must be >= 0, got {samples}")
@@ -258,6 +287,7 @@ def teach(
         init,
         record,
         notes={"teacher": type(teacher).__name__, "samples": samples, "rounds": rounds},
+        delay=delay,
     )
     teacher.reset(lesson.rng)
     limit = np.inf if max_seconds is None else max_seconds

@@ -1,0 +1,163 @@
+"""Recursive least squares for linear units: the online rule that keeps everything it was shown.
+
+Widrow-Hoff at a person's pace remembers about the last second of a lesson: the weights follow
+whatever the teacher did last. Recursive least squares (RLS) updates, one sample at a time,
+to exactly the weights that fit every sample shown so far best in the least-squares sense
+(with a small pull towards the starting weights, 1/delta, so that the first samples are not
+over-fitted), at the cost of a (inputs + 1) square matrix per unit. A forgetting factor
+lambda < 1 lets old samples fade (an effective memory of 1 / (1 - lambda) samples), for a
+teacher who changes their mind. With lambda = 1 the weights after n samples are the ridge
+solution
+
+    W_n = argmin_W  sum_k |zeta_k - W x_k|^2 + |W - W_0|^2 / delta,
+
+with x the inputs followed by a constant 1 (the bias), which the tests check against numpy.
+Absent connections (the mask) stay exactly 0.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Self
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from huntgather.sim.network import Network
+
+__all__ = ["RecursiveLeastSquares"]
+
+F64 = NDArray[np.float64]
+
+
+class RecursiveLeastSquares:
+    """Online least squares for a layer of linear units, sample by sample, in order.
+
+    Args:
+        forgetting: lambda in (0, 1]; 1 keeps every sample's weight.
+        delta: the starting P = delta I; large: the data soon outweigh the starting weights.
+        init: "zero", "random" (uniform in ±init_scale) or a Network to start from.
+        init_scale: half-width of random initial weights.
+        random_state: seed or numpy Generator for the random initial weights.
+        mask: bool (units × inputs): absent connections stay 0; default the Network's mask
+            (init a Network) or all present.
+    """
+
+    threshold = False
+    units = "linear"
+
+    def __init__(
+        self,
+        forgetting: float = 1.0,
+        delta: float = 100.0,
+        init: str | Network = "zero",
+        init_scale: float = 0.05,
+        random_state: int | np.random.Generator | None = None,
+        mask: ArrayLike | None = None,
+    ) -> None:
+        self.forgetting = forgetting
+        self.delta = delta
+        self.init = init
+        self.init_scale = init_scale
+        self.random_state = random_state
+        self.mask = mask
+
+    @classmethod
+    def from_network(cls, net: Network, **params: object) -> Self:
+        """A learner starting from the weights, bias and mask of a network of linear units."""
+        if net.units != "linear":
+            raise ValueError(f"recursive least squares trains linear units, not {net.units}")
+        return cls(init=net, **params)  # type: ignore[arg-type]
+
+    def _check_params(self) -> None:
+        lam, delta = self.forgetting, self.delta
+        if not (isinstance(lam, numbers.Real) and 0.0 < lam <= 1.0):
+            raise ValueError(f"forgetting (lambda) must be in (0, 1], got {lam!r}")
+        if not (isinstance(delta, numbers.Real) and math.isfinite(delta) and delta > 0):
+            raise ValueError(f"delta must be a finite number > 0, got {delta!r}")
+
+    def _initialise(self, n_units: int, n_inputs: int) -> None:
+        shape = (n_units, n_inputs)
+        if isinstance(self.init, Network):
+            coef, intercept = self.init.weights.copy(), self.init.bias.copy()
+            if coef.shape != shape:
+                raise ValueError(f"init network has weights {coef.shape}, data needs {shape}")
+            mask = self.init.mask.copy() if self.mask is None else np.asarray(self.mask, bool)
+        elif self.init == "random":
+            rng = np.random.default_rng(self.random_state)
+            coef = rng.uniform(-self.init_scale, self.init_scale, shape)
+            intercept = rng.uniform(-self.init_scale, self.init_scale, n_units)
+            mask = np.ones(shape, bool) if self.mask is None else np.asarray(self.mask, bool)
+        elif self.init == "zero":
+            coef, intercept = np.zeros(shape), np.zeros(n_units)
+            mask = np.ones(shape, bool) if self.mask is None else np.asarray(self.mask, bool)
+        else:
+            raise ValueError(f"init must be 'zero', 'random' or a Network, got {self.init!r}")
+        if mask.shape != shape:
+            raise ValueError(f"mask must be {shape} (units x inputs), got {mask.shape}")
+        self.mask_ = mask
+        self.coef_ = np.where(mask, coef, 0.0)
+        self.intercept_ = np.asarray(intercept, dtype=float)
+        # One P per unit, over its inputs and the bias; absent inputs are never seen by it.
+        self.p_ = np.repeat(np.eye(n_inputs + 1)[None] * float(self.delta), n_units, axis=0)
+        self.n_updates_ = 0
+        self.errors_: F64 = np.zeros((0, n_units))
+
+    def partial_fit(self, X: ArrayLike, Z: ArrayLike) -> Self:
+        """Update on each (x, zeta) pair in order; weights are made on first use.
+
+        Args:
+            X: (n_samples, inputs) unit inputs.
+            Z: (n_samples, units) targets zeta.
+        """
+        self._check_params()
+        x = np.asarray(X, dtype=float)
+        z = np.asarray(Z, dtype=float)
+        if x.ndim != 2 or z.ndim != 2 or len(x) != len(z):
+            raise ValueError(f"X and Z must be (samples, inputs) and (samples, units): {x.shape}")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
+            raise ValueError("X and Z must hold finite numbers")
+        if not hasattr(self, "coef_"):
+            self._initialise(z.shape[1], x.shape[1])
+        if x.shape[1] != self.coef_.shape[1] or z.shape[1] != self.coef_.shape[0]:
+            raise ValueError(f"X must have {self.coef_.shape[1]} columns, Z {len(self.coef_)}")
+        lam = float(self.forgetting)
+        errors = np.empty_like(z)
+        ones = np.ones(len(self.mask_))
+        for k in range(len(x)):
+            for u in range(len(self.coef_)):
+                xu = np.append(np.where(self.mask_[u], x[k], 0.0), ones[u])
+                p = self.p_[u]
+                err = z[k, u] - (self.coef_[u] @ x[k] + self.intercept_[u])
+                errors[k, u] = err
+                px = p @ xu
+                gain = px / (lam + xu @ px)
+                step = gain * err
+                self.coef_[u] += np.where(self.mask_[u], step[:-1], 0.0)
+                self.intercept_[u] += step[-1]
+                self.p_[u] = (p - np.outer(gain, px)) / lam
+        self.n_updates_ += len(x)
+        self.errors_ = np.concatenate([self.errors_, errors])
+        return self
+
+    def fit(self, X: ArrayLike, Z: ArrayLike) -> Self:
+        """Start again from the initial weights and take one pass over the data."""
+        for attr in ("coef_", "intercept_", "mask_", "p_", "n_updates_", "errors_"):
+            self.__dict__.pop(attr, None)
+        return self.partial_fit(X, Z)
+
+    def predict(self, X: ArrayLike) -> F64:
+        """Unit outputs V = W x + theta, (n_samples, units)."""
+        if not hasattr(self, "coef_"):
+            raise ValueError("this RecursiveLeastSquares is not fitted yet")
+        return np.asarray(X, dtype=float) @ self.coef_.T + self.intercept_
+
+    def to_network(self, template: Network, name: str | None = None) -> Network:
+        """A copy of template carrying the learned weights and bias."""
+        if not hasattr(self, "coef_"):
+            raise ValueError("this RecursiveLeastSquares is not fitted yet")
+        net = template.copy()
+        net.weights, net.bias = self.coef_.copy(), self.intercept_.copy()
+        net.name = name if name is not None else f"{template.name or 'network'}-trained"
+        return net
