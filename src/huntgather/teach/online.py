@@ -16,15 +16,25 @@ from numpy.typing import NDArray
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import command_table
+from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.recording import RecordingWriter, make_header
 from huntgather.teach.rules import RULES, Perceptron, WidrowHoff
 
 F64 = NDArray[np.float64]
 INITS = ("zero", "random", "network")
+#: Recursive least squares (linear units): the rule the teaching window uses by default.
+LEAST_SQUARES = "least-squares"
 
 
 def learner_for(network: Network, rule: str, eta: float, init: str, rng: np.random.Generator):
     """A learner of the rule's kind, starting from zero, small random or the network's weights."""
+    if rule == LEAST_SQUARES:
+        if network.units != "linear":
+            raise ValueError(f"rule {rule!r} trains linear units; the network has {network.units}")
+        start_ = network if init == "network" else init
+        rls = RecursiveLeastSquares(init=start_, random_state=rng, mask=network.mask)
+        rls.partial_fit(np.zeros((0, network.weights.shape[1])), np.zeros((0, network.n_units)))
+        return rls
     if rule not in RULES:
         raise ValueError(f"unknown rule {rule!r}; known rules: {', '.join(RULES)}")
     if init not in INITS:

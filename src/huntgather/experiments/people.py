@@ -1,0 +1,289 @@
+"""Scripted people who teach the robot in the window's robot's-eye view (the teaching study).
+
+They were written, and frozen, before any learning setting was chosen, and they are never tuned
+by the score of the robot they teach: the study measures the window's defaults with them. The
+module keeps their decisions exactly as frozen; only the input schemes moved out, into the
+window's controls (`huntgather.live.controls`), which the people work like a person would.
+
+The window in teach mode fogs the map and draws only what the robot can sense: the parts of
+obstacles / walls inside the two obstacle sectors and the balls touching the two target sectors
+(apex at the front mount, 0.18 m ahead of the axle; beams 60 deg wide at +-15 deg; within range
+1 m), plus the four readings as bars. The robot itself is drawn (so the person sees its speed,
+turning and when it bumps). `robots_eye.RobotsEyeView` computes exactly that from the world
+state: obstacle boundaries are sampled every 2 cm (discs, polygon edges, segments, arena walls)
+and a sample is drawn if it lies inside an obstacle sector within range; a ball is drawn (whole,
+it is small) if any part of it lies inside a target sector within range, labelled with the
+target sectors it touches. The person decides ONLY from that view (positions relative to the
+robot, in the robot frame) and the bars; nothing that left the view is remembered (the only lag
+is the 0.2 s reaction delay). Ball identity is kept only while the ball stays in view.
+
+Every person: decisions at 60 Hz, DELAY_FRAMES = 12 (0.2 s reaction delay), slips 0.25/s of
+0.1-0.4 s (a wrong key or a jerk of the stick), a preferred side drawn per seed. Three devices:
+plain keys (the five commands), graded keys (the window's ramped keyboard scheme) and the
+gamepad's analog stick (PlainKeysPerson, GradedKeysPerson, GamepadPerson).
+
+Intent each frame (fwd* in [-0.5, 1], turn* in [-1, 1], left positive):
+  * stuck (in contact > 0.3 s, or meaning fwd > 0.3 while moving < 0.02 m/s for 1 s):
+    reverse (fwd* = -0.5) 0.6 s, then spin 0.6 s away from the side whose obstacle bar is
+    higher (bars within 0.1: the preferred side).
+  * ball: among the drawn balls, the one minimising distance + 0.25 |bearing| (robot frame,
+    from the axle), kept while drawn unless another costs < 0.7 x. Its bearing: if it touches
+    both target sectors, the ball is ahead (bearing as drawn, |bearing| <= 15 deg); in one only,
+    the bearing as drawn (towards that side). gap = front-to-ball-centre distance.
+    At the ball (gap < 0.10 and |bearing| < 0.35): REST until it is gathered.
+  * direction: 13 candidate headings theta in [-90, 90] deg; free(theta) = how far the body
+    (radius 0.10 + 0.03 margin) can go that way (<= 1 m) past the DRAWN obstacle samples only
+    (fogged space counts as free). score = cos(theta - goal) + 0.02 side tie-break, minus
+    (2 - free) where free < min(0.45, gap + 0.08), minus 1.5 * (1 - free) * prox where the
+    candidate points towards drawn obstacles (prox = the nearer obstacle bar on that side):
+    a closer obstacle turns the person more sharply. goal = ball bearing, or with no ball
+    drawn the wander heading.
+  * turn* = clip(theta / 0.6, -1, 1) (+ wander curve when no ball and theta = 0);
+    fwd* = clip((gap - 0.10) / 0.35, 0, 1) * max(0, cos theta)^2, 0 if |theta| > 1 rad,
+    capped by clip((free(0) - 0.05) / 0.4, 0, 1) (gap infinite when no ball drawn).
+  * wander (nothing drawn that matters): forward with a gentle curve, turn* = w; w is redrawn
+    every U(2, 5) s: side' * U(0.05, 0.3), side' = the preferred side with probability 0.8.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from huntgather.experiments.robots_eye import (
+    CANDIDATES,
+    RAY_LEN,
+    REACH,
+    SENSOR_DIR,
+    RobotsEyeView,
+    free_dirs,
+)
+
+__all__ = [
+    "DELAY_FRAMES",
+    "FPS",
+    "KEYS",
+    "PEOPLE",
+    "GamepadPerson",
+    "GradedKeysPerson",
+    "Person",
+    "PlainKeysPerson",
+]
+
+FPS = 60
+FRAME = 1.0 / FPS
+DELAY_FRAMES = 12  # 0.2 s reaction delay
+SLIP_RATE = 0.25  # slips per second
+SLIP_LEN = (0.1, 0.4)  # seconds
+KEYS = ("up", "down", "left", "right", "space")
+
+
+class Person:
+    """The shared sensible driver from the robot's-eye view: an intent each frame, then an input
+    device (subclasses, copied unchanged from round 1)."""
+
+    def __init__(self, seed: int) -> None:
+        self.rng = np.random.default_rng([seed, 20])
+        self.side = 1.0 if self.rng.random() < 0.5 else -1.0
+        #: The window's graded keyboard scheme, when this person works one (set by the driver).
+        self.scheme = None
+
+    # --- called by the driver
+    def reset(self, world_cfg) -> None:
+        self.eye = RobotsEyeView(world_cfg)
+        self.queue: list = [self.neutral()] * DELAY_FRAMES
+        self.wander, self.wander_left = 0.0, 0.0
+        self.new_round()
+        self.slip_left, self.slip_value = 0.0, None
+
+    def new_round(self) -> None:
+        self.ball = -1
+        self.mode, self.mode_left = "drive", 0.0
+        self.contact_time, self.slow_time = 0.0, 0.0
+
+    def frame(self, view: dict):
+        """Decide from the view at this frame; return the device output applied NOW (0.2 s
+        after it was decided)."""
+        fwd, turn, rest = self.intent(view)
+        out = self.device(fwd, turn, rest, view)
+        if self.slip_left > 0:
+            self.slip_left -= FRAME
+            out = self.slip_value
+        elif self.rng.random() < SLIP_RATE * FRAME:
+            self.slip_left = self.rng.uniform(*SLIP_LEN)
+            self.slip_value = self.slip()
+            out = self.slip_value
+        self.queue.append(out)
+        return self.queue.pop(0)
+
+    _last_fwd = 0.0
+
+    def intent(self, v: dict):
+        bars = np.asarray(
+            v["readings"], dtype=float
+        )  # obstacle_left, obstacle_right, target_left, target_right
+        # wander curve (person's own habit, not world memory)
+        self.wander_left -= FRAME
+        if self.wander_left <= 0:
+            side = self.side if self.rng.random() < 0.8 else -self.side
+            self.wander = side * self.rng.uniform(0.05, 0.3)
+            self.wander_left = self.rng.uniform(2.0, 5.0)
+        # stuck?
+        self.contact_time = self.contact_time + FRAME if v["in_contact"] else 0.0
+        if self.mode == "drive" and self._last_fwd > 0.3 and v["speed"] < 0.02:
+            self.slow_time += FRAME
+        else:
+            self.slow_time = 0.0
+        if self.mode == "drive" and (self.contact_time > 0.3 or self.slow_time > 1.0):
+            self.mode, self.mode_left = "reverse", 0.6
+            self.contact_time = self.slow_time = 0.0
+        if self.mode == "reverse":
+            self.mode_left -= FRAME
+            if self.mode_left <= 0:
+                ol, orr = bars[0], bars[1]
+                self.spin = self.side if abs(ol - orr) < 0.1 else (-1.0 if ol > orr else 1.0)
+                self.mode, self.mode_left = "spin", 0.6
+            self._last_fwd = -0.5
+            return -0.5, 0.0, False
+        if self.mode == "spin":
+            self.mode_left -= FRAME
+            if self.mode_left <= 0:
+                self.mode = "drive"
+            self._last_fwd = 0.0
+            return 0.0, self.spin, False
+        obst, _obst_side, balls = self.eye.look(v["pose"], v["balls"], v["ball_r"])
+        # the ball (only drawn ones)
+        gap, goal, have = math.inf, 0.0, False
+        if balls:
+            ids = np.array([int(v["ball_ids"][b[0]]) for b in balls])
+            bx = np.array([b[1] for b in balls])
+            by = np.array([b[2] for b in balls])
+            bear = np.arctan2(by, bx)
+            cost = np.hypot(bx, by) + 0.25 * np.abs(bear)
+            cur = np.flatnonzero(ids == self.ball)
+            best = int(np.argmin(cost))
+            k = best if (not len(cur) or cost[best] < 0.7 * cost[cur[0]]) else int(cur[0])
+            self.ball = int(ids[k])
+            _, _, _, inl, inr = balls[k]
+            goal = float(bear[k])
+            if inl and inr:
+                goal = max(-SENSOR_DIR, min(SENSOR_DIR, goal))  # ahead
+            gap = math.hypot(bx[k] - REACH, by[k])
+            have = True
+        else:
+            self.ball = -1
+        if have and gap < 0.10 and abs(goal) < 0.35:
+            self._last_fwd = 0.0
+            return 0.0, 0.0, True
+        free = free_dirs(obst, CANDIDATES)
+        need = min(0.45, gap + REACH - 0.1)
+        score = np.cos(CANDIDATES - goal) + 0.02 * self.side * np.sign(CANDIDATES)
+        score = np.where(free >= need, score, score - (2.0 - free))
+        # towards drawn obstacles: penalise in proportion to the nearer bar on that side
+        prox_l, prox_r = bars[0], bars[1]
+        toward = np.where(
+            CANDIDATES > 0, prox_l, np.where(CANDIDATES < 0, prox_r, max(prox_l, prox_r))
+        )
+        score = score - 1.5 * (1.0 - free / RAY_LEN) * toward
+        theta = float(CANDIDATES[int(np.argmax(score))])
+        turn = max(-1.0, min(1.0, theta / 0.6))
+        if not have and theta == 0.0:
+            turn = self.wander
+        fwd = min(1.0, max(0.0, (gap - 0.10) / 0.35)) * max(0.0, math.cos(theta)) ** 2
+        if abs(theta) > 1.0:
+            fwd = 0.0
+        ahead = float(free[len(CANDIDATES) // 2])
+        fwd = min(fwd, min(1.0, max(0.0, (ahead - 0.05) / 0.4)))
+        self._last_fwd = fwd
+        return fwd, turn, False
+
+    # --- device (subclasses)
+    def neutral(self):
+        return frozenset()
+
+    def device(self, fwd, turn, rest, view):
+        raise NotImplementedError
+
+    def slip(self):
+        return frozenset({KEYS[int(self.rng.integers(len(KEYS)))]})
+
+
+class PlainKeysPerson(Person):
+    """(a) Holds one of the five plain commands as arrow keys / space (the issue's person)."""
+
+    def device(self, fwd, turn, rest, view):
+        if rest:
+            return frozenset({"space"})
+        if fwd < 0:
+            return frozenset({"down"})
+        if abs(turn) > 0.5 or (fwd <= 0.15 and abs(turn) > 0.15):
+            return frozenset({"left" if turn > 0 else "right"})
+        if fwd > 0.15:
+            return frozenset({"up"})
+        return frozenset({"space"})
+
+
+class GradedKeysPerson(Person):
+    """(b) Works the GradedKeys scheme: presses/releases keys to bring (s, d) to (fwd*, turn*).
+
+    Sees the scheme's state (s, d) as the robot shows it (speed and turning), at decision time.
+      Up if s < fwd* - 0.08; Down if fwd* < 0 and s > fwd* + 0.08; Space if s > fwd* + 0.3 or
+      at the ball (REST); else release Up/Down (coast). Left if d < turn* - 0.1, Right if
+      d > turn* + 0.1, else release (d eases to 0).
+    """
+
+    def device(self, fwd, turn, rest, view):
+        s, d = self.scheme.s, self.scheme.d
+        if rest:
+            return frozenset({"space"})
+        held = set()
+        if s > fwd + 0.3:
+            return frozenset({"space"})
+        if s < fwd - 0.08:
+            held.add("up")
+        elif fwd < 0 and s > fwd + 0.08:
+            held.add("down")
+        if d < turn - 0.1:
+            held.add("left")
+        elif d > turn + 0.1:
+            held.add("right")
+        return frozenset(held)
+
+
+class GamepadPerson(Person):
+    """(c) Holds the stick at the intent: y = -fwd*, x = -turn* (pygame axes), through a thumb
+    lag (time constant 0.08 s) plus tremor (Ornstein-Uhlenbeck, sd 0.1, time constant 0.3 s);
+    each axis clipped to [-1, 1]. At the ball (REST) the thumb lets go: the stick springs to
+    the centre (tremor sd 0.02). A slip: the stick jerks to a uniform random (x, y)."""
+
+    LAG, TREMOR, TREMOR_TAU = 0.08, 0.1, 0.3
+
+    def reset(self, world_cfg) -> None:
+        self.stick = np.zeros(2)
+        self.tremor = np.zeros(2)
+        super().reset(world_cfg)
+
+    def neutral(self):
+        return (0.0, 0.0)
+
+    def device(self, fwd, turn, rest, view):
+        a = FRAME / self.TREMOR_TAU
+        self.tremor += -a * self.tremor + self.TREMOR * math.sqrt(2 * a) * self.rng.standard_normal(
+            2
+        )
+        if rest:
+            self.stick[:] = 0.0
+            noise = self.tremor * 0.2
+        else:
+            goal = np.array([-turn, -fwd])
+            self.stick += (goal - self.stick) * (1 - math.exp(-FRAME / self.LAG))
+            noise = self.tremor
+        out = np.clip(self.stick + noise, -1.0, 1.0)
+        return (float(out[0]), float(out[1]))
+
+    def slip(self):
+        return tuple(float(v) for v in self.rng.uniform(-1, 1, 2))
+
+
+PEOPLE = {"plain-keys": PlainKeysPerson, "graded-keys": GradedKeysPerson, "gamepad": GamepadPerson}
