@@ -1,6 +1,12 @@
-"""The live window's key and joystick table: defaults, files, validation, help."""
+"""The live window's key and joystick table: defaults, files, validation, help; and the graded
+drive (held keys and the stick as wheel targets) against a hand-written reference."""
 
+import math
+
+import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from huntgather.config import ConfigError
 from huntgather.live.controls import (
@@ -10,12 +16,13 @@ from huntgather.live.controls import (
     MODE_KEYS,
     Bindings,
     JoystickBindings,
-    command_from_axes,
     command_from_keys,
     default_bindings,
     help_lines,
     load_bindings,
+    teaching_tips,
 )
+from huntgather.live.graded import DriveInput, GradedKeys, stick_axes, wheels_from_axes
 
 B = default_bindings()
 
@@ -31,7 +38,11 @@ def test_defaults():
     assert B.drive["up"] == "forward" and B.drive["space"] == "stop"
     assert B.mode["left shift"] == "takeover" and B.mode["escape"] == "quit"
     joy = B.joystick
-    assert (joy.dead_zone, joy.forward_axis, joy.turn_axis) == (0.3, 1, 0)
+    assert (joy.dead_zone, joy.forward_axis, joy.turn_axis) == (0.1, 1, 0)
+    assert B.keys == "graded"
+    assert B.mode["n"] == "new-round" and B.mode["u"] == B.mode["backspace"] == "undo"
+    assert B.mode["f12"] == "screenshot" and B.mode["e"] == "view"
+    assert B.mode["g"] == "keys"
     assert joy.buttons == {0: "takeover", 1: "toggle-mode", 2: "pause", 3: "reset", 7: "quit"}
     B.drive["x"] = "forward"  # copies: changing one leaves the defaults alone
     assert "x" not in default_bindings().drive and "x" not in DRIVE_KEYS
@@ -67,6 +78,14 @@ def test_the_example_file_loads():
     example = Path(__file__).parents[2] / "bindings.example.yaml"
     b = load_bindings(example)
     assert b.drive["i"] == "forward" and "s" not in b.drive
+    assert b.keys == "graded"
+
+
+def test_the_keys_scheme_comes_from_the_file(tmp_path):
+    assert load_bindings(write(tmp_path, "keys: plain\n")).keys == "plain"
+    with pytest.raises(ConfigError) as info:
+        load_bindings(write(tmp_path, "keys: gradd\n"))
+    assert info.value.field == "keys" and "did you mean 'graded'?" in info.value.problem
 
 
 @pytest.mark.parametrize(
@@ -124,27 +143,120 @@ def test_command_from_keys(keys, command):
     assert command_from_keys(set(keys), B) == command
 
 
-@pytest.mark.parametrize(
-    ("x", "y", "command"),
-    [
-        (0.0, 0.0, None),
-        (0.29, -0.3, None),  # inside the dead zone
-        (0.0, -0.9, "forward"),  # stick up is negative on gamepads
-        (0.0, 0.9, "reverse"),
-        (-0.8, 0.1, "left"),
-        (0.8, -0.5, "right"),  # the larger deflection decides
-        (0.4, -0.7, "forward"),
-        (0.2, -0.31, "forward"),
-    ],
-)
-def test_command_from_axes(x, y, command):
-    assert command_from_axes(x, y, B) == command
+# --------------------------------------------------------------------------- graded driving
+class ReferenceGradedKeys:
+    """The frozen scheme the scripted people were written against, restated by hand."""
+
+    def __init__(self):
+        self.s, self.d = 0.0, 0.0
+
+    @staticmethod
+    def toward(v, goal, rate, dt):
+        return min(goal, v + rate * dt) if v < goal else max(goal, v - rate * dt)
+
+    def update(self, held, dt):
+        if "space" in held:
+            self.s = self.toward(self.s, 0.0, 4.0, dt)
+            self.d = self.toward(self.d, 0.0, 4.0, dt)
+        else:
+            up, down = "up" in held, "down" in held
+            if up and not down:
+                self.s = self.toward(self.s, 1.0, 1.0, dt)
+            elif down and not up:
+                self.s = self.toward(self.s, -0.5, 1.5, dt)
+            else:
+                self.s = self.toward(self.s, 0.0, 0.5, dt)
+            left, right = "left" in held, "right" in held
+            if left and not right:
+                self.d = self.toward(self.d, 1.0, 3.0, dt)
+            elif right and not left:
+                self.d = self.toward(self.d, -1.0, 3.0, dt)
+            else:
+                self.d = self.toward(self.d, 0.0, 4.0, dt)
+        s, d = self.s, self.d
+        return (min(1.0, max(-1.0, s - 0.5 * d)), min(1.0, max(-1.0, s + 0.5 * d)))
 
 
-def test_the_dead_zone_comes_from_the_bindings():
+KEYS = ("up", "down", "left", "right", "space")
+held_sets = st.frozensets(st.sampled_from(KEYS))
+
+
+@given(st.lists(st.tuples(held_sets, st.floats(0.0, 0.1)), max_size=300))
+def test_graded_keys_follow_the_reference_exactly(frames):
+    ours, ref = GradedKeys(), ReferenceGradedKeys()
+    for held, dt in frames:
+        got = ours.update(held, dt)
+        assert tuple(got) == ref.update(held, dt)  # bit for bit
+        assert -0.5 <= ours.speed <= 1.0 and -1.0 <= ours.turn <= 1.0
+
+
+def test_graded_keys_ramp_at_the_frozen_rates():
+    keys = GradedKeys()
+    for _ in range(30):  # 0.5 s of Up at 60 frames/s: s = 0.5
+        keys.update({"up"}, 1 / 60)
+    assert keys.speed == pytest.approx(0.5)
+    left, right = keys.update({"up", "left"}, 0.1)  # d = 0.3, s = 0.6
+    assert (left, right) == pytest.approx((0.6 - 0.15, 0.6 + 0.15))
+    keys.update({"space", "up"}, 0.1)  # the brake overrides: s 0.6 -> 0.2, d 0.3 -> 0
+    assert (keys.speed, keys.turn) == pytest.approx((0.2, 0.0))
+
+
+def reference_stick(x, y, dead=0.1):
+    r = math.hypot(x, y)
+    if r <= dead:
+        return None
+    f = (r - dead) / (1 - dead) / r
+    fwd, turn = -y * f, -x * f
+    return (min(1.0, max(-1.0, fwd - 0.5 * turn)), min(1.0, max(-1.0, fwd + 0.5 * turn)))
+
+
+@given(st.floats(-1, 1), st.floats(-1, 1))
+def test_the_stick_is_an_arcade_drive_with_a_radial_dead_zone(x, y):
+    got = wheels_from_axes(x, y, 0.1)
+    want = reference_stick(x, y)
+    assert (got is None) == (want is None)
+    if want is not None:
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+
+
+def test_stick_directions_and_the_dead_zone():
+    np.testing.assert_allclose(wheels_from_axes(0.0, -1.0, 0.1), [1.0, 1.0])  # up: forward
+    left, right = wheels_from_axes(-1.0, 0.0, 0.1)  # left on the stick turns left
+    assert right > left and (left, right) == pytest.approx((-0.5, 0.5))
+    assert wheels_from_axes(0.07, -0.07, 0.1) is None  # radial: |(x, y)| = 0.099
+    np.testing.assert_allclose(wheels_from_axes(0.0, -0.55, 0.1), [0.5, 0.5])  # rescaled
     wide = Bindings(joystick=JoystickBindings(dead_zone=0.6))
-    assert command_from_axes(0.0, -0.5, wide) is None
-    assert command_from_axes(0.0, -0.5, B) == "forward"
+    assert DriveInput(wide).update((), 0.016, (0.0, -0.5)) is None
+    assert DriveInput(B).update((), 0.016, (0.0, -0.5)) is not None
+
+
+@pytest.mark.parametrize("axes", [(math.nan, 0.0), (0.0, math.inf), (1.7, 0.0), ("x", 0.2)])
+def test_a_stick_reading_nan_or_out_of_range_is_centred_and_flagged(axes):
+    assert stick_axes(*axes) is None
+    drive = DriveInput(B)
+    assert drive.update((), 0.016, axes) is None
+    assert drive.stick_fault
+
+
+def test_drive_input_graded_plain_and_idle():
+    drive = DriveInput(B)
+    assert drive.scheme == "graded"
+    assert drive.update((), 0.016) is None  # nothing held, standing still: nothing asked
+    out = drive.update({"w"}, 0.5)  # bound drive keys count, by their command
+    np.testing.assert_allclose(out, [0.5, 0.5])
+    np.testing.assert_array_equal(drive.wheels, out)
+    assert drive.update((), 0.5) is not None  # coasting down: still asked
+    assert drive.update((), 1.0) is None  # eased back to 0
+    # the keyboard wins over the stick
+    np.testing.assert_allclose(drive.update({"space"}, 0.1, (0.0, -1.0)), [0.0, 0.0])
+    assert drive.toggle() == "plain"
+    assert drive.update({"up", "left"}, 0.1, (0.0, -1.0)) == "left"
+    assert drive.wheels is None
+    assert drive.update((), 0.1, (0.0, -1.0)) is not None  # the stick stays graded
+    assert drive.toggle() == "graded" and drive.keys.speed == 0.0
+    assert DriveInput(B, "plain").scheme == "plain"
+    with pytest.raises(ValueError, match="unknown keys"):
+        DriveInput(B, "analog")
 
 
 def test_help_mentions_every_bound_command_and_action(tmp_path):
@@ -158,4 +270,16 @@ def test_help_mentions_every_bound_command_and_action(tmp_path):
     assert "↑/W forward" in lines
     assert "Shift (hold) take over" in lines
     assert "Q/Esc quit" in lines
-    assert any("dead zone 0.3" in line for line in lines)
+    assert any("dead zone 0.1" in line for line in lines)
+    for action in ("new-round", "undo", "screenshot", "view", "keys"):
+        assert ACTION_LABELS[action] in "\n".join(lines)
+    assert "U/Backspace undo the last 3 s of teaching" in lines
+    assert "F12 save a screenshot (PNG)" in lines
+
+
+def test_teaching_tips_name_the_bound_keys(tmp_path):
+    text = " ".join(" ".join(line.split()) for line in teaching_tips(B))
+    for words in ("stop on it (hold Space)", "Press N", "U/Backspace", "Shift", "E:"):
+        assert words in text
+    other = load_bindings(write(tmp_path, "mode: {r: new-round, n: null}\n"))
+    assert "Press R" in " ".join(teaching_tips(other))

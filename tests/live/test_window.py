@@ -1,7 +1,11 @@
-"""The live window, headless: synthetic keys, joystick and events drive the loop and its frames."""
+"""The live window, headless: synthetic keys, joystick and events drive the loop and its frames.
+
+Sessions that take only the five plain commands run with plain keys; graded drives, rounds,
+undo and the live score are checked against a stand-in that records what the window asks."""
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import subprocess
 import sys
@@ -13,9 +17,11 @@ import pytest
 
 from huntgather.cli import main
 from huntgather.live.controls import default_bindings
-from huntgather.live.render import ROBOT_COLOUR, Renderer, rgb_array
+from huntgather.live.palette import FOG_SHADE, NETWORK_PATH, PATH_COLOUR
+from huntgather.live.render import DEFAULT_VIEW, ROBOT_COLOUR, Renderer, rgb_array
 from huntgather.live.session import LiveSession
-from huntgather.live.window import run_window
+from huntgather.live.window import STICK_FAULT, STICK_LOST, VIDEO_EVERY, run_window
+from huntgather.plots.video import VideoWriter
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
@@ -66,7 +72,8 @@ class FakeStick:
         return i in self.buttons
 
 
-BINDINGS = default_bindings()
+GRADED = default_bindings()
+BINDINGS = dataclasses.replace(GRADED, keys="plain")
 
 
 def key_for(action: str) -> str:
@@ -88,11 +95,11 @@ def make_session(mode: str = "teach", record: Path | None = None) -> LiveSession
     )
 
 
-def run(session, keys=(), seconds: float | None = 0.5, **kw) -> dict:
+def run(session, keys=(), seconds: float | None = 0.5, bindings=BINDINGS, **kw) -> dict:
     pressed = kw.pop("pressed", lambda: set(keys))
     kw.setdefault("joystick", None)
     return run_window(
-        session, BINDINGS, max_seconds=seconds, clock=FakeClock(), pressed=pressed, **kw
+        session, bindings, max_seconds=seconds, clock=FakeClock(), pressed=pressed, **kw
     )
 
 
@@ -109,26 +116,6 @@ def test_forward_key_moves_the_robot_along_its_heading():
     assert stats["frames"] == 30
     assert x1 - x0 == pytest.approx(0.3 * 0.5, rel=0.05)  # max wheel speed 0.3 m/s
     assert y1 == pytest.approx(y0, abs=1e-9)
-
-
-def test_joystick_axis_drives_and_the_keyboard_wins():
-    js = BINDINGS.joystick
-    stick = FakeStick({js.forward_axis: run_axes("forward")})
-    session = make_session()
-    x0 = session.sim.pose[0, 0]
-    run(session, (), seconds=0.3, joystick=stick)
-    x1 = session.sim.pose[0, 0]
-    assert x1 > x0 + 0.05
-    session = make_session()
-    run(session, {REVERSE}, seconds=0.3, joystick=stick)
-    assert session.sim.pose[0, 0] < x0 - 0.05
-
-
-def run_axes(command: str) -> float:
-    """The forward-axis deflection that the bindings read as command."""
-    from huntgather.live.controls import command_from_axes
-
-    return next(y for y in (-1.0, 1.0) if command_from_axes(0.0, y, BINDINGS) == command)
 
 
 def test_weights_change_in_teach_mode_and_not_in_watch_mode():
@@ -295,3 +282,269 @@ def test_drive_command_runs_headless_and_records(tmp_path, capsys):
     assert code == 2 and len(err.strip().splitlines()) == 1
     code, _, err = _main(["drive", "--record", str(record)], capsys)
     assert code == 2 and "already exists" in err
+
+
+# ------------------------------------------------------------------ graded and new controls
+class Recorder:
+    """A LiveSession that records the drives the window asks for (and holds the robot still),
+    with the rounds, undo, live score and network outputs the window reads."""
+
+    def __init__(self, mode: str = "teach", record: Path | None = None) -> None:
+        self.inner = make_session(mode, record)
+        self.drives: list = []
+        self.round, self.rounds, self.undone = 1, 0, []
+        self.network_outputs = np.array([0.25, -0.5])
+        self.score = None
+        self.path_drivers = None
+
+    def __getattr__(self, name):
+        return getattr(self.inner, name)
+
+    def advance(self, real_seconds, drive, takeover=False):
+        self.drives.append(drive)
+        return self.inner.advance(real_seconds, None, takeover)
+
+    def new_round(self):
+        self.rounds += 1
+        self.round += 1
+
+    def undo(self, seconds=3.0):
+        self.undone.append(seconds)
+
+
+def script_run(session, script, frames, **kw):
+    """Run `frames` frames; script[n]() is called after frame n (e.g. to post a key)."""
+    return run(session, seconds=frames / 60, on_frame=lambda n, s, f: script.get(n, int)(), **kw)
+
+
+def test_graded_keys_reach_the_session_as_ramping_wheel_targets():
+    session = Recorder()
+    frame = {"n": 0}
+
+    def pressed():
+        return {FORWARD} if frame["n"] < 30 else set()
+
+    run(
+        session,
+        pressed=pressed,
+        seconds=2.0,
+        bindings=GRADED,
+        on_frame=lambda n, s, f: frame.update(n=n),
+    )
+    drives = session.drives
+    assert all(isinstance(d, np.ndarray) for d in drives[:30])
+    np.testing.assert_allclose(drives[29], [0.5, 0.5])  # 30 frames of Up at 1.0/s
+    assert drives[0][0] < drives[10][0] < drives[29][0]  # a ramp, not on/off
+    assert drives[-1] is None  # let go, eased back to 0: nothing asked
+
+
+def test_the_stick_drives_graded_and_the_keyboard_wins():
+    js = GRADED.joystick
+    session = Recorder()
+    run(session, seconds=0.1, bindings=GRADED, joystick=FakeStick({js.forward_axis: -1.0}))
+    np.testing.assert_allclose(session.drives[-1], [1.0, 1.0])
+    session = Recorder()
+    stick = FakeStick({js.forward_axis: -1.0, js.turn_axis: -0.5})
+    run(session, {REVERSE}, seconds=0.1, bindings=GRADED, joystick=stick)
+    assert session.drives[-1][0] < 0 and session.drives[-1][1] < 0  # reverse, from the keys
+    session = Recorder()
+    run(session, seconds=0.1, bindings=GRADED, joystick=FakeStick({js.turn_axis: -1.0}))
+    left, right = session.drives[-1]
+    assert right > left  # left on the stick turns left
+
+
+class BrokenStick(FakeStick):
+    def get_axis(self, i: int) -> float:
+        raise pygame.error("Joystick not initialized")
+
+
+def test_a_nan_or_vanished_stick_reads_as_centred_with_one_message():
+    js = GRADED.joystick
+    session = Recorder()
+    renderer = Renderer(session.world, session.robot)
+    seen = []
+    run(
+        session, seconds=0.2, bindings=GRADED, renderer=renderer,
+        joystick=FakeStick({js.forward_axis: float("nan")}),
+        on_frame=lambda n, s, f: seen.append(renderer.message),
+    )  # fmt: skip
+    assert seen[0] == STICK_FAULT and set(session.drives) == {None}
+    session = Recorder()
+    renderer = Renderer(session.world, session.robot)
+    seen = []
+    run(
+        session, seconds=0.2, bindings=GRADED, renderer=renderer, joystick=BrokenStick(),
+        on_frame=lambda n, s, f: seen.append((renderer.message, renderer.joystick)),
+    )  # fmt: skip
+    assert seen[0] == (STICK_LOST, None) and set(session.drives) == {None}
+
+
+def test_round_undo_view_keys_and_screenshot_keys(tmp_path, capsys):
+    session = Recorder(record=tmp_path / "rec.jsonl")
+    renderer = Renderer(session.world, session.robot, view="auto")
+    seen = {}
+    script = {
+        1: lambda: post_key("n"),
+        2: lambda: post_key("u"),
+        3: lambda: post_key("backspace"),
+        4: lambda: post_key("e"),
+        5: lambda: post_key("g"),
+        6: lambda: post_key("f12"),
+        7: lambda: post_key("f12"),
+    }
+
+    def on_frame(n, s, f):
+        seen[n] = (renderer.view_now(s), renderer.drive.scheme, renderer.message)
+        script.get(n, int)()
+
+    run(session, {FORWARD}, seconds=10 / 60, bindings=GRADED, renderer=renderer, on_frame=on_frame)
+    assert session.rounds == 1 and session.round == 2 and seen[2][2] == "round 2"
+    assert session.undone == [3.0, 3.0]
+    assert seen[1][0] == DEFAULT_VIEW == "robot" and seen[5][0] == "map"
+    assert seen[5][1] == "graded" and seen[6][1] == "plain"
+    assert session.drives[-1] == "forward"  # plain keys after the switch
+    shots = sorted(tmp_path.glob("screenshot-*.png"))
+    assert len(shots) == 2  # the second, in the same second, is numbered rather than overwrite
+    image = pygame.image.load(str(shots[0]))
+    assert image.get_size() == renderer.size
+    assert f"screenshot: {shots[0]}" in capsys.readouterr().out
+
+
+def test_a_session_without_rounds_or_undo_says_so():
+    session = make_session()
+    renderer = Renderer(session.world, session.robot)
+    script_run(session, {1: lambda: post_key("n"), 3: lambda: post_key("u")}, 4, renderer=renderer)
+    assert "not available" in renderer.message
+
+
+def _two_views():
+    session = make_session()
+    for command in ["forward"] * 40:
+        session.step(command)
+    renderer = Renderer(session.world, session.robot)
+    views = {}
+    for view in ("map", "robot"):
+        renderer.view = view
+        views[view] = rgb_array(renderer.frame(session)).astype(int)
+    return session, renderer, views
+
+
+def test_the_robots_eye_view_fogs_everything_outside_the_sensors_sectors():
+    session, renderer, views = _two_views()
+    pose = session.sim.pose[0]
+    robot = session.robot
+    x, y, th = pose
+    mx = float(robot.mount[0, 0])
+    ahead = (x + (mx + 0.5) * np.cos(th), y + (mx + 0.5) * np.sin(th))  # in every sector
+    behind = (x - 0.6 * np.cos(th), y - 0.6 * np.sin(th))  # in none
+    px, py = renderer.world_to_px(*ahead)
+    np.testing.assert_array_equal(views["robot"][py, px], views["map"][py, px])
+    bx, by = renderer.world_to_px(*behind)
+    dark = views["map"][by, bx] * FOG_SHADE / 255
+    np.testing.assert_allclose(views["robot"][by, bx], dark, atol=2)
+    # the panel is never fogged, and the robot itself is drawn over the fog
+    np.testing.assert_array_equal(views["robot"][:, 700:], views["map"][:, 700:])
+    cx, cy = renderer.world_to_px(*(float(v) for v in robot.body_centre(pose)))
+    assert tuple(views["robot"][cy, cx]) == ROBOT_COLOUR
+    # fogged pixels: most of the arena
+    arena = slice(20, 680), slice(20, 620)
+    fogged = np.all(views["robot"][arena] < views["map"][arena], axis=-1)
+    assert 0.6 < fogged.mean() < 0.98
+    session.close()
+
+
+def _panel_texts(session) -> list[str]:
+    renderer = Renderer(session.world, session.robot)
+    texts = []
+    real = renderer._text
+
+    def spy(text, pos, *a, **k):
+        texts.append(text)
+        return real(text, pos, *a, **k)
+
+    renderer._text = spy
+    renderer.frame(session)
+    return texts
+
+
+def test_the_panel_shows_the_networks_v_beside_the_teachers_targets():
+    session = Recorder()
+    session.inner.step("forward")  # targets ζ = the forward command's (1, 1)
+    np.testing.assert_array_equal(session.inner.outputs, session.inner.targets)  # today's V = ζ
+    texts = _panel_texts(session)
+    assert "V +0.25   ζ +1.00" in texts and "V -0.50   ζ +1.00" in texts
+    for name in session.robot.names:
+        assert name in texts
+    assert "live score" not in " ".join(texts)
+    assert "round 1" in " ".join(texts)
+    for label in ("robot", "obstacle", "ball", "obstacle beam", "target beam", "network's path"):
+        assert label in texts
+    session.score = {
+        "gathered": 0.4, "collisions": 1.2, "reference": "paper-fig2", "ref_gathered": 1.16,
+        "ref_collisions": 0.3, "best": {"gathered": 0.6, "collisions": 0.9}, "samples": 16,
+        "age": 5.0,
+    }  # fmt: skip
+    texts = _panel_texts(session)
+    joined = "\n".join(texts)
+    assert "live score (per minute, 16 worlds, 5 s ago)" in joined
+    assert " 0.40       1.20" in joined and " 1.16       0.30" in joined
+    assert "paper-fig2" in texts and "best so far" in texts
+
+
+def test_the_networks_path_has_its_own_colour():
+    session = Recorder()
+    for command in ["forward"] * 120:
+        session.inner.step(command)
+    renderer = Renderer(session.world, session.robot)
+    image = rgb_array(renderer.frame(session))[:, :640]
+
+    def count(colour):
+        return int(np.all(image == colour, axis=-1).sum())
+
+    assert count(PATH_COLOUR) > 20 and count(NETWORK_PATH) == 0
+    session.path_drivers = np.arange(len(session.path)) >= 60
+    image = rgb_array(renderer.frame(session))[:, :640]
+    assert count(PATH_COLOUR) > 10 and count(NETWORK_PATH) > 10
+
+
+def test_the_window_records_every_fourth_frame_to_a_video(tmp_path):
+    from PIL import Image
+
+    path = tmp_path / "drive.gif"
+    session = make_session()
+    stats = run(session, {FORWARD}, seconds=0.5, video=VideoWriter(path, fps=15))
+    assert stats["frames"] == 30
+    assert stats["video_frames"] == -(-30 // VIDEO_EVERY) == 8
+    with Image.open(path) as gif:
+        assert gif.n_frames == 8 and gif.size == (1100, 700)
+
+
+def test_drive_video_keys_and_view_options(tmp_path, capsys):
+    video = tmp_path / "drive.gif"
+    argv = ["drive", "--max-seconds", "0.1", "--no-record", "--video", str(video)]
+    code, out, err = _main([*argv, "--keys", "plain", "--view", "map"], capsys)
+    assert code == 0, err
+    assert video.exists() and f"video: {video}" in out
+    before = video.read_bytes()
+    code, _, err = _main(argv, capsys)
+    assert code == 2 and "already exists" in err and len(err.strip().splitlines()) == 1
+    assert video.read_bytes() == before
+    code, _, err = _main([*argv, "--force"], capsys)
+    assert code == 0, err
+    code, _, err = _main(["drive", "--no-record", "--keys", "analog"], capsys)
+    assert code == 2 and err.startswith("error: --keys")
+    code, _, err = _main(["drive", "--no-record", "--view", "top"], capsys)
+    assert code == 2 and err.startswith("error: --view")
+    code, _, err = _main(["drive", "--no-record", "--video", str(tmp_path / "a.avi")], capsys)
+    assert code == 2 and "unknown video format" in err
+
+
+def test_a_session_taking_only_commands_gets_plain_keys(tmp_path):
+    session = make_session()  # today's LiveSession: advance(real_seconds, command, takeover)
+    renderer = Renderer(session.world, session.robot)
+    js = GRADED.joystick
+    x0 = session.sim.pose[0, 0]
+    run(session, {FORWARD}, seconds=0.3, bindings=GRADED, renderer=renderer,
+        joystick=FakeStick({js.forward_axis: 1.0}))  # fmt: skip
+    assert session.sim.pose[0, 0] > x0 + 0.05  # the plain forward command, not the stick
+    assert renderer.drive.scheme == "plain" and "plain commands only" in renderer.message

@@ -16,6 +16,7 @@ from huntgather.cli.common import (
     RecordOption,
     RobotOption,
     RuleOption,
+    _choice,
     _console,
     _fail,
     app,
@@ -68,12 +69,39 @@ def drive_command(
     mode: Annotated[
         str, typer.Option("--mode", help="Start in teach (you drive) or watch (it drives).")
     ] = "teach",
+    keys: Annotated[
+        str | None,
+        typer.Option(
+            "--keys",
+            help="graded (held keys ramp the wheels) or plain (five commands); "
+            "default: the bindings file's, else graded.",
+        ),
+    ] = None,
+    view: Annotated[
+        str | None,
+        typer.Option(
+            "--view",
+            help="map or robot (the robot's-eye view); default: robot while "
+            "teaching, map while watching.",
+        ),
+    ] = None,
+    video: Annotated[
+        Path | None,
+        typer.Option("--video", help="Record the window to FILE.gif or FILE.mp4 (15 frames/s)."),
+    ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing --video file.")
+    ] = False,
 ) -> None:
     """Open the live window: drive the robot with keys or a joystick while the network learns."""
+    from huntgather.live.controls import KEY_SCHEMES
+    from huntgather.live.render import VIEWS
     from huntgather.live.session import LiveSession
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
 
-    rule, mode, eta, record, keys = teaching_options(rule, mode, eta, record, no_record, bindings)
+    rule, mode, eta, record, bound = teaching_options(rule, mode, eta, record, no_record, bindings)
+    keys = _choice("--keys", keys, KEY_SCHEMES) if keys is not None else bound.keys
+    view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
     if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
         raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
     w = load_world(DRIVE_WORLD if world is None else world)
@@ -88,7 +116,10 @@ def drive_command(
     net.name = net.name or f"taught-{rule}"
 
     from huntgather.live.render import Renderer
+    from huntgather.live.window import VIDEO_EVERY
+    from huntgather.plots.video import VideoWriter
 
+    writer = None if video is None else VideoWriter(video, fps=60 / VIDEO_EVERY, force=force)
     compile_notice(fused=False, stepwise=True)
     try:
         open_window(Renderer.DEFAULT_SIZE)
@@ -101,7 +132,7 @@ def drive_command(
     except BaseException:
         pygame_quit()
         raise
-    stats = run_window(session, keys, max_seconds=max_seconds)
+    stats = run_window(session, bound, max_seconds=max_seconds, view=view, keys=keys, video=writer)
     console = _console()
     console.print(
         f"{stats['sim_seconds']:.1f} s simulated in {stats['wall_seconds']:.1f} s "
@@ -111,3 +142,9 @@ def drive_command(
     )
     if session.recording is not None:
         console.print(f"recording: {session.recording}")
+    if writer is not None:
+        console.print(
+            f"video: {video} ({stats['video_frames']} frames)"
+            if stats["video_frames"]
+            else "video: no frames, nothing written"
+        )

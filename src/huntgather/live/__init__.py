@@ -1,8 +1,9 @@
 """The live teaching window: drive the robot with keys or a joystick while it learns.
 
-``controls`` (the key/axis-to-command table) and ``session`` (the state the window shows)
-are pure and importable without pygame; the drawing and the event loop live in
-``huntgather.live.render`` and ``huntgather.live.window``, which import pygame themselves.
+``controls`` (the key and button table), ``graded`` (held keys and the stick as graded wheel
+targets) and ``session`` (the state the window shows) are pure and importable without pygame;
+the drawing and the event loop live in ``huntgather.live.render`` and ``huntgather.live.window``,
+which import pygame themselves.
 """
 
 from huntgather.live.controls import (
@@ -11,12 +12,12 @@ from huntgather.live.controls import (
     MODE_KEYS,
     Bindings,
     JoystickBindings,
-    command_from_axes,
     command_from_keys,
     default_bindings,
     help_lines,
     load_bindings,
 )
+from huntgather.live.graded import DriveInput, GradedKeys, wheels, wheels_from_axes
 from huntgather.live.session import SPEEDS, LiveSession, default_recording_path
 
 __all__ = [
@@ -25,12 +26,15 @@ __all__ = [
     "MODE_KEYS",
     "SPEEDS",
     "Bindings",
+    "DriveInput",
+    "GradedKeys",
     "JoystickBindings",
     "LiveSession",
-    "command_from_axes",
     "command_from_keys",
     "default_bindings",
     "default_recording_path",
     "help_lines",
     "load_bindings",
+    "wheels",
+    "wheels_from_axes",
 ]

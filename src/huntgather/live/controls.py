@@ -5,15 +5,20 @@ Key names are pygame's ``pygame.key.name()`` strings ("up", "w", "space", "left 
 keys map to teacher commands (:data:`huntgather.teach.commands.COMMANDS`); mode keys and joystick
 buttons map to window actions (:data:`ACTIONS`). A bindings file overrides the defaults::
 
+    keys: graded                               # or plain: the five commands, on/off
     drive: {i: forward, k: reverse, w: null}   # null unbinds a default key
     mode: {m: toggle-mode}
     joystick: {dead_zone: 0.2, forward_axis: 1, turn_axis: 0, buttons: {4: save}}
+
+With graded keys (the default) held drive keys ramp graded wheel targets
+(:mod:`huntgather.live.graded`); with plain keys each held key is one of the five commands.
 """
 
 from __future__ import annotations
 
 import difflib
 import os
+import textwrap
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -28,15 +33,16 @@ __all__ = [
     "DRIVE_KEYS",
     "HELD_ACTIONS",
     "JOYSTICK_BUTTONS",
+    "KEY_SCHEMES",
     "MODE_KEYS",
     "Bindings",
     "JoystickBindings",
-    "command_from_axes",
     "command_from_keys",
     "default_bindings",
     "help_lines",
     "key_label",
     "load_bindings",
+    "teaching_tips",
 ]
 
 DRIVE_KEYS: dict[str, str] = {
@@ -61,6 +67,12 @@ MODE_KEYS: dict[str, str] = {
     "2": "speed-1",
     "3": "speed-4",
     "c": "save",
+    "n": "new-round",
+    "u": "undo",
+    "backspace": "undo",
+    "f12": "screenshot",
+    "e": "view",
+    "g": "keys",
     "h": "help",
     "f1": "help",
     "q": "quit",
@@ -86,6 +98,11 @@ ACTION_LABELS: dict[str, str] = {
     "speed-1": "speed ×1",
     "speed-4": "speed ×4",
     "save": "save the controller",
+    "new-round": "new round (robot elsewhere, balls scattered)",
+    "undo": "undo the last 3 s of teaching",
+    "screenshot": "save a screenshot (PNG)",
+    "view": "switch map / robot's-eye view",
+    "keys": "switch graded / plain keys",
     "help": "show / hide this help",
     "quit": "quit",
 }
@@ -100,7 +117,9 @@ COMMAND_LABELS: dict[str, str] = {
     "stop": "stop",
 }
 
-_TOP_KEYS = ("drive", "mode", "joystick")
+#: The keyboard's driving schemes: graded wheel targets (default) or the five plain commands.
+KEY_SCHEMES: tuple[str, ...] = ("graded", "plain")
+_TOP_KEYS = ("keys", "drive", "mode", "joystick")
 _JOYSTICK_KEYS = ("dead_zone", "forward_axis", "turn_axis", "buttons")
 _SYMBOLS = {
     "up": "↑",
@@ -126,13 +145,14 @@ class JoystickBindings:
     """Joystick or gamepad: two axes (with a dead zone) for driving, buttons for actions.
 
     Attributes:
-        dead_zone: deflections with magnitude <= this count as centred, in [0, 1).
+        dead_zone: deflections with magnitude <= this count as centred, in [0, 1) (radial:
+            the stick's distance from the centre); beyond it the deflection is rescaled.
         forward_axis: the axis whose negative deflection is forward (up on a gamepad stick).
         turn_axis: the axis whose negative deflection is a left turn.
         buttons: button number -> action.
     """
 
-    dead_zone: float = 0.3
+    dead_zone: float = 0.1
     forward_axis: int = 1
     turn_axis: int = 0
     buttons: dict[int, str] = field(default_factory=lambda: dict(JOYSTICK_BUTTONS))
@@ -140,11 +160,13 @@ class JoystickBindings:
 
 @dataclass(frozen=True)
 class Bindings:
-    """Key name -> command (drive), key name -> action (mode), and the joystick's bindings."""
+    """Key name -> command (drive), key name -> action (mode), the joystick's bindings and the
+    keyboard's scheme (KEY_SCHEMES)."""
 
     drive: dict[str, str] = field(default_factory=lambda: dict(DRIVE_KEYS))
     mode: dict[str, str] = field(default_factory=lambda: dict(MODE_KEYS))
     joystick: JoystickBindings = field(default_factory=JoystickBindings)
+    keys: str = "graded"
 
 
 def default_bindings() -> Bindings:
@@ -254,6 +276,9 @@ def load_bindings(path: str | os.PathLike[str] | Mapping[str, Any]) -> Bindings:
     for key in data:
         if key not in _TOP_KEYS:
             raise ConfigError(label, "", f"unknown key {key!r}{_hint(key, _TOP_KEYS)}")
+    keys = data.get("keys", "graded")
+    if keys not in KEY_SCHEMES:
+        raise ConfigError(label, "keys", _known(keys, KEY_SCHEMES, "keys scheme"))
     drive = _table(data.get("drive"), label, "drive", COMMANDS, "command")
     mode = _table(data.get("mode"), label, "mode", ACTIONS, "action")
     both = sorted(k for k in drive if drive[k] is not None and mode.get(k) is not None)
@@ -265,6 +290,7 @@ def load_bindings(path: str | os.PathLike[str] | Mapping[str, Any]) -> Bindings:
         drive=_merge(drive_defaults, drive),
         mode=_merge(mode_defaults, mode),
         joystick=_joystick(data.get("joystick"), label),
+        keys=keys,
     )
 
 
@@ -290,20 +316,6 @@ def command_from_keys(pressed: Iterable[str], bindings: Bindings) -> str | None:
     return other[0] if len(other) == 1 and not turn and not along else None
 
 
-def command_from_axes(x: float, y: float, bindings: Bindings) -> str | None:
-    """The command of a stick deflection (x: turn axis, y: forward axis, each in [-1, 1]).
-
-    Both inside the dead zone -> None; otherwise the larger deflection decides (a turn on a
-    tie): y < 0 forward, y > 0 reverse, x < 0 left, x > 0 right.
-    """
-    dz = bindings.joystick.dead_zone
-    if abs(x) <= dz and abs(y) <= dz:
-        return None
-    if abs(x) >= abs(y):
-        return "left" if x < 0 else "right"
-    return "forward" if y < 0 else "reverse"
-
-
 def key_label(name: str) -> str:
     """How a pygame key name is shown to a person: "up" -> "↑", "w" -> "W", "f1" -> "F1"."""
     if name in _SYMBOLS:
@@ -324,7 +336,7 @@ def _keys_of(table: Mapping[Any, str], value: str) -> str:
 
 def help_lines(bindings: Bindings) -> list[str]:
     """Lines for the help overlay: every bound command and action with its keys and buttons."""
-    lines = []
+    lines = [f"keys at start: {bindings.keys} (graded: held keys ramp the wheels)"]
     for command in dict.fromkeys(bindings.drive.values()):
         lines.append(f"{_keys_of(bindings.drive, command)} {COMMAND_LABELS.get(command, command)}")
     for action in dict.fromkeys(bindings.mode.values()):
@@ -333,10 +345,40 @@ def help_lines(bindings: Bindings) -> list[str]:
         lines.append(f"{keys} {words}")
     joy = bindings.joystick
     lines.append(
-        f"Stick: axis {joy.forward_axis} forward/reverse, axis {joy.turn_axis} turn "
+        f"Stick: axis {joy.forward_axis} forward, {joy.turn_axis} turn "
         f"(dead zone {joy.dead_zone:g})"
     )
     for action in dict.fromkeys(joy.buttons.values()):
         buttons = "/".join(str(b) for b, a in sorted(joy.buttons.items()) if a == action)
         lines.append(f"Button {buttons} {ACTION_LABELS[action]}")
     return lines
+
+
+#: Width of a line of the help card's "how to teach" column, characters.
+TIP_WIDTH = 42
+
+
+def teaching_tips(bindings: Bindings) -> list[str]:
+    """The help card's "how to teach": what to show the robot, with the keys bound to it."""
+
+    def keys(action: str, fallback: str) -> str:
+        return _keys_of(bindings.mode, action) or fallback
+
+    stop = _keys_of(bindings.drive, "stop") or "the stop key"
+    tips = [
+        f"Drive toward a ball and stop on it (hold {stop}) until it is gathered.",
+        "Turn away from obstacles before you touch them.",
+        "Steer by what the beams show: the robot senses nothing else "
+        f"({keys('view', 'the view key')}: robot's-eye view).",
+        f"Press {keys('new-round', 'the round key')} often: a new round puts the robot "
+        "elsewhere; show many situations, not one route.",
+        f"Watch ({keys('watch', 'the watch key')}) and hold {keys('takeover', 'take-over')} "
+        "to take over where the robot goes wrong.",
+        f"A bad moment? {keys('undo', 'The undo key')} takes back the last 3 s.",
+        "Letting go of every key teaches nothing: the robot waits.",
+    ]
+    lines: list[str] = []
+    for tip in tips:
+        wrapped = textwrap.wrap(tip, TIP_WIDTH)
+        lines += [f"• {wrapped[0]}", *(f"  {w}" for w in wrapped[1:]), ""]
+    return lines[:-1]

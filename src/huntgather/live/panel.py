@@ -1,12 +1,16 @@
-"""The live window's side panel: mode and counters, the weight matrix, outputs beside the
-teacher's targets, the error trace and the help overlay.
+"""The live window's side panel: mode and counters, the wheel targets asked for, the weight
+matrix, the network's outputs V beside the teacher's targets ζ, the readings, the error trace,
+the live score, a legend, and the help card (keys, and how to teach).
 
-A mixin of the Renderer: it draws onto the renderer's surface with its fonts.
+A mixin of the Renderer: it draws onto the renderer's surface with its fonts. The session is
+read through getattr with fallbacks, so a session without a live score, rounds or a record of
+who drove is drawn without them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import pygame
@@ -15,18 +19,25 @@ from numpy.typing import NDArray
 from huntgather.live.palette import (
     ARENA_WIDTH,
     FLOOR,
+    LEGEND_ROBOT,
     MARGIN,
     MUTED,
     NEGATIVE,
+    NETWORK_PATH,
+    OBSTACLE_BEAM,
+    OBSTACLE_COLOUR,
     OPEN_EDGE,
+    PATH_COLOUR,
     POSITIVE,
     TAKEOVER_COLOUR,
+    TARGET_BEAM,
     TARGET_COLOUR,
     TEACH_COLOUR,
     TEXT,
     WATCH_COLOUR,
     Colour,
 )
+from huntgather.sim.robot import OBSTACLE
 from huntgather.teach.online import input_names
 
 #: Glyphs pygame's default font lacks, spelled out.
@@ -38,6 +49,17 @@ def _short(name: str) -> str:
     first, *rest = name.split("_")
     tail = " ".join(w if w[:1] == "V" else w[:1].upper() for w in rest)
     return f"{first[:3]} {tail}".strip()
+
+
+def _field(source: Any, name: str, default: Any = None) -> Any:
+    """A field of the live score, whether a mapping or an object."""
+    if isinstance(source, dict):
+        return source.get(name, default)
+    return getattr(source, name, default)
+
+
+def _rate(value: Any) -> str:
+    return f"{float(value):5.2f}" if isinstance(value, int | float) else "  —"
 
 
 def _unit_label(motors: NDArray[np.float64], i: int) -> str:
@@ -62,7 +84,11 @@ class PanelDrawing:
     small: pygame.font.Font
     big: pygame.font.Font
     help: list[str]
+    tips: list[str]
     joystick: str | None
+    drive: Any
+    message: str
+    hint: str
     _text_cache: dict[tuple, pygame.Surface]
 
     def _text(self, text: str, pos: tuple[int, int], colour: Colour = TEXT, font=None) -> int:
@@ -90,10 +116,12 @@ class PanelDrawing:
         extras = [f"×{getattr(session, 'speed', 1):g}"]
         if getattr(session, "paused", False):
             extras.append("PAUSED")
+        round_ = getattr(session, "round", None)
+        if round_ is not None:
+            extras.append(f"round {round_}")
         self._text("   ".join(extras), (x + w + 16, y + 5), TEXT)
         y += 28
-        command = getattr(session, "command", None)
-        self._text(f"command: {command or '—'}", (x, y))
+        self._text(self._drive_line(session), (x, y))
         y += 20
         counters = (
             f"samples {session.samples}   gathered {session.gathered}   "
@@ -104,6 +132,32 @@ class PanelDrawing:
         joystick = f"joystick: {self.joystick}" if self.joystick else "no joystick found"
         self._text(joystick, (x, y), MUTED)
         return y + 26
+
+    def _drive_line(self, session) -> str:
+        """What the person asks for: the graded wheel targets, or the plain command."""
+        drive = self.drive
+        scheme = f"keys {drive.scheme}" if drive is not None else "keys"
+        wheels = None if drive is None else drive.wheels
+        if wheels is not None:
+            return f"{scheme}   wheels asked  L {wheels[0]:+.2f}  R {wheels[1]:+.2f}"
+        command = getattr(session, "command", None)
+        if isinstance(command, str):
+            return f"{scheme}   command: {command}"
+        return f"{scheme}   — (nothing held: the robot waits)"
+
+    def draw_panel(self, session, readings: NDArray[np.float64]) -> None:
+        """The whole panel, top to bottom, then the status message and the help hint."""
+        x, width = ARENA_WIDTH + 18, self.size[0] - ARENA_WIDTH - 36
+        y = self._draw_status(session, x, 12)
+        y = self._draw_weights(session.network, x, y, width)
+        y = self._draw_outputs(session, x, y, width)
+        y = self._draw_readings(readings, x, y, width)
+        y = self._draw_errors(session.errors, x, y, width)
+        y = self._draw_score(getattr(session, "score", None), x, y)
+        self._draw_legend(x, max(y, self.size[1] - 96), width)
+        if self.message:
+            self._text(self.message, (x, self.size[1] - 38), TEXT, self.small)
+        self._text(self.hint, (x, self.size[1] - 20), MUTED, self.small)
 
     def _draw_weights(self, network, x: int, y: int, width: int) -> int:
         weights = np.asarray(network.weights, dtype=float)
@@ -136,12 +190,17 @@ class PanelDrawing:
         return y + 10
 
     def _draw_outputs(self, session, x: int, y: int, width: int) -> int:
-        outputs = np.atleast_1d(np.asarray(session.outputs, dtype=float))
+        """Per unit: the network's own output V for the readings now (grey) beside the
+        teacher's target ζ of the last teaching step (orange)."""
+        outputs = getattr(session, "network_outputs", None)
+        if outputs is None:
+            outputs = session.outputs
+        outputs = np.atleast_1d(np.asarray(outputs, dtype=float))
         targets = session.targets
         targets = None if targets is None else np.atleast_1d(np.asarray(targets, dtype=float))
-        self._text("outputs V (grey) and teacher's targets ζ (orange)", (x, y), MUTED, self.small)
+        self._text("network's output V (grey), your target ζ (orange)", (x, y), MUTED, self.small)
         y += 16
-        label_w, value_w = 48, 110
+        label_w, value_w = 48, 120
         bar_w = width - label_w - value_w
         zero = x + label_w + bar_w // 2
         span = bar_w / 2 / 1.5  # pixels per unit of output, range ±1.5
@@ -153,10 +212,88 @@ class PanelDrawing:
             zeta = None if targets is None or i >= len(targets) else float(targets[i])
             if zeta is not None:
                 self._bar(zero, y + 10, zeta, span, bar_w, TARGET_COLOUR)
-            value = f"{v:+.2f}" + ("" if zeta is None else f" / {zeta:+.2f}")
+            value = f"V {v:+.2f}" + ("   ζ  —" if zeta is None else f"   ζ {zeta:+.2f}")
             self._text(value, (x + label_w + bar_w + 6, y + 2), TEXT, self.small)
             y += 22
+        return y + 4
+
+    def _draw_readings(self, readings: NDArray[np.float64], x: int, y: int, width: int) -> int:
+        """The readings as labelled bars from 0 to 1, in their beams' colours."""
+        robot = getattr(self, "robot", None)
+        names = robot.names if robot is not None else [f"s{k}" for k in range(len(readings))]
+        kinds = robot.kind if robot is not None else np.zeros(len(readings), int)
+        self._text("readings (what the robot senses)", (x, y), MUTED, self.small)
+        y += 15
+        label_w, value_w = 104, 40
+        bar_w = width - label_w - value_w
+        for k, value in enumerate(readings):
+            name = names[k] if k < len(names) else f"s{k}"
+            self._text(name, (x, y), TEXT, self.small)
+            box = pygame.Rect(x + label_w, y + 1, bar_w, 9)
+            pygame.draw.rect(self.surface, FLOOR, box)
+            v = float(value) if np.isfinite(value) else 0.0
+            colour = OBSTACLE_BEAM if kinds[k] == OBSTACLE else TARGET_BEAM
+            fill = box.copy()
+            fill.width = round(bar_w * float(np.clip(v, 0.0, 1.0)))
+            if fill.width:
+                pygame.draw.rect(self.surface, colour, fill)
+            pygame.draw.rect(self.surface, OPEN_EDGE, box, 1)
+            self._text(f"{v:.2f}", (box.right + 6, y), TEXT, self.small)
+            y += 14
         return y + 6
+
+    def _draw_score(self, score: Any, x: int, y: int) -> int:
+        """The live score, when the session keeps one: gathered and collisions a minute of the
+        weights now and of the reference controller on the same worlds, and the best kept."""
+        if score is None:
+            return y
+        samples, age = _field(score, "samples"), _field(score, "age")
+        head = "live score (per minute"
+        if isinstance(samples, int | float):
+            head += f", {samples:g} worlds"
+        if isinstance(age, int | float):
+            head += f", {age:.0f} s ago"
+        self._text(head + ")", (x, y), MUTED, self.small)
+        y += 15
+        self._text("                 gathered   collisions", (x, y), MUTED, self.small)
+        y += 14
+        rows = [("these weights", score)]
+        rows.append((str(_field(score, "reference", "reference")), None))
+        best = _field(score, "best")
+        if best is not None:
+            rows.append(("best so far", best))
+        for label, source in rows:
+            if source is None:  # the reference's numbers are ref_ fields of the score
+                g, c = _field(score, "ref_gathered"), _field(score, "ref_collisions")
+            else:
+                g, c = _field(source, "gathered"), _field(source, "collisions")
+            self._text(label[:16], (x, y), TEXT, self.small)
+            self._text(f"{_rate(g)}      {_rate(c)}", (x + 110, y), TEXT, self.small)
+            y += 14
+        return y + 6
+
+    def _draw_legend(self, x: int, y: int, width: int) -> None:
+        """What the colours of the arena mean, in two columns."""
+        items = [
+            ("robot", LEGEND_ROBOT, "disc"),
+            ("obstacle", OBSTACLE_COLOUR, "box"),
+            ("ball", TARGET_COLOUR, "disc"),
+            ("obstacle beam", OBSTACLE_BEAM, "box"),
+            ("target beam", TARGET_BEAM, "outline"),
+            ("teacher's path", PATH_COLOUR, "line"),
+            ("network's path", NETWORK_PATH, "line"),
+        ]
+        col = width // 2
+        for i, (label, colour, shape) in enumerate(items):
+            cx, cy = x + (i % 2) * col, y + (i // 2) * 14
+            if shape == "disc":
+                pygame.draw.circle(self.surface, colour, (cx + 6, cy + 6), 5)
+            elif shape in ("box", "outline"):
+                width = 2 if shape == "outline" else 0
+                pygame.draw.rect(self.surface, colour, (cx + 1, cy + 1, 11, 10), width)
+            else:
+                pygame.draw.line(self.surface, colour, (cx, cy + 6), (cx + 12, cy + 6), 3)
+            self._text(label, (cx + 18, cy), TEXT, self.small)
 
     def _bar(self, zero: int, y: int, v: float, span: float, bar_w: int, colour: Colour) -> None:
         if not np.isfinite(v):
@@ -170,7 +307,7 @@ class PanelDrawing:
         last = f"{values[-1]:.3f}" if len(values) else "—"
         self._text(f"error |ζ − V| (recent samples; last {last})", (x, y), MUTED, self.small)
         y += 16
-        box = pygame.Rect(x, y, width, 80)
+        box = pygame.Rect(x, y, width, 56)
         pygame.draw.rect(self.surface, FLOOR, box)
         pygame.draw.rect(self.surface, OPEN_EDGE, box, 1)
         values = values[np.isfinite(values)]
@@ -184,14 +321,18 @@ class PanelDrawing:
         return box.bottom + 10
 
     def _draw_help(self) -> None:
-        lines = ["keys and buttons", *self.help, "", "(press the help key again to close)"]
-        h = 24 + 18 * len(lines)
-        w = ARENA_WIDTH - 4 * MARGIN
-        overlay = pygame.Surface((w, min(h, self.size[1] - 2 * MARGIN)), pygame.SRCALPHA)
-        overlay.fill((20, 20, 28, 215))
-        self.surface.blit(overlay, (2 * MARGIN, MARGIN))
-        for i, line in enumerate(lines):
-            y = MARGIN + 12 + 18 * i
-            if y > self.size[1] - MARGIN - 18:
+        """The help card over the arena: the keys on the left, how to teach on the right."""
+        w, h = ARENA_WIDTH - 2 * MARGIN, self.size[1] - 2 * MARGIN
+        overlay = pygame.Surface((w, h), pygame.SRCALPHA)
+        overlay.fill((20, 20, 28, 225))
+        self.surface.blit(overlay, (MARGIN, MARGIN))
+        white, line = (245, 245, 245), 16
+        left = ["keys and buttons", *self.help, "", "(press the help key again to close)"]
+        for i, text in enumerate(left):
+            y = MARGIN + 10 + line * i
+            if y > self.size[1] - MARGIN - line:
                 break
-            self._text(line, (2 * MARGIN + 14, y), (245, 245, 245), self.font)
+            self._text(text, (MARGIN + 12, y), white, self.small)
+        x = MARGIN + round(0.56 * w)
+        for i, text in enumerate(["how to teach", *getattr(self, "tips", [])]):
+            self._text(text, (x, MARGIN + 10 + line * i), white, self.small)

@@ -1,5 +1,11 @@
 """Drawing a live teaching session onto a pygame surface: the arena on the left, a panel on the
-right (mode, counters, the weight matrix, outputs beside the teacher's targets, the error trace).
+right (mode, counters, the weight matrix, outputs beside the teacher's targets, the readings,
+the error trace, the live score, a legend).
+
+The arena has two views. "map" shows the whole world. "robot", the robot's-eye view, fogs the
+map everywhere but inside the sensors' sectors, so a person teaching sees what the robot can
+sense and no more: a person who steers by things the sensors cannot see teaches the network
+to act on nothing it has.
 
 Pure drawing: nothing here reads events or opens a window, so a frame can be drawn headless (no
 display needed) and read back as an RGB array for tests and recordings.
@@ -22,10 +28,12 @@ from huntgather.live.palette import (
     BACKGROUND,
     BEAM_ALPHA,
     FLOOR,
+    FOG_SHADE,
     HEADING_COLOUR,
     MARGIN,
     MAX_PATH_POINTS,
     MUTED,
+    NETWORK_PATH,
     OBSTACLE_BEAM,
     OBSTACLE_COLOUR,
     OPEN_EDGE,
@@ -36,12 +44,18 @@ from huntgather.live.palette import (
     TARGET_BEAM,
     TARGET_COLOUR,
     TARGET_EDGE,
-    TEXT,
     WALL_COLOUR,
 )
 from huntgather.live.panel import PanelDrawing
 from huntgather.sim.robot import OBSTACLE, Robot
 from huntgather.sim.world import World
+
+VIEWS = ("map", "robot", "auto")
+#: The view a teaching person gets unless they ask for another ("auto": this one while
+#: teaching, the map while watching).
+DEFAULT_VIEW = "robot"
+#: Points on each sector's arc.
+ARC_POINTS = 13
 
 
 def rgb_array(surface: pygame.Surface) -> NDArray[np.uint8]:
@@ -54,15 +68,22 @@ class Renderer(PanelDrawing):
 
     Attributes the window sets between frames: `show_help` (draw the help overlay),
     `help` (its lines), `joystick` (the joystick's name, None when there is none) and
-    `message` (a short status line, e.g. where a controller was saved) and `hint` (how to open
-    the help).
+    `message` (a short status line, e.g. where a controller was saved), `hint` (how to open
+    the help), `view` ("map", "robot" or "auto": the robot's-eye view while teaching, the map
+    while watching) and `drive` (the graded.DriveInput whose wheel targets the panel shows).
     """
 
     DEFAULT_SIZE = (1100, 700)
 
     def __init__(
-        self, world: World | None, robot: Robot, size: tuple[int, int] = DEFAULT_SIZE
+        self,
+        world: World | None,
+        robot: Robot,
+        size: tuple[int, int] = DEFAULT_SIZE,
+        view: str = "map",
     ) -> None:
+        if view not in VIEWS:
+            raise ValueError(f"unknown view {view!r}; known: {', '.join(VIEWS)}")
         pygame.font.init()
         self.world, self.robot, self.size = world, robot, (int(size[0]), int(size[1]))
         self.surface = pygame.Surface(self.size)
@@ -74,6 +95,9 @@ class Renderer(PanelDrawing):
         self.joystick: str | None = None
         self.message = ""
         self.hint = "h: help"
+        self.view = view
+        self.drive = None
+        self._fog: pygame.Surface | None = None
         self._text_cache: dict[tuple, pygame.Surface] = {}
         if world is None:
             self._layout_robot()
@@ -176,39 +200,92 @@ class Renderer(PanelDrawing):
             pygame.draw.circle(self.surface, TARGET_COLOUR, centre, r)
             pygame.draw.circle(self.surface, TARGET_EDGE, centre, r, 1)
 
-    def _draw_path(self, path: NDArray[np.float64]) -> None:
+    def _draw_path(self, path: NDArray[np.float64], drivers=None) -> None:
+        """The path so far, thinned to MAX_PATH_POINTS; where the network drove (drivers True)
+        in its own colour."""
         if len(path) < 2:
             return
         step = max(1, math.ceil(len(path) / MAX_PATH_POINTS))
-        pts = path[::step, :2]
-        if step > 1:
-            pts = np.vstack([pts, path[-1:, :2]])
-        pygame.draw.lines(self.surface, PATH_COLOUR, False, self._px(pts[:, 0], pts[:, 1]), 2)
+        index = np.arange(0, len(path), step)
+        if index[-1] != len(path) - 1:
+            index = np.append(index, len(path) - 1)
+        pts = self._px(path[index, 0], path[index, 1])
+        net = None
+        if drivers is not None and len(drivers) == len(path):
+            net = np.asarray(drivers, dtype=bool)[index]
+        if net is None or not net.any():
+            pygame.draw.lines(self.surface, PATH_COLOUR, False, pts, 2)
+            return
+        # runs of one driver, each drawn in its colour (a run shares its first point)
+        cuts = np.flatnonzero(net[1:] != net[:-1]) + 1
+        for lo, hi in zip([0, *cuts], [*cuts, len(pts)], strict=True):
+            seg = pts[max(lo - 1, 0) : hi]
+            if len(seg) >= 2:
+                colour = NETWORK_PATH if net[lo] else PATH_COLOUR
+                pygame.draw.lines(self.surface, colour, False, seg, 2)
 
-    def _draw_beams(self, pose: NDArray[np.float64], readings: NDArray[np.float64]) -> None:
-        """Each sensor's sector as a translucent wedge, more opaque the stronger its reading."""
+    def _sectors(self, pose: NDArray[np.float64]) -> list[NDArray[np.int64]]:
+        """Each sensor's sector in pixels: its mount point, then ARC_POINTS along its range."""
         robot = self.robot
         x, y, th = (float(v) for v in pose)
         c, s = math.cos(th), math.sin(th)
+        out = []
         for k in range(robot.n_sensors):
             mx, my = robot.mount[k]
             px, py = x + c * mx - s * my, y + s * mx + c * my
             axis = th + robot.direction[k]
-            arc = np.linspace(axis - robot.half_beam[k], axis + robot.half_beam[k], 13)
+            arc = np.linspace(axis - robot.half_beam[k], axis + robot.half_beam[k], ARC_POINTS)
             rng = robot.range[k]
-            pts = self._px(
-                np.concatenate([[px], px + rng * np.cos(arc)]),
-                np.concatenate([[py], py + rng * np.sin(arc)]),
+            out.append(
+                self._px(
+                    np.concatenate([[px], px + rng * np.cos(arc)]),
+                    np.concatenate([[py], py + rng * np.sin(arc)]),
+                )
             )
+        return out
+
+    def _draw_fog(self, pose: NDArray[np.float64]) -> None:
+        """The robot's-eye view: darken the arena but for the sensors' sectors.
+
+        One opaque surface a frame, grey (FOG_SHADE) with the sectors in white, multiplied
+        onto the frame: the fastest of pygame's ways (per-pixel alpha takes twice as long).
+        """
+        size = (min(ARENA_WIDTH, self.size[0]), self.size[1])
+        if self._fog is None or self._fog.get_size() != size:
+            self._fog = pygame.Surface(size)
+        fog = self._fog
+        fog.fill((FOG_SHADE,) * 3)
+        for pts in self._sectors(pose):
+            pygame.draw.polygon(fog, (255, 255, 255), [tuple(p) for p in pts])
+        self.surface.blit(fog, (0, 0), special_flags=pygame.BLEND_MULT)
+
+    def view_now(self, session) -> str:
+        """The view drawn for the session now: "auto" is DEFAULT_VIEW while teaching."""
+        if self.view != "auto":
+            return self.view
+        return DEFAULT_VIEW if getattr(session, "mode", "teach") == "teach" else "map"
+
+    def _draw_beams(self, pose: NDArray[np.float64], readings: NDArray[np.float64]) -> None:
+        """Each sensor's sector, shaded by its reading: an obstacle beam a blue wedge from faint
+        (reading 0) to strong (1); a target beam a green outline, filled green as strongly as it
+        reads (obstacle and target sensors often share a sector, so the two stay apart)."""
+        robot = self.robot
+        lo_alpha, hi_alpha = BEAM_ALPHA
+        for k, pts in enumerate(self._sectors(pose)):
             lo, hi = pts.min(axis=0), pts.max(axis=0)
-            box = pygame.Surface((int(hi[0] - lo[0]) + 2, int(hi[1] - lo[1]) + 2), pygame.SRCALPHA)
-            reading = float(np.clip(readings[k], 0.0, 1.0)) if k < len(readings) else 0.0
-            alpha = round(BEAM_ALPHA[0] + (BEAM_ALPHA[1] - BEAM_ALPHA[0]) * reading)
-            colour = OBSTACLE_BEAM if robot.kind[k] == OBSTACLE else TARGET_BEAM
-            local = [tuple(p) for p in pts - lo]
-            pygame.draw.polygon(box, (*colour, alpha), local)
-            pygame.draw.polygon(box, (*colour, 120), local, 1)
-            self.surface.blit(box, (int(lo[0]), int(lo[1])))
+            box = pygame.Surface((int(hi[0] - lo[0]) + 3, int(hi[1] - lo[1]) + 3), pygame.SRCALPHA)
+            reading = float(readings[k]) if k < len(readings) else 0.0
+            reading = float(np.clip(reading, 0.0, 1.0)) if np.isfinite(reading) else 0.0
+            local = [tuple(p) for p in pts - lo + 1]
+            if robot.kind[k] == OBSTACLE:
+                alpha = round(lo_alpha + (hi_alpha - lo_alpha) * reading)
+                pygame.draw.polygon(box, (*OBSTACLE_BEAM, alpha), local)
+                pygame.draw.polygon(box, (*OBSTACLE_BEAM, 120), local, 1)
+            else:
+                if reading > 0:
+                    pygame.draw.polygon(box, (*TARGET_BEAM, round(hi_alpha * reading)), local)
+                pygame.draw.polygon(box, (*TARGET_BEAM, 230), local, 2)
+            self.surface.blit(box, (int(lo[0]) - 1, int(lo[1]) - 1))
 
     def _draw_robot(self, pose: NDArray[np.float64]) -> None:
         robot = self.robot
@@ -225,8 +302,16 @@ class Renderer(PanelDrawing):
 
     # --- a frame ------------------------------------------------------------------------------
 
-    def draw_arena(self, sim, path: NDArray[np.float64], readings: NDArray[np.float64]) -> None:
-        """Draw robot 0 of a simulator in its world: objects, path so far, beams and body."""
+    def draw_arena(
+        self,
+        sim,
+        path: NDArray[np.float64],
+        readings: NDArray[np.float64],
+        view: str = "map",
+        drivers=None,
+    ) -> None:
+        """Draw robot 0 of a simulator in its world: objects, path so far, beams and body; in
+        the "robot" view the map outside the sensors' sectors is fogged (the robot is not)."""
         world = getattr(sim.scene, "worlds", (self.world,))[0]
         if world.config is not self._world_cfg:
             self._layout(world)
@@ -234,8 +319,10 @@ class Renderer(PanelDrawing):
         surf.blit(self._background, (0, 0))
         pose = np.asarray(sim.pose[0], dtype=float)
         surf.set_clip(pygame.Rect(0, 0, min(ARENA_WIDTH, self.size[0]), self.size[1]))
-        self._draw_path(np.asarray(path, dtype=float).reshape(-1, 3))
+        self._draw_path(np.asarray(path, dtype=float).reshape(-1, 3), drivers)
         self._draw_moving_discs(sim)
+        if view == "robot":
+            self._draw_fog(pose)
         self._draw_beams(pose, readings)
         self._draw_robot(pose)
         surf.set_clip(None)
@@ -259,16 +346,13 @@ class Renderer(PanelDrawing):
             self._text("real robot — no map", (MARGIN, MARGIN), MUTED)
             surf.set_clip(None)
         else:
-            self.draw_arena(session.sim, session.path, readings)
+            drivers = getattr(session, "path_drivers", None)
+            view = self.view_now(session)
+            self.draw_arena(session.sim, session.path, readings, view, drivers)
+            if view == "robot":
+                self._text("robot's-eye view", (MARGIN + 4, MARGIN + 4), (235, 235, 235))
 
-        x, width = ARENA_WIDTH + 18, self.size[0] - ARENA_WIDTH - 36
-        y = self._draw_status(session, x, 14)
-        y = self._draw_weights(session.network, x, y, width)
-        y = self._draw_outputs(session, x, y, width)
-        y = self._draw_errors(session.errors, x, y, width)
-        if self.message:
-            self._text(self.message, (x, y), TEXT, self.small)
-        self._text(self.hint, (x, self.size[1] - 20), MUTED, self.small)
+        self.draw_panel(session, readings)
         if self.show_help:
             self._draw_help()
         return surf
