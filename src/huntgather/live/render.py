@@ -320,10 +320,12 @@ class Renderer(PanelDrawing):
         pose = np.asarray(sim.pose[0], dtype=float)
         surf.set_clip(pygame.Rect(0, 0, min(ARENA_WIDTH, self.size[0]), self.size[1]))
         self._draw_path(np.asarray(path, dtype=float).reshape(-1, 3), drivers)
+        # beams under the balls and moving discs, so a ball in a beam keeps its colour; the
+        # fog leaves the sectors, so it never darkens a beam
+        self._draw_beams(pose, readings)
         self._draw_moving_discs(sim)
         if view == "robot":
             self._draw_fog(pose)
-        self._draw_beams(pose, readings)
         self._draw_robot(pose)
         surf.set_clip(None)
 
