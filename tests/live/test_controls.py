@@ -283,3 +283,18 @@ def test_teaching_tips_name_the_bound_keys(tmp_path):
         assert words in text
     other = load_bindings(write(tmp_path, "mode: {r: new-round, n: null}\n"))
     assert "Press R" in " ".join(teaching_tips(other))
+
+
+def test_a_stick_let_go_means_stop_for_a_while_then_nothing():
+    from huntgather.live.graded import STICK_STOP, DriveInput
+
+    drive = DriveInput(default_bindings())
+    assert drive.update((), 0.016, (0.0, 0.0)) is None  # never pushed: nothing
+    assert drive.update((), 0.016, (0.0, -1.0)) is not None
+    stop = drive.update((), 0.016, (0.0, 0.0))
+    np.testing.assert_array_equal(stop, [0.0, 0.0])  # let go: stop, and it is learned
+    t = 0.016
+    while t < STICK_STOP - 0.1:
+        assert drive.update((), 0.1, (0.02, 0.0)) is not None
+        t += 0.1
+    assert drive.update((), 0.2, (0.0, 0.0)) is None  # left alone: idle, nothing learned

@@ -410,11 +410,30 @@ def test_round_undo_view_keys_and_screenshot_keys(tmp_path, capsys):
     assert f"screenshot: {shots[0]}" in capsys.readouterr().out
 
 
+class _WithoutRounds:
+    """A session without rounds or undo (a robot's session, say): everything else passes on."""
+
+    def __init__(self, session: LiveSession) -> None:
+        self._session = session
+
+    def __getattr__(self, name: str):
+        if name in ("new_round", "undo"):
+            raise AttributeError(name)
+        return getattr(self._session, name)
+
+
 def test_a_session_without_rounds_or_undo_says_so():
-    session = make_session()
+    session = _WithoutRounds(make_session())
     renderer = Renderer(session.world, session.robot)
     script_run(session, {1: lambda: post_key("n"), 3: lambda: post_key("u")}, 4, renderer=renderer)
     assert "not available" in renderer.message
+
+
+def test_the_live_session_takes_rounds_undo_and_graded_drive():
+    session = make_session()
+    renderer = Renderer(session.world, session.robot)
+    script_run(session, {1: lambda: post_key("n")}, 3, renderer=renderer)
+    assert session.round == 1
 
 
 def _two_views():
@@ -539,8 +558,17 @@ def test_drive_video_keys_and_view_options(tmp_path, capsys):
     assert code == 2 and "unknown video format" in err
 
 
+class _PlainOnly(_WithoutRounds):
+    """A session whose advance takes commands only."""
+
+    takes_graded = False
+
+    def advance(self, real_seconds: float, command: str | None, takeover: bool = False) -> int:
+        return self._session.advance(real_seconds, command, takeover)
+
+
 def test_a_session_taking_only_commands_gets_plain_keys(tmp_path):
-    session = make_session()  # today's LiveSession: advance(real_seconds, command, takeover)
+    session = _PlainOnly(make_session())  # advance(real_seconds, command, takeover)
     renderer = Renderer(session.world, session.robot)
     js = GRADED.joystick
     x0 = session.sim.pose[0, 0]

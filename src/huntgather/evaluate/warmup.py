@@ -24,6 +24,7 @@ from huntgather.sim.sensors import readings_from_distances
 from huntgather.sim.simulator import rest_update
 from huntgather.sim.world import load_world
 from huntgather.teach.batch import batch_partial_fit
+from huntgather.teach.least_squares import RecursiveLeastSquares
 
 #: A small world with every kind of object, a moving disc and a moving target among them, for
 #: the step-by-step path.
@@ -96,6 +97,7 @@ def _learning(robot: Robot) -> object:
             np.zeros((1, units, n)), np.zeros((1, units)), np.zeros((1, 1, n)),
             np.zeros((1, 1, units)), rule,
         )  # fmt: skip
+    RecursiveLeastSquares().fit(np.zeros((1, n)), np.zeros((1, units)))
     return None
 
 
@@ -105,7 +107,7 @@ PARTS = (
     Part("evaluation layouts", "eval, sweep, reproduce", _evaluation),
     Part("step by step", "teach, drive, robot, noisy sensors, the Gymnasium env", _stepwise),
     Part("robot and sensor helpers", "teachers, analysis, integrate, motor_response", _helpers),
-    Part("batched learning", "batch_partial_fit, experiments", _learning),
+    Part("learning", "batch_partial_fit, least squares, the window, experiments", _learning),
 )
 
 

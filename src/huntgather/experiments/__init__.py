@@ -20,12 +20,26 @@ from huntgather.experiments import (
     scale,
     separable,
     study,
+    teaching,
 )
 from huntgather.experiments.base import Progress, Section
 
 EXPERIMENTS: dict[str, ModuleType] = {
     m.KEY: m
-    for m in (fig1, fig2, fig3, fig4, fig5, fig6, study, corgi, scale, experience, separable)
+    for m in (
+        fig1,
+        fig2,
+        fig3,
+        fig4,
+        fig5,
+        fig6,
+        study,
+        teaching,
+        corgi,
+        scale,
+        experience,
+        separable,
+    )
 }
 """Every experiment, by key, in the paper's order."""
 #: Names that stand for several experiments.

@@ -42,9 +42,7 @@ def _polys_world(seed: int) -> World:
             continue
         length, angle = g.uniform(0.6, 1.2), g.uniform(0, math.pi)
         dx, dy = 0.5 * length * math.cos(angle), 0.5 * length * math.sin(angle)
-        segments.append(
-            {"shape": "segment", "from": [cx - dx, cy - dy], "to": [cx + dx, cy + dy]}
-        )
+        segments.append({"shape": "segment", "from": [cx - dx, cy - dy], "to": [cx + dx, cy + dy]})
     return load_world(
         {
             "name": f"polys4-{seed}",

@@ -8,6 +8,7 @@ connections (mask False) stay 0. Arrays only: the rule codes are given by the ca
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit, prange
 
 
@@ -39,3 +40,42 @@ def fit_batch(w, b, x, z, mask, eta, rule, errors):
                     if mask[n, u, i]:
                         w[n, u, i] += step * x[n, t, i]
                 b[n, u] += step
+
+
+@njit(cache=True)
+def rls_fit(coef, intercept, p, mask, x, z, lam, errors):
+    """Recursive least squares over x (T, I) and z (T, U), sample by sample, in place.
+
+    coef (U, I) and intercept (U,) are each unit's weights; p (U, I + 1, I + 1) its inverse
+    correlation matrix over its present inputs and the bias (mask (U, I)); lam the forgetting
+    factor; errors (T, U) receives zeta - V before each update.
+    """
+    n_samples, n_inputs = x.shape
+    n_units = z.shape[1]
+    m = n_inputs + 1
+    xu = np.empty(m)
+    px = np.empty(m)
+    for t in range(n_samples):
+        for u in range(n_units):
+            act = intercept[u]
+            for i in range(n_inputs):
+                xu[i] = x[t, i] if mask[u, i] else 0.0
+                act += coef[u, i] * x[t, i]
+            xu[n_inputs] = 1.0
+            err = z[t, u] - act
+            errors[t, u] = err
+            denom = lam
+            for i in range(m):
+                s = 0.0
+                for j in range(m):
+                    s += p[u, i, j] * xu[j]
+                px[i] = s
+                denom += xu[i] * s
+            for i in range(n_inputs):
+                if mask[u, i]:
+                    coef[u, i] += px[i] / denom * err
+            intercept[u] += px[n_inputs] / denom * err
+            for i in range(m):
+                gi = px[i] / denom
+                for j in range(m):
+                    p[u, i, j] = (p[u, i, j] - gi * px[j]) / lam

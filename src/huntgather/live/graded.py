@@ -19,11 +19,22 @@ from numpy.typing import NDArray
 
 from huntgather.live.controls import KEY_SCHEMES, Bindings, command_from_keys
 
-__all__ = ["TURN_GAIN", "DriveInput", "GradedKeys", "stick_axes", "wheels", "wheels_from_axes"]
+__all__ = [
+    "STICK_STOP",
+    "TURN_GAIN",
+    "DriveInput",
+    "GradedKeys",
+    "stick_axes",
+    "wheels",
+    "wheels_from_axes",
+]
 
 F64 = NDArray[np.float64]
 #: How much of the turn goes to each wheel: zL = s - TURN_GAIN d, zR = s + TURN_GAIN d.
 TURN_GAIN = 0.5
+#: Seconds after the stick was last pushed during which letting it go means "stop" (a sample
+#: of standing still, as Space gives on the keyboard); a stick left alone longer teaches nothing.
+STICK_STOP = 2.0
 #: Drive commands as the graded scheme's keys.
 _GRADED = {"forward": "up", "reverse": "down", "left": "left", "right": "right", "stop": "space"}
 
@@ -106,8 +117,9 @@ class DriveInput:
     """What the person asks for this frame: a command name, graded wheel targets, or None.
 
     Keyboard first (graded: :class:`GradedKeys`; plain: the five commands), then the stick
-    (always graded). None when nothing is asked: the session holds the robot still and learns
-    nothing.
+    (always graded). A stick let go to its centre means stop for STICK_STOP seconds (the way a
+    person stops at a ball with a gamepad), then nothing. None when nothing is asked: the session
+    holds the robot still and learns nothing.
 
     Attributes:
         scheme: "graded" or "plain", the keyboard's scheme.
@@ -124,6 +136,7 @@ class DriveInput:
         self.keys = GradedKeys()
         self.wheels: F64 | None = None
         self.stick_fault = False
+        self._since_stick = math.inf
 
     def toggle(self) -> str:
         """Switch graded <-> plain keys (from standing still); returns the new scheme."""
@@ -147,11 +160,16 @@ class DriveInput:
         """The drive of this frame from the held keys, dt seconds since the last frame and the
         stick's (turn, forward) axes (None: no stick)."""
         drive = self._keyboard(pressed, dt)
+        self._since_stick += dt
         if drive is None and axes is not None:
             stick = stick_axes(*axes)
             if stick is None:
                 self.stick_fault = True
             else:
                 drive = wheels_from_axes(*stick, self.bindings.joystick.dead_zone)
+                if drive is not None:
+                    self._since_stick = 0.0
+                elif self._since_stick <= STICK_STOP:
+                    drive = wheels(0.0, 0.0)  # let go to stop: teaches "stop here"
         self.wheels = None if isinstance(drive, str) or drive is None else drive
         return drive

@@ -55,6 +55,17 @@ ERROR_WINDOW = 600
 #: Most simulated seconds one call of `advance` runs, so a stalled window does not run away.
 MAX_CATCH_UP = 0.25
 TAKEOVER_TAG = "takeover"
+#: How the window teaches unless told otherwise: recursive least squares from zero weights (the
+#: weights that fit everything shown; eta is not used by it), each target learned with what the
+#: person saw a quarter of a second before (a person's reaction time), and a new round every 30
+#: simulated seconds. The teaching study measures these with scripted people.
+WINDOW_LESSON: dict = {
+    "rule": "least-squares",
+    "eta": 1.0,
+    "init": "zero",
+    "delay": 0.25,
+    "rounds": 30.0,
+}
 
 
 def default_recording_path(directory: str | os.PathLike[str] = ".") -> Path:
@@ -185,6 +196,9 @@ class ModeSwitch(ABC):
 
 class LiveSession(ModeSwitch):
     """A live teaching session: a :class:`Lesson` plus mode, pause, speed and take-over."""
+
+    #: The window may drive it with graded wheel targets as well as commands.
+    takes_graded = True
 
     def __init__(
         self,

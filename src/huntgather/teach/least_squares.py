@@ -24,6 +24,7 @@ from typing import Self
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from huntgather.kernels.learning import rls_fit
 from huntgather.sim.network import Network
 
 __all__ = ["RecursiveLeastSquares"]
@@ -122,21 +123,10 @@ class RecursiveLeastSquares:
             self._initialise(z.shape[1], x.shape[1])
         if x.shape[1] != self.coef_.shape[1] or z.shape[1] != self.coef_.shape[0]:
             raise ValueError(f"X must have {self.coef_.shape[1]} columns, Z {len(self.coef_)}")
-        lam = float(self.forgetting)
         errors = np.empty_like(z)
-        ones = np.ones(len(self.mask_))
-        for k in range(len(x)):
-            for u in range(len(self.coef_)):
-                xu = np.append(np.where(self.mask_[u], x[k], 0.0), ones[u])
-                p = self.p_[u]
-                err = z[k, u] - (self.coef_[u] @ x[k] + self.intercept_[u])
-                errors[k, u] = err
-                px = p @ xu
-                gain = px / (lam + xu @ px)
-                step = gain * err
-                self.coef_[u] += np.where(self.mask_[u], step[:-1], 0.0)
-                self.intercept_[u] += step[-1]
-                self.p_[u] = (p - np.outer(gain, px)) / lam
+        rls_fit(
+            self.coef_, self.intercept_, self.p_, self.mask_, x, z, float(self.forgetting), errors
+        )
         self.n_updates_ += len(x)
         self.errors_ = np.concatenate([self.errors_, errors])
         return self

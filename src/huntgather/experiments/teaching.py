@@ -1,0 +1,262 @@
+"""Teaching by hand: scripted people teach in the window with its defaults; does the robot hunt?
+
+The paper's thesis is that a robot is taught by being driven. Here the frozen scripted people
+(`people`) drive the window's teaching session exactly as a person at the window would: every
+frame they look at the robot's-eye view, decide, and hold keys or move the stick; the window's
+own input code (`live.graded.DriveInput`) turns that into the session's drive, and the session
+runs with the window's defaults (`live.session.WINDOW_LESSON`). Ten lessons per device (plain
+keys, graded keys, gamepad), each at most five simulated minutes in a random 4 m arena of its
+own. Each taught controller (its final weights, and the best the live score kept) is then run
+against paper-fig2 on the same unseen worlds of three families (`families`), paired by world.
+"As good as paper-fig2" is at least 90 % of its gather rate and at most its collision rate plus
+0.05 a minute. The same lessons at the paper's settings (Widrow-Hoff at η 0.01 from small random
+weights, every step, no reaction delay) stand beside them.
+
+The lessons run headless for speed; `tests/experiments/test_teaching_study.py` checks that a
+lesson through the real window loop, under a fixed-step clock, records the same samples.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from huntgather.evaluate.evaluation import random_world
+from huntgather.evaluate.intervals import confidence_interval
+from huntgather.experiments.base import Progress, Section, quiet, table
+from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates
+from huntgather.experiments.people import FPS, PEOPLE, Person
+from huntgather.live.controls import default_bindings
+from huntgather.live.graded import DriveInput
+from huntgather.live.score import LiveScore
+from huntgather.live.session import WINDOW_LESSON, LiveSession
+from huntgather.sim.network import Network
+from huntgather.sim.presets import INPUTS, load_controller
+from huntgather.sim.robot import load_robot
+
+KEY = "teaching"
+COST = 240
+TITLE = "Teaching by hand — scripted people in the window, against paper-fig2"
+PAPER = (
+    "The human trainer drives the robot using the keyboard [...] while the robot records the "
+    "sensor-actuator pairs and trains the network. [...] The useful hunting behaviour emerged "
+    "after only a short period of training."
+)
+#: A frame of the window's fixed-step clock, in milliseconds (what clock.tick returns).
+FRAME_MS = 1000.0 / FPS
+#: The paper's settings for linear units (§3.2), for the comparison rows.
+PAPER_LESSON = {"rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Lessons, their length and the test worlds."""
+
+    people: tuple[str, ...] = ("plain-keys", "graded-keys", "gamepad")
+    lessons: int = 10
+    seconds: float = 300.0
+    worlds: int = 200
+    families: tuple[str, ...] = FAMILIES
+    #: Simulated seconds between live scores in a lesson (the window scores by wall time).
+    score_every: float = 30.0
+    score_arenas: int = 16
+    #: Lessons at the paper's settings, per device.
+    paper_lessons: int = 3
+
+
+class SchemeState:
+    """The window's graded keys as the person reads them off the screen (s and d)."""
+
+    def __init__(self, drive: DriveInput) -> None:
+        self._keys = drive.keys
+
+    @property
+    def s(self) -> float:
+        """The speed setting."""
+        return self._keys.speed
+
+    @property
+    def d(self) -> float:
+        """The turn setting."""
+        return self._keys.turn
+
+
+def view_of(session: LiveSession) -> dict[str, Any]:
+    """What a person sees in the window at this moment: the robot, the balls, the readings."""
+    sim = session.sim
+    x, y = sim.targets.positions(sim.time, sim.scene.width, sim.scene.height)
+    ids = np.flatnonzero(sim.present[0])
+    return {
+        "pose": sim.pose[0].copy(),
+        "in_contact": bool(sim.in_contact[0]),
+        "speed": float(np.abs(sim.wheels[0]).mean()),
+        "balls": np.stack([np.asarray(x)[0, ids], np.asarray(y)[0, ids]], 1),
+        "ball_ids": ids,
+        "ball_r": float(np.asarray(sim.targets.r)[0, 0]),
+        "readings": np.asarray(session.readings).copy(),
+    }
+
+
+class Seat:
+    """A scripted person at the window: each frame, a look at the view and what they hold."""
+
+    def __init__(self, kind: str, seed: int, session: LiveSession, drive: DriveInput) -> None:
+        self.kind, self.session = kind, session
+        self.person: Person = PEOPLE[kind](seed)
+        if kind == "graded-keys":
+            self.person.scheme = SchemeState(drive)
+        self.person.reset(session.world.config)
+        self.round = session.round
+        self.keys: frozenset[str] = frozenset()
+        self.axes: tuple[float, float] | None = None
+
+    def look(self) -> None:
+        """Decide this frame's keys (or stick) from the view now."""
+        if self.session.round != self.round:
+            self.round = self.session.round
+            self.person.new_round()
+        out = self.person.frame(view_of(self.session))
+        if self.kind == "gamepad":
+            self.keys, self.axes = frozenset(), (float(out[0]), float(out[1]))
+        else:
+            self.keys, self.axes = frozenset(out), None
+
+
+def new_session(seed: int, lesson: dict[str, Any] | None = None, **kw: Any) -> LiveSession:
+    """A window session in a random 4 m teaching arena laid out by seed, from zero weights."""
+    settings = {**WINDOW_LESSON, **(lesson or {})}
+    blank = Network("linear", INPUTS, np.zeros((2, 4)), [0.0, 0.0], name=f"taught-{seed}")
+    return LiveSession(random_world(6, 4), load_robot(), blank, seed=seed, **settings, **kw)
+
+
+def drive_lesson(
+    session: LiveSession,
+    kind: str,
+    seed: int,
+    seconds: float,
+    on_frame: Callable[[LiveSession], None] | None = None,
+) -> None:
+    """Run a lesson headless, frame by frame, as `live.window.run_window` would under a clock
+    that ticks FRAME_MS each frame: look, hold, drive input, advance."""
+    keys = "plain" if kind == "plain-keys" else "graded"
+    drive = DriveInput(default_bindings(), keys)
+    seat = Seat(kind, seed, session, drive)
+    elapsed, dt = 0.0, FRAME_MS / 1000.0
+    while elapsed < seconds - 1e-9:
+        seat.look()
+        command = drive.update(seat.keys, dt, seat.axes)
+        elapsed += session.advance(dt, command, False) * session.sim.dt
+        if on_frame is not None:
+            on_frame(session)
+
+
+def _lesson(kind: str, seed: int, s: Settings, lesson: dict[str, Any] | None) -> dict[str, Any]:
+    robot = load_robot()
+    score = LiveScore(
+        robot, load_controller("paper-fig2"), arenas=s.score_arenas, every=s.score_every
+    )
+    session = new_session(seed, lesson, score=False)
+    marks = {"next": s.score_every}
+
+    def scored(sess: LiveSession) -> None:  # the live score, on simulated time
+        if sess.time >= marks["next"]:
+            marks["next"] += s.score_every
+            score._started = -float("inf")
+            score.offer(sess.network, sess.samples)
+            score.wait()
+
+    drive_lesson(session, kind, seed, s.seconds, scored)
+    session.close()
+    best = score.best_network or session.network
+    return {"final": session.network, "best": best, "samples": session.samples}
+
+
+def _judge(r: np.ndarray, ref: np.ndarray) -> dict[str, Any]:
+    ok = ~np.isnan(r[:, 0]) & ~np.isnan(ref[:, 0])
+    g, c = float(r[ok, 0].mean()), float(r[ok, 1].mean())
+    g2, c2 = float(ref[ok, 0].mean()), float(ref[ok, 1].mean())
+    return {"gathered": g, "collisions": c, "good": bool(g >= 0.9 * g2 and c <= c2 + 0.05)}
+
+
+def run(
+    out_dir: Path, progress: Progress | None = None, settings: Settings | None = None
+) -> Section:
+    """Teach every lesson, test every taught network, and write the table."""
+    s, say = settings or Settings(), quiet(progress)
+    robot = load_robot()
+    seeds = list(range(TEST_SEEDS, TEST_SEEDS + s.worlds))
+    ref = {f: rates(load_controller("paper-fig2"), robot, f, seeds) for f in s.families}
+    results: dict[str, Any] = {"settings": s.__dict__ | {"families": list(s.families)}}
+    results["paper-fig2"] = {
+        f: {"gathered": float(np.nanmean(r[:, 0])), "collisions": float(np.nanmean(r[:, 1]))}
+        for f, r in ref.items()
+    }
+    plans = [("window", None, s.lessons), ("paper", PAPER_LESSON, s.paper_lessons)]
+    rows = []
+    for label, lesson, count in plans:
+        for kind in s.people:
+            per = []
+            for seed in range(1, count + 1):
+                say(f"teaching: {label} settings, {kind}, lesson {seed} of {count}")
+                taught = _lesson(kind, seed, s, lesson)
+                entry: dict[str, Any] = {"seed": seed, "samples": taught["samples"]}
+                for which in ("final", "best"):
+                    net = taught[which]
+                    entry[which] = {
+                        "weights": net.weights.tolist(),
+                        "bias": net.bias.tolist(),
+                        **{f: _judge(rates(net, robot, f, seeds), ref[f]) for f in s.families},
+                    }
+                    entry[which]["good_everywhere"] = all(
+                        entry[which][f]["good"] for f in s.families
+                    )
+                per.append(entry)
+            results[f"{label}/{kind}"] = per
+            rows.append(_row(label, kind, per, s.families, ref))
+    body = _body(s, rows, results)
+    return Section(KEY, TITLE, PAPER, body, [], results)
+
+
+def _row(label, kind, per, families, ref) -> list[str]:
+    cells = [label, kind, str(len(per))]
+    for f in families:
+        g = [e["final"][f]["gathered"] for e in per]
+        c = [e["final"][f]["collisions"] for e in per]
+        lo, hi = confidence_interval(g) if len(g) > 1 else (g[0], g[0])
+        good = sum(e["final"][f]["good"] for e in per)
+        cells.append(f"{np.mean(g):.2f} [{lo:.2f}, {hi:.2f}] / {np.mean(c):.2f} · {good}")
+    cells.append(str(sum(e["final"]["good_everywhere"] for e in per)))
+    cells.append(str(sum(e["best"]["good_everywhere"] for e in per)))
+    return cells
+
+
+def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
+    fig2 = results["paper-fig2"]
+    ref = ", ".join(
+        f"{f} {fig2[f]['gathered']:.2f} / {fig2[f]['collisions']:.2f}" for f in s.families
+    )
+    headers = [
+        "settings",
+        "person",
+        "lessons",
+        *(f"{f}: gathered / collisions · good" for f in s.families),
+    ]
+    headers += ["good everywhere (final)", "(best kept)"]
+    return "\n".join(
+        [
+            f"Lessons of {s.seconds:g} simulated seconds, rounds as the window's defaults; each "
+            f"taught network on {s.worlds} unseen worlds of each family (seeds {TEST_SEEDS}–"
+            f"{TEST_SEEDS + s.worlds - 1}), 60 s each, paired with paper-fig2 on the same worlds "
+            f"(paper-fig2 gathered / collisions a minute: {ref}). Rates per minute, the mean over "
+            "lessons with a 95 % t interval; 'good' counts the lessons as good as paper-fig2.",
+            "",
+            table(headers, rows, "ll" + "r" * (len(headers) - 2)),
+        ]
+    )
+
+
+__all__ = ["KEY", "TITLE", "Settings", "drive_lesson", "new_session", "run"]
