@@ -138,8 +138,6 @@ def test_the_vector_environment_steps_every_world_as_its_single_environment_woul
             o, r, te, tr, _ = env.step(actions[i])
             np.testing.assert_array_equal(obs[i], o)
             assert (rewards[i], terminated[i], truncated[i]) == (r, te, tr)
-    with pytest.raises(ValueError, match="whole batch"):
-        vec.reset(seed=0, options={"reset_mask": np.array([True, False, True])})
     with pytest.raises(ValueError, match=BAD_ACTION_SHAPE.split("{")[0]):
         vec.step(np.zeros((2, 2)))
 

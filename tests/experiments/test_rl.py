@@ -5,13 +5,21 @@ import pytest
 
 pytest.importorskip("stable_baselines3")
 
+from gymnasium.vector import AutoresetMode
+
 from huntgather.envs.vector import HuntGatherVectorEnv
 from huntgather.experiments.rl import policy_network, train_ppo
 from huntgather.experiments.taught import random_worlds
 
 
 def test_ppos_linear_actor_is_a_pair_of_threshold_units_and_checkpoints_count_steps():
-    env = HuntGatherVectorEnv(4, world=random_worlds(3, 2), action_type="units", max_seconds=2.0)
+    env = HuntGatherVectorEnv(
+        4,
+        autoreset_mode=AutoresetMode.SAME_STEP,
+        world=random_worlds(3, 2),
+        action_type="units",
+        max_seconds=2.0,
+    )
     seen = []
     model = train_ppo(
         env, 512, seed=0, checkpoint_every=256, on_checkpoint=lambda m, n: seen.append(n)

@@ -13,17 +13,21 @@ episode it adds only the start distance minus the end distance, and the best pol
 best. It gives a learner from reward a signal before its first target is found.
 
 An episode is *terminated* when every target is gathered (worlds whose targets are removed) or at
-the first collision in a world that ends on collision, and *truncated* at `max_seconds`.
+the first collision in a world that ends on collision, and *truncated* at `max_seconds`. The
+environment truncates by itself, so `env.spec.max_episode_steps` is set from `max_seconds` and
+`frame_skip` (no `TimeLimit` wrapper is needed or added).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.envs.registration import EnvSpec
 from numpy.typing import NDArray
 
 from huntgather.sim.network import Network
@@ -32,12 +36,13 @@ from huntgather.sim.scene import Scene
 from huntgather.sim.simulator import Simulator
 from huntgather.sim.world import World, load_world
 
-#: The default world: a 4 m x 4 m walled arena with 6 obstacles and 3 targets placed per episode.
+#: The default world: a 4 m x 4 m walled arena with 6 obstacles and 4 targets placed per episode
+#: (4 targets, as `huntgather eval` places by default).
 RANDOM_WORLD = {
     "name": "random",
     "arena": {"width": 4.0, "height": 4.0},
     "start": {"x": 0.5, "y": 0.5, "heading_deg": 45},
-    "random": {"obstacles": 6, "targets": 3},
+    "random": {"obstacles": 6, "targets": 4},
 }
 ACTION_TYPES = ("motors", "units")
 BAD_ACTION_SHAPE = "action must have shape {expected}, got {got}"
@@ -51,7 +56,7 @@ class HuntGatherEnv(gym.Env):
     """One robot hunting and gathering in a world whose random objects each reset places.
 
     Args:
-        world: a world file, mapping or World (default: a random 4 m arena, 6 obstacles, 3 targets).
+        world: a world file, mapping or World (default: a random 4 m arena, 6 obstacles, 4 targets).
         robot: a robot file, mapping or Robot (default: the paper's robot).
         action_type: "motors" (Box [-1, 1] per motor) or "units" (MultiBinary: threshold unit
             outputs, driving the motors through `motor_matrix`).
@@ -105,10 +110,25 @@ class HuntGatherEnv(gym.Env):
             self.motor_matrix = m
             self.action_space = spaces.MultiBinary(m.shape[1])
         self.sim: Simulator | None = None
+        self._spec: EnvSpec | None = None
         self._last = np.zeros(self.robot.n_sensors)
         self.path: list[NDArray[np.float64]] = []
         self._renderer = None
         self._window = None
+
+    @property
+    def episode_steps(self) -> int:
+        """Environment steps in an episode that runs to the time limit."""
+        return math.ceil(self.max_steps / self.frame_skip)
+
+    @property
+    def spec(self) -> EnvSpec | None:
+        """The spec gymnasium.make gave, with max_episode_steps this environment's own limit."""
+        return self._spec
+
+    @spec.setter
+    def spec(self, value: EnvSpec | None) -> None:
+        self._spec = None if value is None else with_limit(value, self.episode_steps)
 
     # ------------------------------------------------------------------- the Env contract
     def reset(
@@ -184,13 +204,22 @@ class HuntGatherEnv(gym.Env):
         return np.clip(self._last, 0.0, 1.0).astype(np.float32)
 
     def _info(self) -> dict[str, Any]:
-        sim = self.sim
-        return {
-            "time": sim.time,
-            "gathered": int(sim.gathered[0]),
-            "collisions": int(sim.collisions[0]),
-            "pose": sim.pose[0].copy(),
-        }
+        return episode_info(self.sim, 0)
+
+
+def episode_info(sim: Simulator, row: int) -> dict[str, Any]:
+    """The info of an environment step: time, gathered and collisions so far, and the pose."""
+    return {
+        "time": sim.time,
+        "gathered": int(sim.gathered[row]),
+        "collisions": int(sim.collisions[row]),
+        "pose": sim.pose[row].copy(),
+    }
+
+
+def with_limit(spec: EnvSpec, steps: int) -> EnvSpec:
+    """A copy of spec whose max_episode_steps is steps."""
+    return dataclasses.replace(spec, max_episode_steps=steps)
 
 
 def motor_commands(
