@@ -141,11 +141,14 @@ def evolve(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
 
 def reinforce(s: Settings, seed: int, score_on) -> list[dict[str, float]]:
     """PPO with a linear actor; its deterministic policy's score at every checkpoint."""
+    from gymnasium.vector import AutoresetMode
+
     from huntgather.envs.vector import HuntGatherVectorEnv
     from huntgather.experiments.rl import policy_network, train_ppo
 
     env = HuntGatherVectorEnv(
         s.ppo_envs,
+        autoreset_mode=AutoresetMode.SAME_STEP,
         world=random_worlds(s.obstacles, s.targets),
         action_type="units",
         max_seconds=s.ppo_seconds,

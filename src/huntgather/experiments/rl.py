@@ -3,9 +3,9 @@
 PPO's policy here has no hidden layer: the logits of two Bernoulli units are a linear map of the
 four readings, so its deterministic policy (a unit fires when its logit is above 0) is exactly a
 pair of threshold units, a `Network` that the engine runs like any taught or evolved one. The
-environments are the batched vector environment, seen by stable-baselines3 through a small
-adapter; episodes all last the time limit (a world whose targets are all gathered stands still
-until then). Needs ``pip install 'huntgather[rl]'``.
+environments are the batched vector environment in Gymnasium's same-step autoreset mode (the
+convention stable-baselines3 follows), seen through a small adapter: an environment whose episode
+ends starts its next one at once, from its own generator. Needs ``pip install 'huntgather[rl]'``.
 """
 
 from __future__ import annotations
@@ -23,6 +23,8 @@ try:
 except ImportError as exc:  # pragma: no cover - depends on the install
     raise ImportError("PPO needs stable-baselines3: pip install 'huntgather[rl]'") from exc
 
+from gymnasium.vector import AutoresetMode
+
 from huntgather.envs.vector import HuntGatherVectorEnv
 from huntgather.sim.network import Network
 from huntgather.sim.presets import INPUTS
@@ -32,6 +34,8 @@ class BatchVecEnv(VecEnv):
     """stable-baselines3's view of a HuntGatherVectorEnv: one batched engine for every env."""
 
     def __init__(self, env: HuntGatherVectorEnv, seed: int) -> None:
+        if env.autoreset_mode != AutoresetMode.SAME_STEP:
+            raise ValueError("stable-baselines3 needs the same-step autoreset mode")
         self.env, self._seed, self._episode = env, seed, 0
         super().__init__(env.num_envs, env.single_observation_space, env.single_action_space)
 
@@ -45,14 +49,15 @@ class BatchVecEnv(VecEnv):
         self._actions = actions
 
     def step_wait(self):
-        obs, rewards, terminated, truncated, _ = self.env.step(self._actions)
-        done = bool(np.all(terminated | truncated))
+        obs, rewards, terminated, truncated, info = self.env.step(self._actions)
+        done = terminated | truncated
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
-        if done:
-            for i in range(self.num_envs):
-                infos[i] = {"terminal_observation": obs[i], "TimeLimit.truncated": True}
-            obs = self.reset()
-        return obs, rewards.astype(np.float32), np.full(self.num_envs, done), infos
+        for i in np.flatnonzero(done):
+            infos[i] = {
+                "terminal_observation": info["final_obs"][i],
+                "TimeLimit.truncated": bool(truncated[i]),
+            }
+        return obs, rewards.astype(np.float32), done, infos
 
     def close(self) -> None:
         return None
