@@ -77,3 +77,55 @@ def test_the_export_command_writes_the_dataset(tmp_path, cli):
     )
     assert code == 0 and "1 episode" in out
     assert load_minari("huntgather/cli-v0", root=tmp_path / "m").total_episodes == 1
+
+
+def _rounds_recording(tmp_path, name, seed):
+    world = hg.load_world("worlds/paper-arena.yaml")
+    net = hg.Network("threshold", ["target_left", "target_right"], np.zeros((2, 2)), [0, 0])
+    from huntgather.teach.teachers import Demonstrator
+
+    path, robot = tmp_path / name, hg.load_robot()
+    session = teach(
+        world,
+        robot,
+        net,
+        Demonstrator(robot),
+        "perceptron",
+        0.1,
+        3000,
+        seed=seed,
+        record=path,
+        rounds=10.0,
+    )
+    return path, session
+
+
+def test_rewards_are_the_targets_gathered_and_each_round_is_an_episode(tmp_path):
+    path, session = _rounds_recording(tmp_path, "rounds.jsonl", 2)
+    gathers = sum(e.kind == "gather" for e in session.events)
+    collisions = sum(e.kind == "collision" for e in session.events)
+    export_minari(path, "huntgather/rounds-v0", root=tmp_path / "m")
+    ds = load_minari("huntgather/rounds-v0", root=tmp_path / "m")
+    episodes = list(ds.iterate_episodes())
+    assert len(episodes) == 3  # 30 s of samples in rounds of 10 s
+    assert gathers > 0
+    # Only what happens between a round's last sample and the next round's first is not a step.
+    total = sum(float(ep.rewards.sum()) for ep in episodes)
+    assert total <= gathers and total >= gathers - 3 - 3 * collisions
+    times = [ep.infos["time"] for ep in episodes]
+    assert [int(t[0] // 10) for t in times] == [0, 1, 2]
+    assert all(ep.truncations[-1] for ep in episodes)
+    assert ds.storage.metadata.get("code_permalink") is None
+
+
+def test_several_recordings_go_into_one_dataset_and_force_replaces_it(tmp_path, cli):
+    a, _ = _rounds_recording(tmp_path, "a.jsonl", 2)
+    b, _ = _rounds_recording(tmp_path, "b.jsonl", 3)
+    root = tmp_path / "m"
+    args = ["export", str(a), str(b), "--dataset-id", "huntgather/two-v0", "--root", str(root)]
+    code, out, _ = cli(args)
+    assert code == 0 and "6 episodes" in out
+    code, _, err = cli(args)
+    assert code == 2 and "already exists" in err
+    code, out, _ = cli([*args[:2], *args[3:], "--force"])
+    assert code == 0 and "3 episodes" in out

@@ -12,7 +12,9 @@ from huntgather.cli.common import _console, _fail, app
 
 @app.command("export")
 def export_command(
-    recording: Annotated[Path, typer.Argument(help="A teaching recording (.jsonl).")],
+    recordings: Annotated[
+        list[Path], typer.Argument(help="Teaching recordings (.jsonl), one dataset for all.")
+    ],
     dataset_id: Annotated[
         str,
         typer.Option("--dataset-id", help="Minari id, e.g. huntgather/arena-demonstrator-v0."),
@@ -21,14 +23,18 @@ def export_command(
         Path | None,
         typer.Option("--root", help="Folder for the dataset; default: Minari's own."),
     ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace a dataset of that id if there is one.")
+    ] = False,
 ) -> None:
-    """Write a teaching recording as a Minari dataset (needs huntgather[data])."""
+    """Write teaching recordings as one Minari dataset, an episode a round (huntgather[data])."""
     try:
         from huntgather.teach.datasets import export_minari
     except ImportError as exc:
         _fail(str(exc))
-    dataset = export_minari(recording, dataset_id, root)
+    dataset = export_minari(recordings, dataset_id, root, force=force)
+    episodes = dataset.total_episodes
     _console().print(
-        f"wrote Minari dataset {dataset_id!r}: {dataset.total_episodes} episode, "
+        f"wrote Minari dataset {dataset_id!r}: {episodes} episode{'s' * (episodes != 1)}, "
         f"{dataset.total_steps} steps" + ("" if root is None else f", under {root}")
     )

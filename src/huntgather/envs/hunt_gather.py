@@ -45,6 +45,8 @@ RANDOM_WORLD = {
     "random": {"obstacles": 6, "targets": 4},
 }
 ACTION_TYPES = ("motors", "units")
+#: Reward lost for each collision started, unless the environment is given another.
+COLLISION_PENALTY = 1.0
 BAD_ACTION_SHAPE = "action must have shape {expected}, got {got}"
 BAD_ACTION_VALUE = "action must be finite numbers, got {action!r}"
 BAD_ACTION_TYPE = "action_type must be one of {known}, got {got!r}"
@@ -78,7 +80,7 @@ class HuntGatherEnv(gym.Env):
         motor_matrix: Any = None,
         frame_skip: int = 10,
         max_seconds: float = 60.0,
-        collision_penalty: float = 1.0,
+        collision_penalty: float = COLLISION_PENALTY,
         shaping: float = 0.0,
         render_mode: str | None = None,
     ) -> None:

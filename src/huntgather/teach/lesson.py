@@ -140,7 +140,9 @@ class Lesson(Learning):
         else:
             out = targets_for(self.table, command)
             if due(sim.step_index, self.robot.config.learning_rate_hz):
-                self.learn(sim.time, sim.pose[0].copy(), inputs, command, out, tag)
+                # The counts so far let a dataset give each sample the environment's reward.
+                counts = {"gathered": int(sim.gathered[0]), "collisions": int(sim.collisions[0])}
+                self.learn(sim.time, sim.pose[0].copy(), inputs, command, out, tag, counts)
                 learned = True
         self.previous = self.outputs = out
         sim.step((self.template.motors @ out)[None])

@@ -108,9 +108,16 @@ class Learning:
         return (act > 0).astype(float) if self.template.threshold else act
 
     def learn(
-        self, t: float, pose: F64, inputs: F64, command: str, zeta: F64, tag: str | None = None
+        self,
+        t: float,
+        pose: F64,
+        inputs: F64,
+        command: str,
+        zeta: F64,
+        tag: str | None = None,
+        extra: dict | None = None,
     ) -> None:
-        """Apply the rule to one sample, keep it, and record it."""
+        """Apply the rule to one sample, keep it, and record it (with extra fields, if given)."""
         self.learner.partial_fit(inputs[None], zeta[None])
         v = zeta - self.learner.errors_[-1]
         w, b = self.learner.coef_.copy(), self.learner.intercept_.copy()
@@ -131,6 +138,7 @@ class Learning:
                     "w": w,
                     "b": b,
                     **({"tag": tag} if tag else {}),
+                    **(extra or {}),
                 }
             )
 

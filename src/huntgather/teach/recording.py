@@ -43,6 +43,8 @@ __all__ = [
 ]
 
 FORMAT = "huntgather-teaching"
+#: Optional numeric sample fields a loaded Recording keeps in `extra` when every sample has them.
+OPTIONAL_COUNTS = ("gathered", "collisions", "round")
 SCHEMA_VERSION = 1
 
 NOT_A_RECORDING = "not a huntgather teaching recording ({reason})"
@@ -225,6 +227,9 @@ class Recording:
     b: NDArray[np.float64]
     tag: list[str | None] = field(default_factory=list)
     complete: bool = True
+    #: Optional per-sample fields (e.g. "gathered", "collisions", "round"), where every sample
+    #: has them; older recordings have none.
+    extra: dict[str, NDArray[np.float64]] = field(default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.command)
@@ -321,4 +326,9 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
         b=arr("b", units),
         tag=[s.get("tag") for s in samples],
         complete=complete,
+        extra={
+            key: arr(key)
+            for key in OPTIONAL_COUNTS
+            if samples and all(isinstance(s.get(key), (int, float)) for s in samples)
+        },
     )
