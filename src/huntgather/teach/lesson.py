@@ -170,7 +170,9 @@ class Lesson(Learning):
             if seen and due(sim.step_index, self.robot.config.learning_rate_hz):
                 pose = sim.pose[0].copy()
                 shown = self._seen[0]  # what the teacher saw delay_steps ago
-                self.learn(sim.time, pose, shown, command, out, tag, self.round, wheels)
+                # The counts so far let a dataset give each sample the environment's reward.
+                counts = {"gathered": int(sim.gathered[0]), "collisions": int(sim.collisions[0])}
+                self.learn(sim.time, pose, shown, command, out, tag, self.round, wheels, counts)
                 learned = True
         self.previous = self.outputs = out
         sim.step((self.template.motors @ out)[None])

@@ -128,11 +128,13 @@ class Learning:
         tag: str | None = None,
         round_: int = 0,
         wheels: F64 | None = None,
+        extra: dict | None = None,
     ) -> None:
         """Apply the rule to one sample, keep it, and record it.
 
         round_ is the lesson's round the sample belongs to; wheels the graded wheel targets a
-        person gave (None for a plain command), recorded beside the unit targets zeta.
+        person gave (None for a plain command), recorded beside the unit targets zeta; extra, more fields to record (e.g. the counts
+        a dataset's rewards come from).
         """
         self.learner.partial_fit(inputs[None], zeta[None])
         v = zeta - self.learner.errors_[-1]
@@ -156,6 +158,7 @@ class Learning:
                     "round": int(round_),
                     **({"tag": tag} if tag else {}),
                     **({} if wheels is None else {"wheels": wheels}),
+                    **(extra or {}),
                 }
             )
 

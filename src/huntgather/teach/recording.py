@@ -48,6 +48,8 @@ __all__ = [
 ]
 
 FORMAT = "huntgather-teaching"
+#: Optional numeric sample fields a loaded Recording keeps in `extra` when every sample has them.
+OPTIONAL_COUNTS = ("gathered", "collisions", "round")
 SCHEMA_VERSION = 2
 #: Versions this huntgather reads: 1 (before graded targets, rounds and undo) and 2.
 READABLE_SCHEMAS = (1, 2)
@@ -250,6 +252,9 @@ class Recording:
     round: list[int] = field(default_factory=list)
     wheels: NDArray[np.float64] | None = None
     undone: int = 0
+    #: Optional per-sample fields (e.g. "gathered", "collisions", "round"), where every sample
+    #: has them; older recordings have none.
+    extra: dict[str, NDArray[np.float64]] = field(default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.command)
@@ -357,6 +362,11 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
         round=[int(s.get("round", 0)) for s in samples],
         wheels=_wheels(samples),
         undone=undone,
+        extra={
+            key: arr(key)
+            for key in OPTIONAL_COUNTS
+            if samples and all(isinstance(s.get(key), (int, float)) for s in samples)
+        },
     )
 
 
