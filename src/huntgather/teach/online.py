@@ -133,8 +133,8 @@ class Learning:
         """Apply the rule to one sample, keep it, and record it.
 
         round_ is the lesson's round the sample belongs to; wheels the graded wheel targets a
-        person gave (None for a plain command), recorded beside the unit targets zeta; extra, more fields to record (e.g. the counts
-        a dataset's rewards come from).
+        person gave (None for a plain command), recorded beside the unit targets zeta; extra,
+        more fields to record (e.g. the counts a dataset's rewards come from).
         """
         self.learner.partial_fit(inputs[None], zeta[None])
         v = zeta - self.learner.errors_[-1]
