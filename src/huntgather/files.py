@@ -14,8 +14,6 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from huntgather.config.errors import NO_SUCH_FILE, ConfigError
-
 KINDS = ("worlds", "robots", "controllers")
 _HERE = Path(__file__).resolve().parent
 UNKNOWN_FILE = "no shipped {kind} file {name!r}{hint}; shipped: {known}"
@@ -76,6 +74,9 @@ def by_name(kind: str, source: str | os.PathLike[str] | Mapping[str, Any]):
     known = [p.stem for p in shipped_dir(kind).glob("*.yaml")]
     close = difflib.get_close_matches(path.name, known, n=1)
     if close:
+        # Here, not at the top: importing huntgather.config runs the package, which imports this.
+        from huntgather.config.errors import NO_SUCH_FILE, ConfigError
+
         hint = f"{NO_SUCH_FILE} (did you mean the shipped {kind[:-1]} {close[0]!r}?)"
         raise ConfigError(os.fspath(source), "", hint)
     return source

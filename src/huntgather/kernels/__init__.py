@@ -18,8 +18,10 @@
 
 Kernels are compiled on first use and cached on disk next to these files (numba `cache=True`);
 later processes load them in well under a second. Numba checks a cached kernel against its own
-source file only, not against the kernels it calls, so on import the cache is emptied whenever
-any kernel source differs from the one it was compiled from (`_drop_stale_cache`).
+source file only, not against the kernels it calls, so when this package is first imported (the
+engine's first use, or `huntgather compile`; `import huntgather` does not load it) the cache is
+emptied whenever any kernel source differs from the one it was compiled from
+(`_drop_stale_cache`).
 All kernels run in float64 without fast-math, so results do not depend on the machine's
 vector width, and a batch gives every robot exactly what it would get alone.
 """
