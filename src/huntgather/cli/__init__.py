@@ -1,7 +1,8 @@
 """The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
 teach a network by driving it (scripted, or live in a window), replay a teaching recording,
 drive or teach a real robot, export a recording as a dataset, evaluate, sweep and benchmark
-at scale, and compile the engine ahead. Each group of commands lives in its own module.
+at scale, and compile the engine ahead. Each group of commands lives in its own module, which
+imports the library it calls inside each command, so that ``huntgather --help`` stays light.
 """
 
 from __future__ import annotations
@@ -22,6 +23,14 @@ from huntgather.cli import (
     teaching,
 )
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
+
+#: The order ``huntgather --help`` lists the commands in: a first run, teaching, a real robot,
+#: datasets, evaluation at scale, and the engine (a command not named here comes last).
+ORDER = (
+    "run", "presets", "reproduce", "teach", "replay", "drive", "robot", "export", "eval",
+    "sweep", "bench", "compile",
+)  # fmt: skip
+app.registered_commands.sort(key=lambda c: ORDER.index(c.name) if c.name in ORDER else len(ORDER))
 
 __all__ = [
     "EXIT_USER_ERROR",

@@ -9,9 +9,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from huntgather.cli.common import app
-from huntgather.cli.evaluate import JsonOption, check_count, wide_console
-from huntgather.cli.sweep import parse_list
+from huntgather.cli.common import JsonOption, app, check_count, parse_list, wide_console
 
 
 def _rate(value: float) -> str:

@@ -3,6 +3,9 @@
 Bad input (a config file with a problem, a missing file, an unknown preset or experiment, a bad
 argument) ends with one red line on stderr, ``error: <message>``, and exit status 2; never a
 traceback. Typer's own usage errors exit 2 as well.
+
+Nothing heavy is imported here, nor at the top of the command modules: each command imports
+the library it calls, so that ``huntgather --help`` loads neither numpy nor numba.
 """
 
 from __future__ import annotations
@@ -10,7 +13,8 @@ from __future__ import annotations
 import difflib
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NamedTuple
 
@@ -18,16 +22,15 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from huntgather.config import ConfigError
-from huntgather.sim.network import Network
-from huntgather.sim.world import PlacementError, World
-from huntgather.teach.rules import RULES
-
 if TYPE_CHECKING:
     from huntgather.live.controls import Bindings
+    from huntgather.sim.network import Network
+    from huntgather.sim.robot import Robot
 
-#: Exceptions that mean "the input was wrong", reported as one line and exit status 2.
-USER_ERRORS = (ConfigError, ValueError, OSError, PlacementError)
+#: Exceptions that mean "the input was wrong", reported as one line and exit status 2. A
+#: config.ConfigError (a bad file) and a sim.world.PlacementError (a world that cannot be laid
+#: out) are ValueErrors.
+USER_ERRORS = (ValueError, OSError)
 EXIT_USER_ERROR = 2
 
 app = typer.Typer(
@@ -58,6 +61,10 @@ RecordOption = Annotated[
     typer.Option("--record", help="Recording to write; default ./teaching-<UTC time>.jsonl."),
 ]
 NoRecordOption = Annotated[bool, typer.Option("--no-record", help="Do not write a recording.")]
+JobsOption = Annotated[
+    int, typer.Option("--jobs", help="Worker processes (joblib, loky backend); 1: this one.")
+]
+JsonOption = Annotated[Path | None, typer.Option("--json", help="Write the results here (JSON).")]
 
 
 def _console() -> Console:
@@ -92,17 +99,7 @@ def compile_notice(fused: bool = True, stepwise: bool = False, force: bool = Fal
     return True
 
 
-TEACHERS = ("demonstrator", "tapping", "route")
 DRIVE_MODES = ("teach", "watch")
-#: The paper's settings for each rule (§3.2): initial weights, learning rate.
-RULE_DEFAULTS = {
-    "widrow-hoff": ("random", 0.01),
-    "perceptron": ("zero", 0.5),
-    "perceptron-literal": ("zero", 0.5),
-}
-DEFAULT_INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
-#: The default route runs this far inside the walls.
-ROUTE_INSET = 0.6
 
 
 def _choice(option: str, value: str, known: Sequence[str]) -> str:
@@ -141,6 +138,8 @@ def teaching_options(
     bindings (loaded over the defaults)."""
     from huntgather.live.controls import default_bindings, load_bindings
     from huntgather.live.session import default_recording_path
+    from huntgather.teach.rules import RULES
+    from huntgather.teach.scripted import RULE_DEFAULTS
 
     rule = _choice("--rule", rule, list(RULES))
     mode = _choice("--mode", mode, DRIVE_MODES)
@@ -181,20 +180,6 @@ def _parse_route(text: str) -> list[tuple[float, float]]:
     return points
 
 
-def _default_route(world: World) -> list[tuple[float, float]]:
-    """A loop ROUTE_INSET inside the walls, from the corner nearest the start, anticlockwise."""
-    w, h, d = world.width, world.height, ROUTE_INSET
-    if w <= 2 * d or h <= 2 * d:
-        raise ValueError(
-            f"the arena ({w:g} m x {h:g} m) is too small for the default route "
-            f"{d:g} m inside the walls; give one with --route"
-        )
-    corners = [(d, d), (w - d, d), (w - d, h - d), (d, h - d)]
-    sx, sy, _ = world.config.start.pose
-    first = min(range(4), key=lambda k: math.hypot(corners[k][0] - sx, corners[k][1] - sy))
-    return corners[first:] + corners[:first]
-
-
 def _metric_text(value: object) -> str:
     if value is None:
         return "—"
@@ -214,3 +199,88 @@ def _weights_table(net: Network, title: str = "trained weights") -> Table:
         table.add_row(name, *(f"{v:.6g}" for v in net.weights[:, j]))
     table.add_row("bias θ", *(f"{v:.6g}" for v in net.bias))
     return table
+
+
+def check_count(option: str, value: int, least: int) -> int:
+    """value if it is a whole number >= least, else a ValueError naming the option."""
+    if value < least:
+        raise ValueError(f"{option}: expected a whole number >= {least}, got {value}")
+    return value
+
+
+def check_positive(option: str, value: float) -> float:
+    """value if it is a finite number > 0, else a ValueError naming the option."""
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{option}: expected a finite number > 0, got {value:g}")
+    return value
+
+
+def load_pair(controller: str, robot_file: Path | None) -> tuple[Network, Robot]:
+    """The controller and robot, checked to fit each other before anything runs."""
+    from huntgather.sim.presets import load_controller
+    from huntgather.sim.robot import load_robot
+    from huntgather.sim.runner import ControllerBank
+
+    robot = load_robot(robot_file)
+    net = load_controller(controller)
+    ControllerBank([net], robot)
+    return net, robot
+
+
+@contextmanager
+def progress_bar(description: str, total: int) -> Iterator[Callable[[int], None]]:
+    """A rich progress bar on stderr (a terminal only, gone when done).
+
+    Yields a function taking the number done so far.
+    """
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+    )
+    console = Console(stderr=True)
+    with Progress(
+        *columns, console=console, transient=True, disable=not console.is_terminal
+    ) as bar:
+        task = bar.add_task(description, total=total)
+        yield lambda done: bar.update(task, completed=done)
+
+
+def wide_console() -> Console:
+    """A console on stdout that never wraps lines; 140 columns wide when not a terminal."""
+    console = _console()
+    if not console.is_terminal:
+        console.width = max(console.width, 140)
+    return console
+
+
+def parse_list(option: str, text: str, kind: type, example: str = "0,6,12") -> list:
+    """A comma-separated list of kind (int or float), each finite; a ValueError naming option
+    (and showing example)."""
+    items = [part.strip() for part in text.split(",") if part.strip()]
+    if not items:
+        raise ValueError(f"{option}: expected a comma-separated list, got {text!r}")
+    out = []
+    for item in items:
+        try:
+            value = kind(item)
+            if not math.isfinite(value):
+                raise ValueError
+        except ValueError:
+            what = "whole numbers" if kind is int else "numbers"
+            raise ValueError(
+                f"{option}: expected {what} like {example}, could not read {item!r}"
+            ) from None
+        out.append(value)
+    return out

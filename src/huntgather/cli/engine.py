@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import time
 
-from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from huntgather.cli.common import _console, app
@@ -14,6 +13,8 @@ from huntgather.cli.common import _console, app
 def compile_command() -> None:
     """Compile every part of the engine for this machine now (or find it in the cache), so
     that no later command waits for it. `make setup` runs this once after installing."""
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
     from huntgather.evaluate.warmup import warm_up
 
     console = _console()

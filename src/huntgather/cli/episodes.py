@@ -4,12 +4,10 @@ from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 from rich.text import Text
 
@@ -20,11 +18,6 @@ from huntgather.cli.common import (
     app,
     compile_notice,
 )
-from huntgather.sim.presets import PRESETS, load_controller, preset_names
-from huntgather.sim.robot import load_robot
-from huntgather.sim.runner import run as run_episode
-from huntgather.sim.world import load_world
-from huntgather.version import __version__
 
 
 @app.command("run")
@@ -40,6 +33,10 @@ def run_command(
 ) -> None:
     """Run one episode; write DIR/episode.json and DIR/episode.png and print its metrics."""
     from huntgather.plots.trajectory import plot_episode, save
+    from huntgather.sim.presets import load_controller
+    from huntgather.sim.robot import load_robot
+    from huntgather.sim.runner import run as run_episode
+    from huntgather.sim.world import load_world
 
     if not seconds > 0:
         raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
@@ -67,6 +64,8 @@ def run_command(
 @app.command("presets")
 def presets_command() -> None:
     """List the hand-wired controllers: one line each, name — description."""
+    from huntgather.sim.presets import PRESETS, preset_names
+
     console = _console()
     for name in preset_names():
         line = Text(name, style="bold")
@@ -85,8 +84,13 @@ def reproduce_command(
     ] = min(2, os.cpu_count() or 1),
 ) -> None:
     """Reproduce the paper's figures and write DIR/report.md and DIR/results.json."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
     from huntgather.experiments import EXPERIMENTS, resolve
     from huntgather.experiments.report import write_report
+    from huntgather.version import __version__
 
     keys = resolve(list(names or ["all"]))
     out.mkdir(parents=True, exist_ok=True)

@@ -1,120 +1,58 @@
 """``huntgather eval``: a controller on many random worlds, with confidence intervals.
 
-Also the option checks and the progress bar that ``sweep`` shares. Bad input raises ValueError
-naming the option, which the entry point turns into one line and exit status 2.
+Bad input raises ValueError naming the option, which the entry point turns into one line and
+exit status 2.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
 from rich.table import Table
 
-from huntgather.cli.common import RobotOption, _console, app, compile_notice
-from huntgather.evaluate.evaluation import (
-    AGGREGATED,
-    INTERVAL_METHOD,
-    PROPORTION_METHOD,
-    PROPORTIONS,
-    Evaluation,
-    evaluate_controller,
-    write_json,
+from huntgather.cli.common import (
+    JobsOption,
+    JsonOption,
+    RobotOption,
+    _console,
+    app,
+    check_count,
+    check_positive,
+    compile_notice,
+    load_pair,
+    progress_bar,
 )
-from huntgather.sim.network import Network
-from huntgather.sim.presets import load_controller
-from huntgather.sim.robot import Robot, load_robot
-from huntgather.sim.runner import ControllerBank
+
+if TYPE_CHECKING:
+    from huntgather.evaluate.evaluation import Evaluation
+    from huntgather.sim.network import Network
+    from huntgather.sim.robot import Robot
 
 #: The sweeps behind ``--plots``: obstacle densities, and sensor ranges (m).
 PLOT_DENSITIES = (0, 2, 4, 6, 8, 10, 12)
 PLOT_RANGES = (0.5, 0.75, 1.0, 1.25, 1.5)
 #: The plot sweeps run at most this many of the evaluation's seeds per point.
 PLOT_WORLDS = 50
-#: The table's rows: every aggregated metric but the raw collision count.
-SHOWN = tuple(m for m in AGGREGATED if m != "collisions")
-
-JobsOption = Annotated[
-    int, typer.Option("--jobs", help="Worker processes (joblib, loky backend); 1: this one.")
-]
-JsonOption = Annotated[Path | None, typer.Option("--json", help="Write the results here (JSON).")]
-
-
-def check_count(option: str, value: int, least: int) -> int:
-    """value if it is a whole number >= least, else a ValueError naming the option."""
-    if value < least:
-        raise ValueError(f"{option}: expected a whole number >= {least}, got {value}")
-    return value
-
-
-def check_positive(option: str, value: float) -> float:
-    """value if it is a finite number > 0, else a ValueError naming the option."""
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{option}: expected a finite number > 0, got {value:g}")
-    return value
-
-
-def load_pair(controller: str, robot_file: Path | None) -> tuple[Network, Robot]:
-    """The controller and robot, checked to fit each other before anything runs."""
-    robot = load_robot(robot_file)
-    net = load_controller(controller)
-    ControllerBank([net], robot)
-    return net, robot
-
-
-@contextmanager
-def progress_bar(description: str, total: int) -> Iterator[Callable[[int], None]]:
-    """A rich progress bar on stderr (a terminal only, gone when done).
-
-    Yields a function taking the number done so far.
-    """
-    columns = (
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TimeRemainingColumn(),
-    )
-    console = Console(stderr=True)
-    with Progress(
-        *columns, console=console, transient=True, disable=not console.is_terminal
-    ) as bar:
-        task = bar.add_task(description, total=total)
-        yield lambda done: bar.update(task, completed=done)
 
 
 def _num(value: float, digits: int = 4) -> str:
     return f"{value:.{digits}g}" if math.isfinite(value) else "—"
 
 
-def wide_console() -> Console:
-    """A console on stdout that never wraps lines; 140 columns wide when not a terminal."""
-    console = _console()
-    if not console.is_terminal:
-        console.width = max(console.width, 140)
-    return console
-
-
 def summary_table(title: str, aggregates: dict, level: float, caption: str = "") -> Table:
     """One row per shown metric: mean, interval, spread and how many worlds had a value."""
+    from huntgather.evaluate.evaluation import AGGREGATED
+
     table = Table(title=title, caption=caption)
     table.add_column("metric", no_wrap=True)
     for name in ("mean", f"{level:.0%} CI", "std", "n"):
         table.add_column(name, justify="right", no_wrap=True)
-    for name in SHOWN:
+    for name in AGGREGATED:
+        if name == "collisions":  # the raw count: the rate per minute is shown
+            continue
         s = aggregates[name]
         ci = f"[{_num(s.ci_low, 3)}, {_num(s.ci_high, 3)}]" if math.isfinite(s.ci_low) else "—"
         table.add_row(name, _num(s.mean), ci, _num(s.std, 3), str(s.n))
@@ -140,6 +78,13 @@ def eval_command(
     jobs: JobsOption = 1,
 ) -> None:
     """Evaluate a controller on random 4 m x 4 m worlds (seeds K .. K+N−1): means, 95 % CIs."""
+    from huntgather.evaluate.evaluation import (
+        INTERVAL_METHOD,
+        PROPORTION_METHOD,
+        PROPORTIONS,
+        evaluate_controller,
+        write_json,
+    )
 
     check_count("--worlds", worlds, 1)
     check_positive("--seconds", seconds)

@@ -9,7 +9,6 @@ from typing import Annotated
 import typer
 
 from huntgather.cli.common import (
-    DEFAULT_INPUTS,
     BindingsOption,
     EtaOption,
     NoRecordOption,
@@ -22,11 +21,6 @@ from huntgather.cli.common import (
     compile_notice,
     teaching_options,
 )
-from huntgather.sim.network import Network
-from huntgather.sim.presets import load_controller
-from huntgather.sim.robot import load_robot
-from huntgather.sim.world import load_world
-from huntgather.teach.rules import RULES
 
 DRIVE_WORLD = {
     "name": "drive-room",
@@ -72,16 +66,18 @@ def drive_command(
     """Open the live window: drive the robot with keys or a joystick while the network learns."""
     from huntgather.live.session import LiveSession
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
+    from huntgather.sim.presets import load_controller
+    from huntgather.sim.robot import load_robot
+    from huntgather.sim.world import load_world
+    from huntgather.teach.rules import RULES
+    from huntgather.teach.scripted import blank_network
 
     rule, mode, eta, record, keys = teaching_options(rule, mode, eta, record, no_record, bindings)
     if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
         raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
     w = load_world(DRIVE_WORLD if world is None else world)
     r = load_robot(robot)
-    if controller is not None:
-        net = load_controller(controller)
-    else:
-        net = Network(RULES[rule][0], list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
+    net = blank_network(RULES[rule][0]) if controller is None else load_controller(controller)
     missing = [n for n in net.inputs if n not in r.names]
     if missing:
         raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")

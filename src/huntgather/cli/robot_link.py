@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -20,10 +20,10 @@ from huntgather.cli.common import (
     app,
     teaching_options,
 )
-from huntgather.sim.network import Network
-from huntgather.sim.presets import load_controller
-from huntgather.sim.robot import Robot, load_robot
-from huntgather.teach.rules import RULES
+
+if TYPE_CHECKING:
+    from huntgather.sim.network import Network
+    from huntgather.sim.robot import Robot
 
 
 @app.command("robot")
@@ -69,6 +69,8 @@ def robot_command(
     simulated one (the controller's weights are the start; --seconds does not apply).
     """
     from huntgather.bridge import drive_loop
+    from huntgather.sim.presets import load_controller
+    from huntgather.sim.robot import load_robot
 
     if (port is None) == (udp is None):
         raise ValueError("give exactly one of --port DEV and --udp HOST:PORT")
@@ -144,6 +146,7 @@ def _teach_robot(
     from huntgather.live.render import Renderer
     from huntgather.live.robot_session import RobotSession
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
+    from huntgather.teach.rules import RULES
 
     rule, mode, eta, record, keys = teaching_options(rule, mode, eta, record, no_record, bindings)
     if RULES[rule][0] != net.units:

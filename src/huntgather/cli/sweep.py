@@ -9,43 +9,27 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from huntgather.cli.common import RobotOption, _fail, app, compile_notice
-from huntgather.cli.evaluate import (
+from huntgather.cli.common import (
     JobsOption,
     JsonOption,
+    RobotOption,
+    _fail,
+    app,
     check_count,
     check_positive,
+    compile_notice,
     load_pair,
+    parse_list,
     progress_bar,
     wide_console,
 )
-from huntgather.evaluate.evaluation import PROPORTIONS
-
-
-def parse_list(option: str, text: str, kind: type, example: str = "0,6,12") -> list:
-    """A comma-separated list of kind (int or float), each finite; a ValueError naming option
-    (and showing example)."""
-    items = [part.strip() for part in text.split(",") if part.strip()]
-    if not items:
-        raise ValueError(f"{option}: expected a comma-separated list, got {text!r}")
-    out = []
-    for item in items:
-        try:
-            value = kind(item)
-            if not math.isfinite(value):
-                raise ValueError
-        except ValueError:
-            what = "whole numbers" if kind is int else "numbers"
-            raise ValueError(
-                f"{option}: expected {what} like {example}, could not read {item!r}"
-            ) from None
-        out.append(value)
-    return out
 
 
 def _cell(s: dict, name: str) -> str:
     """A metric's mean ± the half-width of its t interval (the upper one: the lower end may be
     cut at 0), or, for a proportion, its mean and Wilson interval."""
+    from huntgather.evaluate.evaluation import PROPORTIONS
+
     m = s["metrics"][name]
     if not math.isfinite(m.mean):
         return "—"

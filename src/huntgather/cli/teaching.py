@@ -2,39 +2,27 @@
 
 from __future__ import annotations
 
-import json
 import math
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 from rich.table import Table
 
 from huntgather.cli.common import (
-    DEFAULT_INPUTS,
-    ROUTE_INSET,
-    RULE_DEFAULTS,
-    TEACHERS,
     RobotOption,
     WorldOption,
     _check_eta,
     _choice,
     _console,
-    _default_route,
     _metric_text,
     _parse_route,
     _weights_table,
     app,
     compile_notice,
 )
-from huntgather.sim.network import Network
-from huntgather.sim.presets import load_controller
-from huntgather.sim.robot import Robot, load_robot
-from huntgather.sim.runner import run as run_episode
-from huntgather.sim.world import World, load_world
-from huntgather.teach.rules import RULES
+from huntgather.teach.scripted import ROUTE_INSET
 
 
 @app.command("teach")
@@ -102,30 +90,16 @@ def teach_command(
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/teach"),
 ) -> None:
     """Teach a network by driving it; write DIR/controller.yaml, teaching.png, session.json."""
-    from huntgather.config import dump_controller_config
-    from huntgather.plots.demonstration import plot_teaching
-    from huntgather.plots.trajectory import save
-    from huntgather.teach.lesson import session_seconds, teach
     from huntgather.teach.online import INITS
-    from huntgather.teach.tapping import (
-        LESSON_ETA,
-        LESSON_HZ,
-        LESSON_ROUNDS,
-        TappingDemonstrator,
-        taught_blank,
-    )
-    from huntgather.teach.teachers import Demonstrator, RouteFollower
+    from huntgather.teach.rules import RULES
+    from huntgather.teach.scripted import TEACHERS, scripted_lesson
 
     rule = _choice("--rule", rule, list(RULES))
     teacher = _choice("--teacher", teacher, TEACHERS)
     if init is not None:
         init = _choice("--init", init, INITS)
-    default_init, default_eta = RULE_DEFAULTS[rule]
-    if teacher == "tapping":
-        # The lesson the tapping demonstrator is measured with, unless told otherwise.
-        default_eta = LESSON_ETA if rule == "widrow-hoff" else default_eta
-        rounds = LESSON_ROUNDS if rounds is None else rounds
-    eta = _check_eta(default_eta if eta is None else eta)
+    if eta is not None:
+        _check_eta(eta)
     if samples < 1:
         raise ValueError(f"--samples must be at least 1, got {samples}")
     if not (math.isfinite(try_seconds) and try_seconds > 0):
@@ -142,102 +116,25 @@ def teach_command(
     if record.exists():
         raise ValueError(f"--record {record}: already exists; refusing to overwrite a recording")
 
-    w, r = load_world(world), load_robot(robot)
-    if learn_hz is None and teacher == "tapping" and r.config.learning_rate_hz is None:
-        learn_hz = LESSON_HZ
-    if learn_hz is not None:
-        r = Robot(r.config.model_copy(update={"learning_rate_hz": learn_hz}))
-    if controller is not None:
-        net = load_controller(controller)
-        init = init or "network"
-    else:
-        if init == "network":
-            raise ValueError("--init network needs a starting network: give --controller")
-        units = RULES[rule][0]
-        if teacher == "tapping":
-            net = taught_blank(units)
-        else:
-            net = Network(units, list(DEFAULT_INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
-        init = init or default_init
-    missing = [n for n in net.inputs if n not in r.names]
-    if missing:
-        raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")
-    net.name = f"taught-{rule}"
-    net.description = f"taught by {teacher}, {rule}, eta {eta:g}, seed {seed}"
-    if teacher == "route":
-        points = waypoints or _default_route(w)
-        for x, y in points:
-            if not (0 <= x <= w.width and 0 <= y <= w.height):
-                raise ValueError(
-                    f"--route: waypoint ({x:g}, {y:g}) lies outside the arena "
-                    f"({w.width:g} m x {w.height:g} m)"
-                )
-        # Driven over and over, so that the samples, not the route, end the session.
-        guide = RouteFollower(points, loops=1_000_000)
-    elif teacher == "tapping":
-        guide = TappingDemonstrator(r)
-    else:
-        guide = Demonstrator(r)
-
-    out.mkdir(parents=True, exist_ok=True)
-    record.parent.mkdir(parents=True, exist_ok=True)
     compile_notice(stepwise=True)
-    session = teach(
-        w, r, net, guide, rule, eta, samples, seed=seed, init=init, record=record, rounds=rounds
-    )
-    trained = session.network
-    # The trained network drives itself in the same world (same random objects) from the start.
-    alone = World(session.world.config.model_copy(update={"on_gather": w.config.on_gather}))
-    episode = run_episode(alone, r, trained, try_seconds, seed)
+    lesson = scripted_lesson(
+        world, record, out, robot, teacher, rule, eta, samples, init, controller, learn_hz,
+        seed, rounds, waypoints, try_seconds,
+    )  # fmt: skip
 
-    controller_path = out / "controller.yaml"
-    dump_controller_config(trained.to_config(), controller_path)
-    name = w.config.name or Path(world).stem
-    title = f"{rule} taught by {teacher} in {name}, seed {seed}"
-    png_path = save(plot_teaching(session, r, episode, title=title), out / "teaching.png")
-    taught = {
-        "samples": len(session),
-        "seconds": round(session_seconds(session), 6),
-        "gathered": sum(e.kind == "gather" for e in session.events),
-        "collisions": sum(e.kind == "collision" for e in session.events),
-    }
-    summary = {
-        "world": str(world),
-        "robot": None if robot is None else str(robot),
-        "teacher": teacher,
-        "route": None if teacher != "route" else [list(p) for p in guide.waypoints],
-        "rounds": rounds,
-        "rule": rule,
-        "eta": eta,
-        "init": init,
-        "seed": seed,
-        "learning_rate_hz": r.config.learning_rate_hz,
-        "samples_requested": samples,
-        "taught": taught,
-        "trained": {"seconds": try_seconds, "metrics": episode.metrics},
-        "weights": trained.weights.tolist(),
-        "bias": trained.bias.tolist(),
-        "files": {
-            "controller": str(controller_path),
-            "figure": str(png_path),
-            "recording": str(record),
-        },
-    }
-    json_path = out / "session.json"
-    json_path.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
-
-    table = Table(title=title)
+    table = Table(title=lesson.title)
     table.add_column("")
     table.add_column("metric")
     table.add_column("value", justify="right")
-    for key, value in taught.items():
+    for key, value in lesson.taught.items():
         table.add_row("taught", key, _metric_text(value))
-    for key, value in episode.metrics.items():
+    for key, value in lesson.episode.metrics.items():
         table.add_row("alone", key, _metric_text(value))
     console = _console()
     console.print(table)
-    console.print(_weights_table(trained))
-    console.print(f"wrote {controller_path}, {png_path}, {json_path} and {record}")
+    console.print(_weights_table(lesson.session.network))
+    f = lesson.files
+    console.print(f"wrote {f['controller']}, {f['figure']}, {f['summary']} and {f['recording']}")
 
 
 @app.command("replay")
@@ -262,12 +159,15 @@ def replay_command(
     Exit status 1 if the recorded rule and eta, in one pass, do not reproduce the recorded
     weights exactly.
     """
+    import numpy as np
+
     from huntgather.config import dump_controller_config
     from huntgather.plots.teaching import plot_learning
     from huntgather.plots.trajectory import save
     from huntgather.teach.online import input_names
     from huntgather.teach.recording import load_recording
     from huntgather.teach.replay import replay
+    from huntgather.teach.rules import RULES
 
     if rule is not None:
         rule = _choice("--rule", rule, list(RULES))
@@ -324,6 +224,3 @@ def replay_command(
         console.print(f"wrote {controller_path} and {png_path}")
     if mismatch:
         raise typer.Exit(1)
-
-
-#: The world `drive` opens without --world: a 4 m room with a little furniture and two balls.
