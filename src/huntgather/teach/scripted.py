@@ -9,7 +9,6 @@ DIR/teaching.png and DIR/session.json (whose layout `session_summary` defines).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass
@@ -131,6 +130,8 @@ def scripted_lesson(
     Raises:
         ValueError: a network that does not fit the robot, or a route outside the arena.
     """
+    import json
+
     from huntgather.config import dump_controller_config
     from huntgather.plots.demonstration import plot_teaching
     from huntgather.plots.trajectory import save
