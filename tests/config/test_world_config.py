@@ -103,7 +103,9 @@ def test_spec_example_loads(tmp_path: Path) -> None:
 
 
 def test_defaults_and_empty_file(tmp_path: Path) -> None:
-    world = load_world_config(write(tmp_path, ""))
+    with pytest.raises(ConfigError, match="the file is empty"):
+        load_world_config(write(tmp_path, ""))
+    world = load_world_config({})
     assert world == WorldConfig()
     assert world.walls and world.gather == "rest" and world.on_gather == "remove"
     assert not world.end_on_collision and world.random is None

@@ -21,16 +21,20 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from huntgather.config.errors import (
     DUPLICATE_KEY,
+    EMPTY_FILE,
     MAPPING_SOURCE,
     NO_SUCH_FILE,
     NOT_A_FILE,
     NOT_A_MAPPING,
     NOT_READABLE,
     NOT_YAML,
+    TOO_DEEP,
     ConfigError,
     kind_of,
 )
 from huntgather.config.explain import explain
+from huntgather.config.limits import MAX_DEPTH, bounded
+from huntgather.config.reading import NOT_REGULAR, UnreadableFile, read_regular
 
 __all__ = [
     "ConfigModel",
@@ -48,7 +52,9 @@ PositiveNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0)]
 """A finite number > 0."""
 NonNegativeNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
 """A finite number >= 0."""
-Point = tuple[Number, Number]
+Coordinate = bounded("coordinate")
+"""A coordinate in metres, finite and within the documented range (config.limits)."""
+Point = tuple[Coordinate, Coordinate]
 """A point ``[x, y]`` in metres."""
 
 ModelT = TypeVar("ModelT", bound=BaseModel)
@@ -61,13 +67,30 @@ class ConfigModel(BaseModel):
 
 
 class _Loader(yaml.SafeLoader):
-    """A safe loader that refuses duplicate keys in a mapping."""
+    """A safe loader that refuses duplicate keys, unhashable keys and deep nesting."""
+
+    _depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, TOO_DEEP.format(depth=MAX_DEPTH), self.peek_event().start_mark
+                )
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         seen: set[Any] = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=True)
-            if isinstance(key, typing.Hashable) and key in seen:
+            if not isinstance(key, typing.Hashable):
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"expected a text key, got a {kind_of(key)}", key_node.start_mark
+                )
+            if key in seen:
                 raise yaml.constructor.ConstructorError(
                     None, None, DUPLICATE_KEY.format(key=key), key_node.start_mark
                 )
@@ -75,14 +98,19 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-def read_yaml(source: str | os.PathLike | Mapping) -> tuple[dict, str]:
+def read_yaml(source: str | os.PathLike | Mapping, allow_empty: bool = False) -> tuple[dict, str]:
     """Read a YAML file with a safe loader, or copy a mapping.
+
+    Only a regular file of at most ``MAX_FILE_BYTES`` is read, nested at most ``MAX_DEPTH``
+    deep (config.limits), so a FIFO, a huge file or a deeply nested one is a one-line error.
 
     Args:
         source: A path, or an already-parsed mapping.
+        allow_empty: Read an empty file as ``{}`` rather than refusing it (an empty world
+            would silently run an empty arena).
 
     Returns:
-        ``(data, label)``: the top-level mapping (``{}`` for an empty file) and the
+        ``(data, label)``: the top-level mapping (``{}`` for an allowed empty file) and the
         label used in error messages (the path as given, or ``"<mapping>"``).
 
     Raises:
@@ -91,23 +119,27 @@ def read_yaml(source: str | os.PathLike | Mapping) -> tuple[dict, str]:
     if isinstance(source, Mapping):
         return copy.deepcopy(dict(source)), MAPPING_SOURCE
     label = os.fspath(source)
-    path = Path(label)
-    if not path.exists():
-        raise ConfigError(label, "", NO_SUCH_FILE)
-    if path.is_dir():
+    if Path(label).is_dir():
         raise ConfigError(label, "", NOT_A_FILE)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_regular(label).decode("utf-8")
     except UnicodeDecodeError:
         raise ConfigError(label, "", NOT_READABLE.format(reason="not UTF-8 text")) from None
-    except OSError as exc:
-        reason = exc.strerror or type(exc).__name__
-        raise ConfigError(label, "", NOT_READABLE.format(reason=reason.lower())) from None
+    except UnreadableFile as exc:
+        if exc.missing:
+            raise ConfigError(label, "", NO_SUCH_FILE) from None
+        if exc.problem.startswith(NOT_REGULAR.split("{")[0]):
+            raise ConfigError(label, "", exc.problem) from None
+        raise ConfigError(label, "", NOT_READABLE.format(reason=exc.problem)) from None
     try:
         data = yaml.load(text, Loader=_Loader)  # _Loader is a SafeLoader subclass
     except yaml.YAMLError as exc:
         raise ConfigError(label, "", _yaml_problem(exc)) from None
+    except RecursionError:
+        raise ConfigError(label, "", TOO_DEEP.format(depth=MAX_DEPTH)) from None
     if data is None:
+        if not allow_empty:
+            raise ConfigError(label, "", EMPTY_FILE)
         return {}, label
     if not isinstance(data, dict):
         raise ConfigError(label, "", NOT_A_MAPPING.format(kind=kind_of(data)))

@@ -18,13 +18,9 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import BeforeValidator, Field, field_validator, model_validator
 
-from huntgather.config.base import (
-    ConfigModel,
-    Number,
-    read_yaml,
-    validate,
-)
+from huntgather.config.base import ConfigModel, read_yaml, validate
 from huntgather.config.errors import MISSING_FIELD, FieldProblem
+from huntgather.config.limits import LIMITS, bounded
 
 __all__ = [
     "DEFAULT_INPUTS",
@@ -53,6 +49,9 @@ def _mask_bit(value: Any) -> Any:
 
 MaskBit = Annotated[bool, Field(strict=True), BeforeValidator(_mask_bit)]
 InputName = Annotated[str, Field(strict=True, min_length=1)]
+Weight = bounded("weight")
+MAX_UNITS = int(LIMITS["units"].high)
+MAX_INPUTS = int(LIMITS["sensors"].high)
 
 
 def _default_inputs() -> list[str]:
@@ -67,12 +66,14 @@ class ControllerConfig(ConfigModel):
     name: Annotated[str, Field(strict=True)] | None = None
     description: Annotated[str, Field(strict=True)] | None = None
     units: Literal["linear", "threshold"]
-    inputs: Annotated[list[InputName], Field(min_length=1)] = Field(default_factory=_default_inputs)
+    inputs: Annotated[list[InputName], Field(min_length=1, max_length=MAX_INPUTS)] = Field(
+        default_factory=_default_inputs
+    )
     recurrent: Annotated[bool, Field(strict=True)] = False
-    weights: Annotated[list[list[Number]], Field(min_length=1)]
-    bias: list[Number] | None = None
+    weights: Annotated[list[list[Weight]], Field(min_length=1, max_length=MAX_UNITS)]
+    bias: list[Weight] | None = None
     mask: list[list[MaskBit]] | None = None
-    motors: list[list[Number]] | None = None
+    motors: list[list[Weight]] | None = None
 
     @field_validator("schema_version")
     @classmethod

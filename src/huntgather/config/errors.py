@@ -11,6 +11,7 @@ from typing import Any
 __all__ = [
     "DID_YOU_MEAN",
     "DUPLICATE_KEY",
+    "EMPTY_FILE",
     "MAPPING_SOURCE",
     "MISSING_FIELD",
     "NOT_A_FILE",
@@ -18,6 +19,7 @@ __all__ = [
     "NOT_READABLE",
     "NOT_YAML",
     "NO_SUCH_FILE",
+    "TOO_DEEP",
     "UNKNOWN_KEY",
     "ConfigError",
     "FieldProblem",
@@ -35,6 +37,8 @@ NOT_A_FILE = "expected a file, got a directory"
 NOT_READABLE = "cannot read the file ({reason})"
 NOT_A_MAPPING = "expected a mapping at the top level, got {kind}"
 DUPLICATE_KEY = "duplicate key {key!r}"
+EMPTY_FILE = "the file is empty"
+TOO_DEEP = "nested deeper than {depth} levels"
 
 
 class ConfigError(ValueError):
@@ -100,6 +104,8 @@ def show(value: Any) -> str:
         return "null"
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, int) and abs(value) >= 10**30:
+        return f"an integer of {len(str(abs(value)))} digits"
     if isinstance(value, int | float | str):
         return repr(value)
     return kind_of(value)

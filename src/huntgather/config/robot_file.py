@@ -14,15 +14,9 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from huntgather.config.base import (
-    ConfigModel,
-    Number,
-    Point,
-    PositiveNumber,
-    read_yaml,
-    validate,
-)
+from huntgather.config.base import ConfigModel, Coordinate, Point, read_yaml, validate
 from huntgather.config.errors import FieldProblem
+from huntgather.config.limits import LIMITS, bounded
 from huntgather.files import by_name
 
 __all__ = [
@@ -35,6 +29,10 @@ __all__ = [
 
 Probability = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=1)]
 BeamWidth = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=180)]
+Angle = bounded("angle")
+Rate = bounded("rate")
+Weight = bounded("weight")
+MAX_SENSORS = int(LIMITS["sensors"].high)
 
 
 class MotorConfig(ConfigModel):
@@ -46,7 +44,7 @@ class MotorConfig(ConfigModel):
     """
 
     model: Literal["ideal", "first_order"] = "ideal"
-    tau: PositiveNumber = 0.4
+    tau: bounded("tau") = 0.4
 
 
 class SensorConfig(ConfigModel):
@@ -60,13 +58,13 @@ class SensorConfig(ConfigModel):
 
     name: Annotated[str, Field(strict=True, min_length=1)]
     kind: Literal["obstacle", "target"]
-    direction_deg: Number = 0.0
+    direction_deg: Angle = 0.0
     beam_deg: BeamWidth = 60.0
-    range: PositiveNumber = 1.0
+    range: bounded("sensor_range") = 1.0
     mount: Point = (0.18, 0.0)
     output: Literal["proximity", "presence"] = "proximity"
     reliability: Probability = 1.0
-    rate_hz: PositiveNumber | None = None
+    rate_hz: Rate | None = None
 
     @property
     def direction(self) -> float:
@@ -105,17 +103,17 @@ class RobotConfig(ConfigModel):
     """
 
     name: Annotated[str, Field(strict=True)] | None = None
-    body_radius: PositiveNumber = 0.10
-    body_offset: Number = 0.08
-    wheel_base: PositiveNumber = 0.20
-    max_wheel_speed: PositiveNumber = 0.30
+    body_radius: bounded("body_radius") = 0.10
+    body_offset: Coordinate = 0.08
+    wheel_base: bounded("wheel_base") = 0.20
+    max_wheel_speed: bounded("wheel_speed") = 0.30
     motor: MotorConfig = MotorConfig()
-    sensors: Annotated[list[SensorConfig], Field(min_length=1)] = Field(
+    sensors: Annotated[list[SensorConfig], Field(min_length=1, max_length=MAX_SENSORS)] = Field(
         default_factory=_default_sensors
     )
-    controller_rate_hz: PositiveNumber | None = None
-    learning_rate_hz: PositiveNumber | None = None
-    commands: dict[str, Annotated[list[Number], Field(min_length=1)]] | None = None
+    controller_rate_hz: Rate | None = None
+    learning_rate_hz: Rate | None = None
+    commands: dict[str, Annotated[list[Weight], Field(min_length=1)]] | None = None
 
     @model_validator(mode="after")
     def _commands_agree(self) -> RobotConfig:

@@ -17,16 +17,9 @@ from typing import Annotated, Literal, Self
 
 from pydantic import ConfigDict, Field, field_validator, model_validator
 
-from huntgather.config.base import (
-    ConfigModel,
-    NonNegativeNumber,
-    Number,
-    Point,
-    PositiveNumber,
-    read_yaml,
-    validate,
-)
+from huntgather.config.base import ConfigModel, Coordinate, Point, read_yaml, validate
 from huntgather.config.errors import FieldProblem
+from huntgather.config.limits import bounded, bounded_int
 from huntgather.files import by_name
 
 __all__ = [
@@ -44,15 +37,20 @@ __all__ = [
 
 _EPS = 1e-9
 
-Velocity = Point | None
+Side = bounded("arena")
+Radius = bounded("object_radius")
+Speed = bounded("speed")
+Angle = bounded("angle")
+RandomCount = bounded_int("random_objects")
+Velocity = tuple[bounded("velocity"), bounded("velocity")] | None
 Waypoints = Annotated[list[Point], Field(min_length=1)] | None
 
 
 class ArenaConfig(ConfigModel):
     """The rectangular arena ``[0, width] × [0, height]``, in metres."""
 
-    width: PositiveNumber = 4.0
-    height: PositiveNumber = 4.0
+    width: Side = 4.0
+    height: Side = 4.0
 
     def bounds(self, strict: bool = False) -> str:
         """Describe the arena for messages, e.g. ``"0 ≤ x ≤ 4, 0 ≤ y ≤ 4"``."""
@@ -83,12 +81,12 @@ class DiscObstacle(_Moving, ConfigModel):
     """A disc-shaped obstacle (static, or dynamic with velocity or waypoints)."""
 
     shape: Literal["disc"]
-    x: Number
-    y: Number
-    radius: PositiveNumber
+    x: Coordinate
+    y: Coordinate
+    radius: Radius
     velocity: Velocity = None
     waypoints: Waypoints = None
-    speed: PositiveNumber = 0.1
+    speed: Speed = 0.1
 
 
 class SegmentObstacle(ConfigModel):
@@ -155,20 +153,20 @@ Obstacle = Annotated[DiscObstacle | SegmentObstacle | PolygonObstacle, Field(dis
 class TargetConfig(_Moving, ConfigModel):
     """A target (a ball to gather): a disc, static or dynamic."""
 
-    x: Number
-    y: Number
-    radius: PositiveNumber = 0.04
+    x: Coordinate
+    y: Coordinate
+    radius: Radius = 0.04
     velocity: Velocity = None
     waypoints: Waypoints = None
-    speed: PositiveNumber = 0.1
+    speed: Speed = 0.1
 
 
 class StartConfig(ConfigModel):
     """The robot's start pose (axle midpoint); heading in degrees, counter-clockwise from +x."""
 
-    x: Number = 0.5
-    y: Number = 0.5
-    heading_deg: Number = 45.0
+    x: Coordinate = 0.5
+    y: Coordinate = 0.5
+    heading_deg: Angle = 45.0
 
     @property
     def heading(self) -> float:
@@ -184,11 +182,11 @@ class StartConfig(ConfigModel):
 class RandomConfig(ConfigModel):
     """Extra objects placed at random (from the run's seed) in addition to the fixed ones."""
 
-    obstacles: Annotated[int, Field(strict=True, ge=0)] = 0
-    targets: Annotated[int, Field(strict=True, ge=0)] = 0
-    obstacle_radius: tuple[PositiveNumber, PositiveNumber] = (0.1, 0.3)
-    target_radius: PositiveNumber = 0.04
-    clearance: NonNegativeNumber = 0.3
+    obstacles: RandomCount = 0
+    targets: RandomCount = 0
+    obstacle_radius: tuple[Radius, Radius] = (0.1, 0.3)
+    target_radius: Radius = 0.04
+    clearance: bounded("clearance") = 0.3
     polygons: Annotated[bool, Field(strict=True)] = False
 
     @model_validator(mode="after")

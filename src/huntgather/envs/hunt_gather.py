@@ -26,6 +26,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
+from huntgather.config.limits import check_array, check_int
 from huntgather.sim.network import Network
 from huntgather.sim.robot import DT, Robot, load_robot
 from huntgather.sim.scene import Scene
@@ -83,6 +84,7 @@ class HuntGatherEnv(gym.Env):
             raise ValueError(
                 f"render_mode must be 'human', 'rgb_array' or None, got {render_mode!r}"
             )
+        check_int("frame_skip", frame_skip, "frame_skip")  # 2.5 is refused, not truncated
         if frame_skip < 1 or not math.isfinite(max_seconds) or max_seconds <= 0:
             raise ValueError("frame_skip must be >= 1 and max_seconds a positive number")
         if not (math.isfinite(collision_penalty) and math.isfinite(shaping)):
@@ -102,7 +104,7 @@ class HuntGatherEnv(gym.Env):
             m = np.eye(2) if motor_matrix is None else np.asarray(motor_matrix, dtype=float)
             if m.ndim != 2 or m.shape[0] != 2:
                 raise ValueError(f"motor_matrix must be 2 x units, got shape {m.shape}")
-            self.motor_matrix = m
+            self.motor_matrix = check_array("weight", m, "motor_matrix")
             self.action_space = spaces.MultiBinary(m.shape[1])
         self.sim: Simulator | None = None
         self._last = np.zeros(self.robot.n_sensors)

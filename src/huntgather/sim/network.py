@@ -12,6 +12,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import ControllerConfig
+from huntgather.config.limits import LIMITS, LimitError, check_array
+
+UNIT_KINDS = ("linear", "threshold")
+N_MOTORS = 2
 
 F64 = NDArray[np.float64]
 
@@ -47,6 +51,8 @@ class Network:
     description: str | None = None
 
     def __post_init__(self) -> None:
+        if self.units not in UNIT_KINDS:
+            raise LimitError(f"units: expected 'linear' or 'threshold', got {self.units!r}")
         self.weights = np.array(self.weights, dtype=float, ndmin=2)
         self.bias = np.array(self.bias, dtype=float).reshape(-1)
         n_units = self.weights.shape[0]
@@ -64,8 +70,28 @@ class Network:
             )
         if np.any(self.weights[~self.mask] != 0.0):
             raise ValueError("weights must be 0 where the mask has no connection")
-        if self.bias.shape != (n_units,) or self.motors.shape[1] != n_units:
-            raise ValueError("bias needs one value per unit and motors one column per unit")
+        if self.bias.shape != (n_units,) or self.motors.shape != (N_MOTORS, n_units):
+            raise ValueError(
+                f"bias needs one value per unit and motors must be {N_MOTORS} x {n_units} "
+                f"(wheels x units), got bias {self.bias.shape} and motors {self.motors.shape}"
+            )
+        if not 1 <= n_units <= LIMITS["units"].high:
+            raise LimitError(
+                f"weights: expected 1 to {LIMITS['units'].high:g} units, got {n_units}"
+            )
+        self.check()
+
+    def check(self) -> None:
+        """Refuse NaN, infinite or out-of-range weights, bias and motors (config.limits).
+
+        The compiled kernels trust these numbers; a NaN or 1e308 here would overflow there.
+        Call it again after changing the arrays in place.
+
+        Raises:
+            LimitError: naming the array and the first bad entry.
+        """
+        for label in ("weights", "bias", "motors"):
+            check_array("weight", getattr(self, label), label)
 
     @property
     def n_units(self) -> int:

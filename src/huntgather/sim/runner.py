@@ -11,11 +11,13 @@ Set the number of threads with huntgather.kernels.set_threads.
 
 from __future__ import annotations
 
+import math
 from collections.abc import MutableSequence, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
+from huntgather.config.limits import check, check_array, check_int
 from huntgather.kernels import constants as k
 from huntgather.sim.episode import Episode, metrics_dict
 from huntgather.sim.fused import ControllerBank, episode_from, fused_episodes, metric_args
@@ -169,6 +171,8 @@ def _stepwise(
 
 def run(world: World, robot: Robot, controller: Network, seconds: float, seed: int = 0) -> Episode:
     """One autonomous run of a network driving a robot in a world (SPEC public surface)."""
+    check("seconds", seconds, "seconds")
+    check_int("seed", seed, "seed")
     return run_batch([world], robot, controller, seconds, [seed])[0]
 
 
@@ -177,7 +181,10 @@ def sense(world: World, robot: Robot, pose: Sequence[float], seed: int = 0) -> F
 
     Random objects, if the world asks for any, are placed from seed.
     """
-    concrete = world.populate(np.random.default_rng(seed))
+    where = np.asarray(pose, dtype=float).reshape(3)
+    check_array("coordinate", where[:2], "pose")
+    check("angle", math.degrees(where[2]), "pose[2] (heading, in degrees)")
+    concrete = world.populate(np.random.default_rng(check_int("seed", seed, "seed")))
     scene = Scene.from_worlds([concrete])
-    where = frame(np.asarray(pose, dtype=float).reshape(1, 3))
+    where = frame(where.reshape(1, 3))
     return sense_scene(scene, robot, where, 0.0, scene.targets, scene.targets.on, True)[0]
