@@ -21,7 +21,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.teach.recording_checks import SAMPLE_KEYS, header_problem, sample_problem
+from huntgather.config.reading import UnreadableFile, read_regular
+from huntgather.teach.recording_checks import (
+    SAMPLE_KEYS,
+    header_problem,
+    parse_line,
+    sample_problem,
+)
 from huntgather.version import __version__
 
 __all__ = [
@@ -241,12 +247,7 @@ class Recording:
         return self.w[n - 1].copy(), self.b[n - 1].copy()
 
 
-def _reject_constant(name: str) -> Any:
-    raise ValueError(f"{name} is not allowed")
-
-
-def _parse(line: str) -> Any:
-    return json.loads(line, parse_constant=_reject_constant)
+_parse = parse_line
 
 
 def load_recording(path: str | os.PathLike[str]) -> Recording:
@@ -257,10 +258,10 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
         return RecordingError(f"{path}: {what}")
 
     try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise fail(NO_SUCH_FILE) from None
-    except (OSError, UnicodeDecodeError) as err:
+        text = read_regular(path).decode("utf-8")
+    except UnreadableFile as err:
+        raise fail(NO_SUCH_FILE if err.missing else err.problem) from None
+    except UnicodeDecodeError as err:
         raise fail(NOT_A_RECORDING.format(reason=type(err).__name__)) from None
     if not text:
         raise fail(EMPTY_FILE)
@@ -292,11 +293,12 @@ def load_recording(path: str | os.PathLike[str]) -> Recording:
     for number, line, terminated in body:
         try:
             sample = _parse(line)
-        except ValueError:
+        except ValueError as err:
             if not terminated:
                 complete = False
                 break
-            raise fail(BAD_LINE.format(line=number, reason="not valid JSON")) from None
+            reason = "not valid JSON" if isinstance(err, json.JSONDecodeError) else str(err)
+            raise fail(BAD_LINE.format(line=number, reason=reason)) from None
         problem = sample_problem(sample, header, len(samples))
         if problem:
             raise fail(BAD_LINE.format(line=number, reason=problem))

@@ -7,18 +7,79 @@ line and what is wrong with it.
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any
 
-__all__ = ["SAMPLE_KEYS", "header_problem", "sample_problem"]
+from huntgather.config.limits import LIMITS, MAX_DEPTH
+
+__all__ = ["SAMPLE_KEYS", "header_problem", "parse_line", "sample_problem"]
 
 #: Keys every sample line must have; ``"tag"`` is optional.
 SAMPLE_KEYS = ("i", "t", "pose", "x", "command", "zeta", "v", "w", "b")
 _HEADER_KEYS = ("rule", "eta", "inputs", "units", "initial_weights", "initial_bias")
 
 
+def _reject_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not allowed")
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    obj: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in obj:
+            raise ValueError(f"duplicate key {key!r}")
+        obj[key] = value
+    return obj
+
+
+def _depth(value: Any) -> int:
+    """How deeply lists and objects nest in a parsed line (iteratively: no recursion)."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        item, level = stack.pop()
+        if isinstance(item, dict | list):
+            deepest = max(deepest, level)
+            children = item.values() if isinstance(item, dict) else item
+            stack.extend((child, level + 1) for child in children)
+    return deepest
+
+
+def parse_line(line: str) -> Any:
+    """Parse one JSON line of a recording strictly.
+
+    NaN and Infinity, a duplicate key (which would otherwise silently win) and nesting deeper
+    than ``MAX_DEPTH`` (config.limits) are refused.
+
+    Raises:
+        ValueError: The line is not such JSON; the message says why.
+    """
+    try:
+        value = json.loads(line, parse_constant=_reject_constant, object_pairs_hook=_unique_keys)
+    except RecursionError:
+        raise ValueError(f"nested deeper than {MAX_DEPTH} levels") from None
+    if _depth(value) > MAX_DEPTH:
+        raise ValueError(f"nested deeper than {MAX_DEPTH} levels")
+    return value
+
+
 def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite int or float (not a bool); an integer too large for a float is not."""
+    if not isinstance(value, int | float) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
+def _weights_problem(key: str, value: Any) -> str | None:
+    """Entries of a weight-like list of lists outside the weight limit (config.limits)."""
+    limit = LIMITS["weight"]
+    rows = value if value and isinstance(value[0], list) else [value]
+    if any(not limit.holds(float(v)) for row in rows for v in row):
+        return f"{key!r} entries must be {limit.describe()}"
+    return None
 
 
 def _vector_problem(key: str, value: Any, width: int) -> str | None:
@@ -65,6 +126,12 @@ def header_problem(header: dict[str, Any]) -> str | None:
     )
     if problem:
         return problem
+    problem = _weights_problem("initial_weights", weights) or _weights_problem("initial_bias", bias)
+    if problem:
+        return problem
+    problem = _notes_problem(header.get("notes"), len(bias))
+    if problem:
+        return problem
     mask = header.get("mask")
     if mask is not None and (
         not isinstance(mask, list)
@@ -76,6 +143,20 @@ def header_problem(header: dict[str, Any]) -> str | None:
     ):
         return f"'mask' must be null or {len(bias)} x {cols} booleans"
     return None
+
+
+def _notes_problem(notes: Any, units: int) -> str | None:
+    """What is wrong with the header's notes (a mapping; ``motors`` 2 x units), or None."""
+    if notes is None:
+        return None
+    if not isinstance(notes, dict):
+        return "'notes' must be null or an object"
+    motors = notes.get("motors")
+    if motors is None:
+        return None
+    return _matrix_problem("notes.motors", motors, 2, units) or _weights_problem(
+        "notes.motors", motors
+    )
 
 
 def sample_problem(sample: dict[str, Any], header: dict[str, Any], index: int) -> str | None:
