@@ -12,8 +12,8 @@ from huntgather.live.controls import default_bindings
 BAD = {
     "unknown-rule": (dict(rule="widrow-hof"), "--rule: unknown rule 'widrow-hof' (did you mean"),
     "unknown-mode": (dict(mode="drive"), "--mode: unknown mode 'drive'"),
-    "zero-eta": (dict(eta=0.0), "--eta must be a finite number > 0, got 0"),
-    "nan-eta": (dict(eta=float("nan")), "--eta must be a finite number > 0, got nan"),
+    "zero-eta": (dict(eta=0.0), "--eta: expected a finite number > 0 and <= 1000, got 0"),
+    "nan-eta": (dict(eta=float("nan")), "--eta: expected a finite number > 0 and <= 1000, got nan"),
     "both-record-options": (
         dict(record=Path("x.jsonl"), no_record=True),
         "give --record FILE or --no-record, not both",

@@ -151,18 +151,18 @@ def test_teach_refuses_to_overwrite_a_recording(world_file, tmp_path, cli) -> No
 
 BAD_TEACH = {
     "unknown-rule": (["--rule", "widrow-hof"], "did you mean 'widrow-hoff'"),
-    "zero-eta": (["--eta", "0"], "--eta must be a finite number > 0"),
-    "negative-eta": (["--eta", "-0.1"], "--eta must be a finite number > 0"),
-    "nan-eta": (["--eta", "nan"], "--eta must be a finite number > 0"),
-    "no-samples": (["--samples", "0"], "--samples must be at least 1"),
+    "zero-eta": (["--eta", "0"], "--eta: expected a finite number > 0"),
+    "negative-eta": (["--eta", "-0.1"], "--eta: expected a finite number > 0"),
+    "nan-eta": (["--eta", "nan"], "--eta: expected a finite number > 0"),
+    "no-samples": (["--samples", "0"], "--samples: expected a whole number >= 1"),
     "unknown-teacher": (["--teacher", "demonstrater"], "did you mean 'demonstrator'"),
     "unknown-init": (["--init", "zeros"], "did you mean 'zero'"),
     "bad-route": (["--teacher", "route", "--route", "1,2;3"], "--route"),
     "route-letters": (["--teacher", "route", "--route", "a,b"], "--route"),
     "route-outside": (["--teacher", "route", "--route", "1,1;9,9"], "outside the arena"),
     "bad-learn-hz": (["--learn-hz", "0"], "--learn-hz"),
-    "zero-rounds": (["--rounds", "0"], "--rounds must be a finite number of seconds > 0"),
-    "nan-rounds": (["--rounds", "nan"], "--rounds must be a finite number of seconds > 0"),
+    "zero-rounds": (["--rounds", "0"], "--rounds: expected a finite number >= 0.01"),
+    "nan-rounds": (["--rounds", "nan"], "--rounds: expected a finite number >= 0.01"),
     "missing-robot": (["--robot", "nowhere.yaml"], "no such file"),
 }
 
@@ -228,9 +228,9 @@ def test_replay_bad_recording_is_one_line(case, taught, tmp_path, cli) -> None:
     ("extra", "expected"),
     [
         (["--rule", "perceptrn"], "did you mean 'perceptron'"),
-        (["--eta", "nan"], "--eta must be a finite number > 0"),
-        (["--eta", "0"], "--eta must be a finite number > 0"),
-        (["--passes", "0"], "--passes must be at least 1"),
+        (["--eta", "nan"], "--eta: expected a finite number > 0"),
+        (["--eta", "0"], "--eta: expected a finite number > 0"),
+        (["--passes", "0"], "--passes: expected a whole number >= 1"),
     ],
 )
 def test_replay_bad_options_are_one_line(extra, expected, taught, cli) -> None:

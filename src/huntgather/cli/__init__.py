@@ -22,6 +22,7 @@ from huntgather.cli import (
     teaching,
 )
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
+from huntgather.cli.option_limits import with_limits
 
 __all__ = [
     "EXIT_USER_ERROR",
@@ -42,7 +43,7 @@ __all__ = [
 def main(argv: list[str] | None = None) -> None:
     """Console entry point: run the app, turning bad input into one line and exit status 2."""
     try:
-        app(args=argv, prog_name="huntgather")
+        with_limits(typer.main.get_command(app))(args=argv, prog_name="huntgather")
     except USER_ERRORS as exc:
         _fail(" ".join(str(exc).split()) or type(exc).__name__)
     except KeyboardInterrupt:

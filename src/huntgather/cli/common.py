@@ -19,6 +19,7 @@ from rich.console import Console
 from rich.table import Table
 
 from huntgather.config import ConfigError
+from huntgather.config.limits import check
 from huntgather.sim.network import Network
 from huntgather.sim.world import PlacementError, World
 from huntgather.teach.rules import RULES
@@ -117,9 +118,7 @@ def _choice(option: str, value: str, known: Sequence[str]) -> str:
 
 
 def _check_eta(eta: float) -> float:
-    if not (math.isfinite(eta) and eta > 0):
-        raise ValueError(f"--eta must be a finite number > 0, got {eta:g}")
-    return eta
+    return check("eta", eta, "--eta")
 
 
 class TeachingOptions(NamedTuple):

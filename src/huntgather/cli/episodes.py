@@ -20,6 +20,8 @@ from huntgather.cli.common import (
     app,
     compile_notice,
 )
+from huntgather.cli.option_limits import episode_bytes
+from huntgather.config.limits import check_memory
 from huntgather.sim.presets import PRESETS, load_controller, preset_names
 from huntgather.sim.robot import load_robot
 from huntgather.sim.runner import run as run_episode
@@ -41,9 +43,8 @@ def run_command(
     """Run one episode; write DIR/episode.json and DIR/episode.png and print its metrics."""
     from huntgather.plots.trajectory import plot_episode, save
 
-    if not seconds > 0:
-        raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
     w, r, net = load_world(world), load_robot(robot), load_controller(controller)
+    check_memory(episode_bytes(seconds, r.n_sensors, net.n_units), f"--seconds {seconds:g}")
     compile_notice()
     episode = run_episode(w, r, net, seconds, seed)
     out.mkdir(parents=True, exist_ok=True)

@@ -25,6 +25,8 @@ from rich.progress import (
 from rich.table import Table
 
 from huntgather.cli.common import RobotOption, _console, app, compile_notice
+from huntgather.cli.option_limits import ForceOption, evaluation_bytes, fresh_output
+from huntgather.config.limits import check_memory
 from huntgather.evaluate.evaluation import (
     AGGREGATED,
     INTERVAL_METHOD,
@@ -138,14 +140,12 @@ def eval_command(
         typer.Option("--plots", help="Write distribution and density/range sweep figures here."),
     ] = None,
     jobs: JobsOption = 1,
+    force: ForceOption = False,
 ) -> None:
     """Evaluate a controller on random 4 m x 4 m worlds (seeds K .. K+N−1): means, 95 % CIs."""
 
-    check_count("--worlds", worlds, 1)
-    check_positive("--seconds", seconds)
-    check_count("--density", density, 0)
-    check_count("--targets", targets, 0)
-    check_count("--jobs", jobs, 1)
+    check_memory(evaluation_bytes(worlds), f"--worlds {worlds}")
+    fresh_output(json_path, "--json", force)
     net, bot = load_pair(controller, robot)
     compile_notice()
     with progress_bar(f"eval {net.name or controller}", worlds) as done:

@@ -13,12 +13,12 @@ from huntgather.cli.common import RobotOption, _fail, app, compile_notice
 from huntgather.cli.evaluate import (
     JobsOption,
     JsonOption,
-    check_count,
-    check_positive,
     load_pair,
     progress_bar,
     wide_console,
 )
+from huntgather.cli.option_limits import ForceOption, evaluation_bytes, fresh_output
+from huntgather.config.limits import check, check_memory
 from huntgather.evaluate.evaluation import PROPORTIONS
 
 
@@ -79,6 +79,7 @@ def sweep_command(
         typer.Option("--scheduler", help="Dask scheduler address (tcp://HOST:PORT) to run on."),
     ] = None,
     json_path: JsonOption = None,
+    force: ForceOption = False,
 ) -> None:
     """Run the grid in parallel (joblib here, or Dask with --scheduler); print a mean ± CI table."""
     from huntgather.evaluate.sweep import run_sweep
@@ -88,19 +89,17 @@ def sweep_command(
         raise ValueError(f"--controllers: expected distinct names, got {controllers!r}")
     grid_densities = parse_list("--densities", densities, int)
     for d in grid_densities:
-        check_count("--densities", d, 0)
+        check("random_objects", d, "--densities")
     grid_ranges = [None] if ranges is None else parse_list("--ranges", ranges, float)
     for r in grid_ranges:
         if r is not None:
-            check_positive("--ranges", r)
-    check_count("--seeds", seeds, 1)
-    check_positive("--seconds", seconds)
-    check_count("--targets", targets, 0)
-    check_count("--jobs", jobs, 1)
+            check("sensor_range", r, "--ranges")
+    total = len(names) * len(grid_densities) * len(grid_ranges) * seeds
+    check_memory(evaluation_bytes(total), f"a sweep of {total} runs")
+    fresh_output(None if json_path is None else Path(json_path), "--json", force)
     nets = {}
     for name in names:
         nets[name], bot = load_pair(name, robot)
-    total = len(nets) * len(grid_densities) * len(grid_ranges) * seeds
     compile_notice()
     try:
         with progress_bar("sweep", total) as done:

@@ -29,6 +29,7 @@ from huntgather.cli.common import (
     app,
     compile_notice,
 )
+from huntgather.cli.option_limits import ForceOption, fresh_output
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import Robot, load_robot
@@ -256,6 +257,7 @@ def replay_command(
         Path | None,
         typer.Option("--out", help="Write DIR/controller.yaml and DIR/learning.png here."),
     ] = None,
+    force: ForceOption = False,
 ) -> None:
     """Re-learn a recorded session; with the recorded rule and eta, check the weights match.
 
@@ -273,8 +275,9 @@ def replay_command(
         rule = _choice("--rule", rule, list(RULES))
     if eta is not None:
         _check_eta(eta)
-    if passes < 1:
-        raise ValueError(f"--passes must be at least 1, got {passes}")
+    if out is not None:
+        for name in ("controller.yaml", "learning.png"):
+            fresh_output(out / name, "--out", force)
     rec = load_recording(recording)
     recorded_rule, recorded_eta = rec.header["rule"], float(rec.header["eta"])
     result = replay(rec, rule, eta, passes)

@@ -58,9 +58,13 @@ class Limit:
     def describe(self) -> str:
         """The range in words, e.g. ``"a number > 0 and <= 1000 (m)"``."""
         kind = "a whole number" if self.integer else "a finite number"
-        low = f"> {self.low:g}" if self.open_low else f">= {self.low:g}"
+        low, high = (int(self.low), int(self.high)) if self.integer else (self.low, self.high)
+        low_text = (
+            f"> {low:g}" if self.open_low else f">= {low:g}" if not self.integer else f">= {low}"
+        )
         unit = f" ({self.unit})" if self.unit else ""
-        return f"{kind} {low} and <= {self.high:g}{unit}"
+        high_text = f"{high}" if self.integer else f"{high:g}"
+        return f"{kind} {low_text} and <= {high_text}{unit}"
 
     def holds(self, value: float) -> bool:
         """Whether a finite value lies in the range."""
@@ -108,7 +112,10 @@ LIMITS: dict[str, Limit] = {
     "samples": _count(1, 100_000_000, "teaching samples"),
     "jobs": _count(1, 1024, "worker processes or threads"),
     "frame_skip": _count(1, 10_000, "simulation steps per environment step"),
-    "port": _count(1, 65_535, "UDP ports"),
+    "port": _count(1, 65_535, "UDP ports of the robot board"),
+    "local_port": _count(0, 65_535, "local UDP port (0: any free one)"),
+    "baud": _count(50, 10_000_000, "serial baud rates"),
+    "repeats": _count(1, 10_000, "benchmark repeats"),
     "axis": _count(0, 63, "joystick axis and button indices"),
 }
 
@@ -145,6 +152,10 @@ def check(name: str, value: Any, where: str = "") -> float:
     """
     limit = LIMITS[name]
     ok = isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool)
+    if ok and limit.integer and isinstance(value, int | np.integer):
+        if not int(limit.low) <= int(value) <= int(limit.high):
+            raise LimitError(f"{_where(where)}expected {limit.describe()}, got {_show(value)}")
+        return int(value)
     if ok:
         try:
             number = float(value)
