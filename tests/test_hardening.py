@@ -1,0 +1,388 @@
+"""Hardening: one test per class of bad input, the limits table against docs/limits.md, and fuzzing.
+
+docs/limits.md is the oracle for the ranges: its table is parsed here and every bound is checked
+from both sides against ``config.limits.check`` and, through the CLI, against every numeric
+option.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import typer
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from huntgather.cli import app
+from huntgather.cli.option_limits import OPTION_LIMITS, numeric_options, with_limits
+from huntgather.config import (
+    ConfigError,
+    load_controller_config,
+    load_robot_config,
+    load_world_config,
+    read_yaml,
+)
+from huntgather.config.limits import (
+    LIMITS,
+    MAX_DEPTH,
+    MEMORY_BUDGET,
+    LimitError,
+    check,
+    check_array,
+    check_memory,
+)
+from huntgather.config.reading import UnreadableFile, read_regular
+from huntgather.files import shipped_dir
+from huntgather.sim.network import Network
+from huntgather.teach.recording import RecordingError, load_recording
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "limits.md"
+ROW = re.compile(r"^\| `(\w+)` \| ([>≥]) (\S+) \| (\S+) \| (\S+) \| (real|whole) \|")
+
+
+def _doc_rows() -> dict[str, tuple[bool, float, float, str, bool]]:
+    """The docs' table: name -> (low excluded, low, high, unit, whole numbers only)."""
+    rows = {}
+    for line in DOCS.read_text(encoding="utf-8").splitlines():
+        match = ROW.match(line)
+        if match:
+            name, op, low, high, unit, kind = match.groups()
+            unit = "" if unit == "—" else unit
+            number = int if kind == "whole" else float
+            rows[name] = (op == ">", number(low), number(high), unit, kind == "whole")
+    return rows
+
+
+DOC_ROWS = _doc_rows()
+
+
+def test_docs_table_is_the_limits_table() -> None:
+    assert set(DOC_ROWS) == set(LIMITS)
+    for name, (open_low, low, high, unit, whole) in DOC_ROWS.items():
+        limit = LIMITS[name]
+        assert (limit.open_low, limit.low, limit.high, limit.unit, limit.integer) == (
+            open_low,
+            low,
+            high,
+            unit,
+            whole,
+        ), name
+    text = DOCS.read_text(encoding="utf-8")
+    assert f"{MEMORY_BUDGET} bytes" in text and f"| `MAX_DEPTH` | {MAX_DEPTH} |" in text
+
+
+@pytest.mark.parametrize("name", sorted(DOC_ROWS))
+def test_each_bound_from_both_sides(name: str) -> None:
+    open_low, low, high, _, whole = DOC_ROWS[name]
+    if whole:
+        low_i, high_i = int(low), int(high)
+        assert check(name, low_i) == low_i and check(name, high_i) == high_i
+        for beyond in (low_i - 1, high_i + 1):
+            with pytest.raises(LimitError, match=f"^{name}: expected a whole number"):
+                check(name, beyond, name)
+        with pytest.raises(LimitError):
+            check(name, low_i + 0.5)  # not truncated
+        return
+    assert check(name, high) == high
+    with pytest.raises(LimitError, match=f"^{name}: expected a finite number"):
+        check(name, math.nextafter(high, math.inf), name)
+    inside = math.nextafter(low, math.inf)
+    assert check(name, inside) == inside
+    if open_low:
+        with pytest.raises(LimitError):
+            check(name, low)
+    else:
+        assert check(name, low) == low
+        with pytest.raises(LimitError):
+            check(name, math.nextafter(low, -math.inf))
+    for bad in (math.nan, math.inf, -math.inf, True, "1", 10**400):
+        with pytest.raises(LimitError):
+            check(name, bad)
+
+
+@given(st.floats(allow_nan=True, allow_infinity=True))
+def test_check_agrees_with_the_docs_on_any_float(value: float) -> None:
+    open_low, low, high, _, _ = DOC_ROWS["sensor_range"]
+    inside = math.isfinite(value) and (value > low if open_low else value >= low) and value <= high
+    try:
+        assert check("sensor_range", value) == value and inside
+    except LimitError:
+        assert not inside
+
+
+def test_every_shipped_file_is_accepted() -> None:
+    for path in shipped_dir("worlds").glob("*.yaml"):
+        load_world_config(path)
+    for path in shipped_dir("robots").glob("*.yaml"):
+        load_robot_config(path)
+    for path in shipped_dir("controllers").glob("*.yaml"):
+        load_controller_config(path)
+
+
+# Segfaults: numbers the kernels cannot take never reach them.
+
+CONTROLLER = {"units": "linear", "weights": [[0.0] * 4, [0.0] * 4]}
+
+
+@pytest.mark.parametrize("bad", [1e308, -1e7, math.nan, math.inf])
+@pytest.mark.parametrize("field", ["weights", "bias", "motors"])
+def test_controller_numbers_out_of_range_are_refused(field: str, bad: float) -> None:
+    data = dict(CONTROLLER, bias=[0.0, 0.0], motors=[[1.0, 0.0], [0.0, 1.0]])
+    data[field] = [[bad, *row[1:]] for row in data[field]] if field != "bias" else [bad, 0.0]
+    with pytest.raises(ConfigError) as caught:
+        load_controller_config(data)
+    assert caught.value.field == f"{field}[0]" + ("[0]" if field != "bias" else "")
+
+
+def _net(**changes):
+    args = dict(units="linear", inputs=["a", "b"], weights=np.zeros((2, 2)), bias=np.zeros(2))
+    args.update(changes)
+    return Network(**args)
+
+
+@pytest.mark.parametrize(
+    "changes, words",
+    [
+        (dict(units="bogus"), "units: expected 'linear' or 'threshold'"),
+        (dict(weights=np.array([[np.nan, 0.0], [0.0, 0.0]])), "weights[0][0]: expected"),
+        (dict(bias=np.array([0.0, 1e308])), "bias[1]: expected"),
+        (dict(motors=np.array([[np.inf, 0.0], [0.0, 1.0]])), "motors[0][0]: expected"),
+        (dict(motors=np.ones((3, 2))), "motors must be 2 x 2"),
+        (dict(motors=np.ones((2, 3))), "motors must be 2 x 2"),
+    ],
+)
+def test_network_refuses_bad_units_numbers_and_shapes(changes: dict, words: str) -> None:
+    with pytest.raises(ValueError) as caught:
+        _net(**changes)
+    assert words in str(caught.value)
+
+
+def test_env_refuses_bad_motor_matrix_and_fractional_frame_skip() -> None:
+    from huntgather.envs.hunt_gather import HuntGatherEnv
+
+    with pytest.raises(LimitError, match="motor_matrix"):
+        HuntGatherEnv(action_type="units", motor_matrix=[[np.nan, 0.0], [0.0, 1.0]])
+    with pytest.raises(LimitError, match="frame_skip"):
+        HuntGatherEnv(frame_skip=2.5)
+
+
+def test_sense_and_run_refuse_non_finite_input() -> None:
+    from huntgather.sim.presets import load_controller
+    from huntgather.sim.robot import load_robot
+    from huntgather.sim.runner import run, sense
+    from huntgather.sim.world import load_world
+
+    world, robot = load_world("paper-arena"), load_robot()
+    with pytest.raises(LimitError, match=r"^pose"):
+        sense(world, robot, (math.nan, 1.0, 0.0))
+    with pytest.raises(LimitError, match="heading"):
+        sense(world, robot, (1.0, 1.0, math.inf))
+    with pytest.raises(LimitError, match=r"^seconds"):
+        run(world, robot, load_controller("paper-fig2"), math.inf)
+    with pytest.raises(LimitError, match=r"^seed"):
+        run(world, robot, load_controller("paper-fig2"), 1.0, seed=-1)
+
+
+# Hangs and silent nonsense in files: each names its field.
+
+
+@pytest.mark.parametrize(
+    "loader, data, field",
+    [
+        (load_world_config, {"arena": {"width": 1e308}}, "arena.width"),
+        (load_world_config, {"random": {"targets": 10**8}}, "random.targets"),
+        (load_world_config, {"start": {"heading_deg": 1e300}}, "start.heading_deg"),
+        (load_robot_config, {"max_wheel_speed": 1e300}, "max_wheel_speed"),
+        (load_robot_config, {"wheel_base": 1e-300}, "wheel_base"),
+        (load_robot_config, {"learning_rate_hz": 1e-300}, "learning_rate_hz"),
+        (load_robot_config, {"sensors": [{"name": "a", "kind": "target", "range": 1e300}]},
+         "sensors[0].range"),
+        (load_robot_config, {"sensors": [{"name": f"s{i}", "kind": "target"} for i in range(2000)]},
+         "sensors"),
+    ],
+)  # fmt: skip
+def test_numbers_that_hang_or_mean_nothing_name_their_field(loader, data, field) -> None:
+    with pytest.raises(ConfigError) as caught:
+        loader(data)
+    assert caught.value.field == field
+
+
+# Loaders: regular files only, size and depth limits, keys.
+
+
+def test_a_fifo_is_refused_without_blocking(tmp_path: Path) -> None:
+    fifo = tmp_path / "world.yaml"
+    os.mkfifo(fifo)
+    with pytest.raises(ConfigError, match="expected a regular file, got a FIFO"):
+        load_world_config(fifo)
+    with pytest.raises(RecordingError, match="expected a regular file, got a FIFO"):
+        load_recording(fifo)
+
+
+def test_size_limit(tmp_path: Path) -> None:
+    path = tmp_path / "big.yaml"
+    path.write_text("a: 1\n" * 10)
+    assert read_regular(path, limit=50) == path.read_bytes()
+    with pytest.raises(UnreadableFile, match="more than the 49 byte limit"):
+        read_regular(path, limit=49)
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("a: " + "[" * 100_000 + "]" * 100_000, f"nested deeper than {MAX_DEPTH} levels"),
+        ("? [1, 2]\n: 3\n", "expected a text key, got a list"),
+        ("? {a: 1}\n: 3\n", "expected a text key, got a mapping"),
+        ("", "the file is empty"),
+        ("a: 1\na: 2\n", "duplicate key 'a'"),
+    ],
+)
+def test_yaml_loader_refuses_with_one_line(tmp_path: Path, text: str, words: str) -> None:
+    path = tmp_path / "world.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError) as caught:
+        load_world_config(path)
+    assert words in str(caught.value) and "\n" not in str(caught.value)
+    assert str(caught.value).startswith(str(path))
+
+
+def test_depth_limit_from_both_sides(tmp_path: Path) -> None:
+    path = tmp_path / "deep.yaml"
+    path.write_text("a: " + "[" * (MAX_DEPTH - 1) + "]" * (MAX_DEPTH - 1))
+    read_yaml(path)
+    path.write_text("a: " + "[" * MAX_DEPTH + "]" * MAX_DEPTH)
+    with pytest.raises(ConfigError, match="nested deeper"):
+        read_yaml(path)
+
+
+@given(st.text(max_size=200))
+@settings(max_examples=60)
+def test_any_text_loads_or_is_one_config_error(tmp_path_factory, text: str) -> None:
+    path = tmp_path_factory.mktemp("fuzz") / "w.yaml"
+    path.write_text(text, encoding="utf-8")
+    try:
+        load_world_config(path)
+    except ConfigError as err:
+        assert "\n" not in str(err)
+
+
+def _recording(tmp_path: Path, header_changes=None, sample_text=None) -> Path:
+    header = {
+        "format": "huntgather-teaching",
+        "schema_version": 1,
+        "rule": "widrow-hoff",
+        "eta": 0.01,
+        "inputs": ["a"],
+        "units": "linear",
+        "initial_weights": [[0.0], [0.0]],
+        "initial_bias": [0.0, 0.0],
+    }
+    header.update(header_changes or {})
+    path = tmp_path / "r.jsonl"
+    lines = [json.dumps(header)]
+    if sample_text is not None:
+        lines.append(sample_text)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_recording_template_loads(tmp_path: Path) -> None:
+    from huntgather.teach.recording import FORMAT
+
+    assert FORMAT == "huntgather-teaching"
+    assert len(load_recording(_recording(tmp_path))) == 0
+
+
+@pytest.mark.parametrize(
+    "header, sample, words",
+    [
+        ({"initial_bias": [10**400, 0]}, None, "'initial_bias' must be a list of 2 finite numbers"),
+        ({"initial_bias": [1e7, 0]}, None, "'initial_bias' entries must be"),
+        ({"notes": {"motors": [[1, 0]]}}, None, "'notes.motors' must be 2 x 2"),
+        ({"notes": {"motors": [[1, "x"], [0, 1]]}}, None, "'notes.motors'"),
+        ({"notes": "x"}, None, "'notes' must be null or an object"),
+        (None, '{"i": 0, "i": 1}', "line 2: duplicate key 'i'"),
+        (None, "[" * 5000 + "]" * 5000, "line 2: nested deeper than"),
+        (None, "[" * 100_000 + "]" * 100_000, "line 2: nested deeper than"),
+    ],
+)
+def test_recording_problems_are_one_line(tmp_path: Path, header, sample, words) -> None:
+    with pytest.raises(RecordingError) as caught:
+        load_recording(_recording(tmp_path, header, sample))
+    assert words in str(caught.value) and "\n" not in str(caught.value)
+
+
+@given(st.binary(max_size=300))
+@settings(max_examples=60)
+def test_any_bytes_load_or_are_one_recording_error(tmp_path_factory, data: bytes) -> None:
+    path = tmp_path_factory.mktemp("fuzz") / "r.jsonl"
+    path.write_bytes(data)
+    with pytest.raises(RecordingError):
+        load_recording(path)
+
+
+def test_check_array_names_the_first_bad_entry() -> None:
+    with pytest.raises(LimitError, match=r"^w\[1\]\[0\]: expected"):
+        check_array("weight", [[0.0, 1.0], [2e6, np.nan]], "w")
+
+
+def test_memory_budget_from_both_sides() -> None:
+    check_memory(MEMORY_BUDGET, "x")
+    with pytest.raises(LimitError, match=r"^--worlds 9: needs about"):
+        check_memory(MEMORY_BUDGET + 1, "--worlds 9")
+
+
+# The CLI: every numeric option has a range, and each is enforced from both sides.
+
+#: What each command needs besides the option under test to get as far as parsing it.
+NEEDS = {("run",): ["--world", "w.yaml"], ("replay",): ["r.jsonl"]}
+
+
+def _cases():
+    command = typer.main.get_command(app)
+    for path, param in numeric_options(command):
+        yield " ".join(path), param.opts[0]
+
+
+def test_every_numeric_option_has_a_range() -> None:
+    command = with_limits(typer.main.get_command(app))
+    found = {param.opts[0] for _, param in numeric_options(command)}
+    assert found <= set(OPTION_LIMITS)
+    assert all(getattr(p.callback, "limit", None) for _, p in numeric_options(command))
+
+
+@pytest.mark.parametrize("command, option", sorted(set(_cases())))
+def test_option_beyond_its_range_is_one_line(command: str, option: str, cli) -> None:
+    limit = LIMITS[OPTION_LIMITS[option]]
+    beyond = int(limit.high) + 1 if limit.integer else math.nextafter(limit.high, math.inf)
+    argv = [*command.split(), *NEEDS.get(tuple(command.split()), []), option, repr(beyond)]
+    code, _, err = cli(argv)
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1, err
+    assert lines[0].startswith(f"error: {option}: expected"), err
+    if not limit.integer:
+        code, _, err = cli([*argv[:-1], "nan"])
+        assert code == 2 and f"error: {option}: expected" in err
+
+
+def test_json_output_is_not_overwritten_and_is_checked_first(tmp_path: Path, cli) -> None:
+    precious = tmp_path / "teaching.jsonl"
+    precious.write_text("keep me\n")
+    code, _, err = cli(["eval", "--worlds", "1", "--seconds", "0.1", "--json", str(precious)])
+    assert code == 2 and "already exists" in err and "--force" in err
+    assert precious.read_text() == "keep me\n"
+    code, _, err = cli(["eval", "--worlds", "2000000", "--seconds", "0.1"])
+    assert code == 2 and "GiB" in err
+
+
+def test_replay_out_does_not_replace_a_controller(tmp_path: Path, cli) -> None:
+    (tmp_path / "controller.yaml").write_text("taught: true\n")
+    code, _, err = cli(["replay", str(_recording(tmp_path)), "--out", str(tmp_path)])
+    assert code == 2 and "controller.yaml: already exists" in err
+    assert (tmp_path / "controller.yaml").read_text() == "taught: true\n"
