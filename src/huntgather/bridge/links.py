@@ -32,6 +32,10 @@ log = logging.getLogger("huntgather.bridge")
 
 #: How often the reader thread wakes to check the watchdog, seconds.
 POLL = 0.01
+#: The largest datagram a board sends (bytes); larger ones are dropped and counted.
+MAX_DATAGRAM = 4096
+#: Seconds between repeated STOPs while the watchdog holds the motors (a link without heartbeat).
+STOP_REPEAT = 0.2
 
 
 @dataclass
@@ -89,6 +93,8 @@ class LineLink:
         self.heartbeat = heartbeat
         self.events: list[str] = []
         self.sent = {"M": 0, "STOP": 0, "H": 0, "held_back": 0}
+        #: Datagrams dropped unread: from another sender than the board, or over MAX_DATAGRAM.
+        self.dropped = {"foreign": 0, "oversize": 0}
         self.read_errors = 0
         self._frame: SensorFrame | None = None
         self._seq = 0
@@ -151,8 +157,17 @@ class LineLink:
                 self.tracker.reset()
         if quiet is not None:
             self._send_counted(encode_stop(), "STOP")
+            self._last_hb = now
             self._event(f"watchdog: link quiet for {quiet:.2f} s, motors stopped")
-        if self.heartbeat is not None and now - self._last_hb >= self.heartbeat:
+        period = STOP_REPEAT if self.heartbeat is None else self.heartbeat
+        if now - self._last_hb < period:
+            return
+        if self.watchdog.tripped:
+            # A STOP can be lost like any datagram: repeat it, and send no heartbeat (which a
+            # board could take for a live host) until frames resume.
+            self._last_hb = now
+            self._send_counted(encode_stop(), "STOP")
+        elif self.heartbeat is not None:
             self._last_hb = now
             self._send_counted(encode_heartbeat(self._hb_seq), "H")
             self._hb_seq = (self._hb_seq + 1) % SEQ_MODULUS
@@ -209,6 +224,7 @@ class LineLink:
             "rejected": {k: v for k, v in self.tracker.rejected.items() if v},
             "ignored": self.tracker.ignored,
             "sent": dict(self.sent),
+            "dropped": dict(self.dropped),
             "events": list(self.events),
         }
 
@@ -272,6 +288,16 @@ class SerialLink(LineLink):
         self.port.close()
 
 
+def _local_address_for(address: tuple[str, int]) -> str:
+    """The local IP address the host would use to reach ``address`` (no datagram is sent)."""
+    probe = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        probe.connect(address)
+        return probe.getsockname()[0]
+    finally:
+        probe.close()
+
+
 def parse_udp_address(text: str) -> tuple[str, int]:
     """HOST:PORT into (host, port); ValueError if malformed."""
     host, sep, port = text.rpartition(":")
@@ -299,10 +325,12 @@ class UdpLink(LineLink):
         except OSError as exc:
             raise OSError(f"cannot resolve {host}:{port}: {exc}") from None
         self.address = info[0][4]
-        local = "127.0.0.1" if self.address[0].startswith("127.") else ""
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
-            self.sock.bind((local, int(local_port)))
+            # Bind to the interface that reaches the board, not 0.0.0.0, and connect, so the
+            # kernel delivers only the board's datagrams; _receive checks the sender as well.
+            self.sock.bind((_local_address_for(self.address), int(local_port)))
+            self.sock.connect(self.address)
         except OSError as exc:
             self.sock.close()
             raise OSError(f"cannot bind UDP port {local_port}: {exc}") from None
@@ -321,10 +349,16 @@ class UdpLink(LineLink):
         chunks = []
         while True:
             try:
-                data, _ = self.sock.recvfrom(4096)
+                data, sender = self.sock.recvfrom(MAX_DATAGRAM + 1)
             except (BlockingIOError, InterruptedError):
                 break
             except ConnectionRefusedError:  # an ICMP error from an earlier send
+                continue
+            if sender[:2] != self.address[:2]:
+                self.dropped["foreign"] += 1
+                continue
+            if len(data) > MAX_DATAGRAM:
+                self.dropped["oversize"] += 1
                 continue
             chunks.append(data if data.endswith(b"\n") else data + b"\n")
         return b"".join(chunks)
