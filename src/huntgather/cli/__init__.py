@@ -12,6 +12,7 @@ import typer
 
 from huntgather.cli import (
     bench,
+    check,
     data,
     engine,
     episodes,
@@ -28,6 +29,7 @@ __all__ = [
     "EXIT_USER_ERROR",
     "app",
     "bench",
+    "check",
     "data",
     "engine",
     "episodes",
