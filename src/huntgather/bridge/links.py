@@ -84,11 +84,13 @@ class LineLink:
         names: Sequence[str] | None = None,
         timeout: float = 0.3,
         heartbeat: float | None = None,
+        key: bytes | None = None,
     ) -> None:
         if not timeout > 0:
             raise ValueError(f"watchdog timeout must be > 0, got {timeout:g}")
         self.names = None if names is None else list(names)
-        self.tracker = FrameTracker(n_readings=None if names is None else len(self.names))
+        self.key = key
+        self.tracker = FrameTracker(n_readings=None if names is None else len(self.names), key=key)
         self.watchdog = Watchdog(timeout, self.clock())
         self.heartbeat = heartbeat
         self.events: list[str] = []
@@ -156,7 +158,7 @@ class LineLink:
                 # The robot may have restarted while quiet: accept its new numbering.
                 self.tracker.reset()
         if quiet is not None:
-            self._send_counted(encode_stop(), "STOP")
+            self._send_counted(encode_stop(self.key), "STOP")
             self._last_hb = now
             self._event(f"watchdog: link quiet for {quiet:.2f} s, motors stopped")
         period = STOP_REPEAT if self.heartbeat is None else self.heartbeat
@@ -166,10 +168,10 @@ class LineLink:
             # A STOP can be lost like any datagram: repeat it, and send no heartbeat (which a
             # board could take for a live host) until frames resume.
             self._last_hb = now
-            self._send_counted(encode_stop(), "STOP")
+            self._send_counted(encode_stop(self.key), "STOP")
         elif self.heartbeat is not None:
             self._last_hb = now
-            self._send_counted(encode_heartbeat(self._hb_seq), "H")
+            self._send_counted(encode_heartbeat(self._hb_seq, self.key), "H")
             self._hb_seq = (self._hb_seq + 1) % SEQ_MODULUS
 
     def _event(self, text: str) -> None:
@@ -195,7 +197,7 @@ class LineLink:
         """Send an M line; held back (not sent) while the watchdog has the motors stopped."""
         if self._closed:
             raise ValueError("the link is closed")
-        line = encode_motors(self._seq, left, right)
+        line = encode_motors(self._seq, left, right, self.key)
         with self._lock:
             stopped = self.watchdog.tripped
         if stopped:
@@ -236,7 +238,7 @@ class LineLink:
         self._stop.set()
         if self._thread.is_alive():
             self._thread.join(timeout=2.0)
-        self._send_counted(encode_stop(), "STOP")
+        self._send_counted(encode_stop(self.key), "STOP")
         with contextlib.suppress(Exception):
             self._release()
 
@@ -257,6 +259,7 @@ class SerialLink(LineLink):
         names: Sequence[str] | None = None,
         timeout: float = 0.3,
         heartbeat: float | None = None,
+        key: bytes | None = None,
     ) -> None:
         try:
             import serial
@@ -269,7 +272,7 @@ class SerialLink(LineLink):
         except (serial.SerialException, ValueError) as exc:
             raise OSError(f"cannot open serial port {port}: {exc}") from None
         self._buffer = bytearray()
-        super().__init__(names, timeout, heartbeat)
+        super().__init__(names, timeout, heartbeat, key)
         self._start()
 
     def _send(self, data: bytes) -> None:
@@ -319,6 +322,7 @@ class UdpLink(LineLink):
         names: Sequence[str] | None = None,
         timeout: float = 0.3,
         heartbeat: float | None = 0.2,
+        key: bytes | None = None,
     ) -> None:
         try:
             info = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)
@@ -336,7 +340,7 @@ class UdpLink(LineLink):
             raise OSError(f"cannot bind UDP port {local_port}: {exc}") from None
         self.sock.setblocking(False)
         self.local_address = self.sock.getsockname()
-        super().__init__(names, timeout, heartbeat)
+        super().__init__(names, timeout, heartbeat, key)
         self._start()
 
     def _send(self, data: bytes) -> None:

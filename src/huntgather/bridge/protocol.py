@@ -16,10 +16,15 @@ are 16-bit counters that wrap from 65535 to 0.
 
 from __future__ import annotations
 
+import hashlib
+import hmac
 import math
+import os
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+
+from huntgather.config.reading import UnreadableFile, read_regular
 
 #: Sequence numbers wrap here.
 SEQ_MODULUS = 1 << 16
@@ -39,6 +44,9 @@ REASONS = (BAD_CHECKSUM, TRUNCATED, MALFORMED, OUT_OF_RANGE, UNKNOWN_TYPE, OUT_O
 _NUMBER = re.compile(r"-?[0-9]+(\.[0-9]+)?\Z")
 _UNSIGNED = re.compile(r"[0-9]+\Z")
 _HEX2 = re.compile(r"[0-9A-Fa-f]{2}\Z")
+#: With a shared key, a line ends ``*<TAG_HEX hex digits>``: HMAC-SHA256 of the payload, cut.
+TAG_HEX = 16
+_TAG = re.compile(r"[0-9A-F]{16}\Z")
 
 
 class ProtocolError(ValueError):
@@ -97,8 +105,37 @@ def checksum(payload: bytes | str) -> int:
     return cs
 
 
-def _line(payload: str) -> bytes:
-    return f"{payload}*{checksum(payload):02X}\n".encode("ascii")
+def tag(key: bytes, payload: bytes | str) -> str:
+    """The signature of a payload under a shared key: HMAC-SHA256, first 16 hex digits, upper."""
+    data = payload.encode("ascii") if isinstance(payload, str) else payload
+    return hmac.new(key, data, hashlib.sha256).hexdigest()[:TAG_HEX].upper()
+
+
+#: A shared key is at least this many bytes (after stripping surrounding whitespace).
+MIN_KEY = 16
+MAX_KEY_FILE = 4096
+
+
+def load_key(path: str | os.PathLike[str]) -> bytes:
+    """The shared key in a file: its bytes, surrounding whitespace stripped, at least MIN_KEY.
+
+    Raises:
+        ValueError: one line naming the file: unreadable, not a regular file, too short or long.
+    """
+    try:
+        key = read_regular(path, MAX_KEY_FILE).strip()
+    except UnreadableFile as exc:
+        raise ValueError(f"--key {os.fspath(path)}: {exc.problem}") from None
+    if len(key) < MIN_KEY:
+        raise ValueError(
+            f"--key {os.fspath(path)}: expected a key of at least {MIN_KEY} bytes, got {len(key)}"
+        )
+    return key
+
+
+def _line(payload: str, key: bytes | None = None) -> bytes:
+    end = f"{checksum(payload):02X}" if key is None else tag(key, payload)
+    return f"{payload}*{end}\n".encode("ascii")
 
 
 def _value(x: float, low: float, high: float, what: str) -> str:
@@ -115,34 +152,34 @@ def _seq(seq: int) -> int:
     return int(seq) % SEQ_MODULUS
 
 
-def encode_frame(seq: int, t_ms: int, readings: Iterable[float]) -> bytes:
+def encode_frame(seq: int, t_ms: int, readings: Iterable[float], key: bytes | None = None) -> bytes:
     """The line for a sensor frame (what the robot sends); readings must lie in [0, 1]."""
     values = [_value(r, 0.0, 1.0, "a reading") for r in readings]
     if not values:
         raise ValueError("a sensor frame needs at least one reading")
     if int(t_ms) < 0:
         raise ValueError(f"robot time must be >= 0 ms, got {t_ms}")
-    return _line(",".join(["S", str(_seq(seq)), str(int(t_ms)), *values]))
+    return _line(",".join(["S", str(_seq(seq)), str(int(t_ms)), *values]), key)
 
 
-def encode_motors(seq: int, left: float, right: float) -> bytes:
+def encode_motors(seq: int, left: float, right: float, key: bytes | None = None) -> bytes:
     """The line for a motor command; values are clipped to [-1, 1] (NaN is an error)."""
     for x in (left, right):
         if not math.isfinite(float(x)):
             raise ValueError(f"motor values must be finite, got {x}")
     lv = _value(min(1.0, max(-1.0, float(left))), -1.0, 1.0, "left")
     rv = _value(min(1.0, max(-1.0, float(right))), -1.0, 1.0, "right")
-    return _line(f"M,{_seq(seq)},{lv},{rv}")
+    return _line(f"M,{_seq(seq)},{lv},{rv}", key)
 
 
-def encode_stop() -> bytes:
+def encode_stop(key: bytes | None = None) -> bytes:
     """The STOP line: ``STOP*<CS>``."""
-    return _line("STOP")
+    return _line("STOP", key)
 
 
-def encode_heartbeat(seq: int) -> bytes:
+def encode_heartbeat(seq: int, key: bytes | None = None) -> bytes:
     """A heartbeat line ``H,<seq>*<CS>``."""
-    return _line(f"H,{_seq(seq)}")
+    return _line(f"H,{_seq(seq)}", key)
 
 
 def _int(text: str, what: str) -> int:
@@ -167,8 +204,12 @@ def _float(text: str, low: float, high: float, what: str) -> float:
     return x
 
 
-def parse_line(line: bytes | str) -> Message:
-    """Parse one line (with or without its newline) into a message, or raise ProtocolError."""
+def parse_line(line: bytes | str, key: bytes | None = None) -> Message:
+    """Parse one line (with or without its newline) into a message, or raise ProtocolError.
+
+    With a shared ``key`` the line must end in its HMAC tag (see :func:`tag`) rather than the
+    XOR checksum; a line with a checksum, or a wrong tag, is a bad checksum.
+    """
     if isinstance(line, str):
         try:
             data = line.encode("ascii")
@@ -188,6 +229,10 @@ def parse_line(line: bytes | str) -> Message:
     if star < 0:
         raise ProtocolError(TRUNCATED, "no '*<checksum>' at the end of the line")
     payload, cs = text[:star], text[star + 1 :]
+    if key is not None:
+        if not _TAG.match(cs) or not hmac.compare_digest(cs, tag(key, payload)):
+            raise ProtocolError(BAD_CHECKSUM, "the line does not carry the shared key's tag")
+        return _message(payload)
     if len(cs) < 2 and all(c in "0123456789ABCDEFabcdef" for c in cs):
         raise ProtocolError(TRUNCATED, f"the checksum {cs!r} is cut short")
     if not _HEX2.match(cs):
@@ -196,6 +241,11 @@ def parse_line(line: bytes | str) -> Message:
         raise ProtocolError(
             BAD_CHECKSUM, f"checksum {cs.upper()} != {checksum(payload):02X} computed"
         )
+    return _message(payload)
+
+
+def _message(payload: str) -> Message:
+    """The message a checked payload holds, or ProtocolError."""
     fields = payload.split(",")
     kind = fields[0]
     if kind == "S":
@@ -242,6 +292,7 @@ class FrameTracker:
     """
 
     n_readings: int | None = None
+    key: bytes | None = field(default=None, repr=False)
     last: int | None = None
     accepted: int = 0
     ignored: int = 0
@@ -250,7 +301,7 @@ class FrameTracker:
     def offer_line(self, line: bytes | str) -> SensorFrame | None:
         """Parse a line; the frame if it is accepted, else None (and the rejection counted)."""
         try:
-            msg = parse_line(line)
+            msg = parse_line(line, self.key)
         except ProtocolError as exc:
             self.rejected[exc.reason] += 1
             return None

@@ -45,6 +45,10 @@ def robot_command(
     local_port: Annotated[
         int, typer.Option("--local-port", help="Local UDP port to listen on; 0: any.")
     ] = 0,
+    key: Annotated[
+        Path | None,
+        typer.Option("--key", help="Shared key file: sign lines with HMAC, not the checksum."),
+    ] = None,
     teach: Annotated[
         bool,
         typer.Option(
@@ -76,6 +80,9 @@ def robot_command(
         raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
     if not (math.isfinite(rate_hz) and rate_hz > 0):
         raise ValueError(f"--rate-hz: expected a number > 0, got {rate_hz:g}")
+    from huntgather.bridge.protocol import load_key
+
+    secret = None if key is None else load_key(key)
     r, net = load_robot(robot), load_controller(controller)
     unknown = [n for n in net.inputs if n not in r.names]
     if unknown:
@@ -88,6 +95,7 @@ def robot_command(
             udp,
             baud,
             local_port,
+            secret,
             rate_hz,
             rule,
             eta,
@@ -97,7 +105,7 @@ def robot_command(
             mode,
         )
         return
-    link, where = _open_link(r.names, port, udp, baud, local_port)
+    link, where = _open_link(r.names, port, udp, baud, local_port, secret)
     try:
         counters = drive_loop(link, net, seconds, rate_hz=rate_hz)
     finally:
@@ -115,14 +123,17 @@ def robot_command(
         console.print(event)
 
 
-def _open_link(names, port: str | None, udp: str | None, baud: int, local_port: int):
+def _open_link(
+    names, port: str | None, udp: str | None, baud: int, local_port: int, key: bytes | None
+):
     """The link to the robot board and where it is, e.g. ("serial /dev/ttyUSB0")."""
     from huntgather.bridge import SerialLink, UdpLink, parse_udp_address
 
     if udp is not None:
         host, udp_port = parse_udp_address(udp)
-        return UdpLink(host, udp_port, local_port=local_port, names=names), f"udp {udp}"
-    return SerialLink(port, baud=baud, names=names), f"serial {port}"
+        link = UdpLink(host, udp_port, local_port=local_port, names=names, key=key)
+        return link, f"udp {udp}"
+    return SerialLink(port, baud=baud, names=names, key=key), f"serial {port}"
 
 
 def _teach_robot(
@@ -132,6 +143,7 @@ def _teach_robot(
     udp: str | None,
     baud: int,
     local_port: int,
+    key: bytes | None,
     rate_hz: float,
     rule: str,
     eta: float | None,
@@ -155,7 +167,7 @@ def _teach_robot(
     except NoDisplay as exc:
         _fail(str(exc))
     try:
-        link, where = _open_link(r.names, port, udp, baud, local_port)
+        link, where = _open_link(r.names, port, udp, baud, local_port, key)
     except BaseException:
         pygame_quit()
         raise
