@@ -38,7 +38,7 @@ def kind_of_file(path: Path) -> str:
     """
     if path.suffix == ".jsonl":
         return "recording"
-    data, label = read_yaml(path)
+    data, label = read_yaml(path, allow_empty=False)  # an empty file has no kind
     for kind, marks in _MARKS.items():
         if marks & set(data):
             return kind

@@ -98,7 +98,7 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-def read_yaml(source: str | os.PathLike | Mapping, allow_empty: bool = False) -> tuple[dict, str]:
+def read_yaml(source: str | os.PathLike | Mapping, allow_empty: bool = True) -> tuple[dict, str]:
     """Read a YAML file with a safe loader, or copy a mapping.
 
     Only a regular file of at most ``MAX_FILE_BYTES`` is read, nested at most ``MAX_DEPTH``
@@ -106,8 +106,8 @@ def read_yaml(source: str | os.PathLike | Mapping, allow_empty: bool = False) ->
 
     Args:
         source: A path, or an already-parsed mapping.
-        allow_empty: Read an empty file as ``{}`` rather than refusing it (an empty world
-            would silently run an empty arena).
+        allow_empty: Read an empty file as ``{}`` (an empty bindings file means the
+            defaults); False refuses it (an empty world would silently run an empty arena).
 
     Returns:
         ``(data, label)``: the top-level mapping (``{}`` for an allowed empty file) and the

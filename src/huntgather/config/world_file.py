@@ -288,5 +288,5 @@ def load_world_config(source: str | os.PathLike | Mapping) -> WorldConfig:
     Raises:
         ConfigError: The file is missing, not YAML, or does not describe a valid world.
     """
-    data, label = read_yaml(by_name("worlds", source))
+    data, label = read_yaml(by_name("worlds", source), allow_empty=False)
     return validate(WorldConfig, data, label)
