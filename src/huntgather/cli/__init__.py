@@ -13,6 +13,7 @@ import typer
 
 from huntgather.cli import (
     bench,
+    check,
     data,
     engine,
     episodes,
@@ -23,6 +24,7 @@ from huntgather.cli import (
     teaching,
 )
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
+from huntgather.cli.option_limits import with_limits
 
 #: The order ``huntgather --help`` lists the commands in: a first run, teaching, a real robot,
 #: datasets, evaluation at scale, and the engine (a command not named here comes last).
@@ -36,6 +38,7 @@ __all__ = [
     "EXIT_USER_ERROR",
     "app",
     "bench",
+    "check",
     "data",
     "engine",
     "episodes",
@@ -51,7 +54,7 @@ __all__ = [
 def main(argv: list[str] | None = None) -> None:
     """Console entry point: run the app, turning bad input into one line and exit status 2."""
     try:
-        app(args=argv, prog_name="huntgather")
+        with_limits(typer.main.get_command(app))(args=argv, prog_name="huntgather")
     except USER_ERRORS as exc:
         _fail(" ".join(str(exc).split()) or type(exc).__name__)
     except KeyboardInterrupt:

@@ -22,6 +22,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from huntgather.config.limits import check
+
 if TYPE_CHECKING:
     from huntgather.live.controls import Bindings
     from huntgather.sim.network import Network
@@ -114,9 +116,7 @@ def _choice(option: str, value: str, known: Sequence[str]) -> str:
 
 
 def _check_eta(eta: float) -> float:
-    if not (math.isfinite(eta) and eta > 0):
-        raise ValueError(f"--eta must be a finite number > 0, got {eta:g}")
-    return eta
+    return check("eta", eta, "--eta")
 
 
 class TeachingOptions(NamedTuple):

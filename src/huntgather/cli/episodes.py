@@ -18,6 +18,8 @@ from huntgather.cli.common import (
     app,
     compile_notice,
 )
+from huntgather.cli.option_limits import episode_bytes
+from huntgather.config.limits import check_memory
 
 
 @app.command("run")
@@ -38,9 +40,8 @@ def run_command(
     from huntgather.sim.runner import run as run_episode
     from huntgather.sim.world import load_world
 
-    if not seconds > 0:
-        raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
     w, r, net = load_world(world), load_robot(robot), load_controller(controller)
+    check_memory(episode_bytes(seconds, r.n_sensors, net.n_units), f"--seconds {seconds:g}")
     compile_notice()
     episode = run_episode(w, r, net, seconds, seed)
     out.mkdir(parents=True, exist_ok=True)

@@ -19,12 +19,12 @@ from huntgather.cli.common import (
     RobotOption,
     _console,
     app,
-    check_count,
-    check_positive,
     compile_notice,
     load_pair,
     progress_bar,
 )
+from huntgather.cli.option_limits import ForceOption, evaluation_bytes, fresh_output
+from huntgather.config.limits import check_memory
 
 if TYPE_CHECKING:
     from huntgather.evaluate.evaluation import Evaluation
@@ -76,6 +76,7 @@ def eval_command(
         typer.Option("--plots", help="Write distribution and density/range sweep figures here."),
     ] = None,
     jobs: JobsOption = 1,
+    force: ForceOption = False,
 ) -> None:
     """Evaluate a controller on random 4 m x 4 m worlds (seeds K .. K+N−1): means, 95 % CIs."""
     from huntgather.evaluate.evaluation import (
@@ -86,11 +87,8 @@ def eval_command(
         write_json,
     )
 
-    check_count("--worlds", worlds, 1)
-    check_positive("--seconds", seconds)
-    check_count("--density", density, 0)
-    check_count("--targets", targets, 0)
-    check_count("--jobs", jobs, 1)
+    check_memory(evaluation_bytes(worlds), f"--worlds {worlds}")
+    fresh_output(json_path, "--json", force)
     net, bot = load_pair(controller, robot)
     compile_notice()
     with progress_bar(f"eval {net.name or controller}", worlds) as done:
