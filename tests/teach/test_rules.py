@@ -119,7 +119,7 @@ def test_mask_keeps_absent_connections_zero(make):
     mask[0, 0], mask[0, 1] = True, False
     learner = make()
     learner.mask = mask
-    start = learner.fit(x[:0], z[:0]).coef_.copy()
+    start = learner.partial_fit(x[:0], z[:0]).coef_.copy()
     assert np.all(start[~mask] == 0.0)
     learner.fit(x, z)
     assert np.all(learner.coef_[~mask] == 0.0)
@@ -173,15 +173,15 @@ def test_bad_eta_is_rejected(eta):
 def test_bad_shapes_and_values_are_rejected():
     x, z = _data(4)
     learner = WidrowHoff().fit(x, z)
-    with pytest.raises(ValueError, match=r"X must be \(n_samples, 5\)"):
+    with pytest.raises(ValueError, match="X has 4 features, but WidrowHoff is expecting 5"):
         learner.partial_fit(x[:, :4], z)
     with pytest.raises(ValueError, match=r"Z must be \(4, 3\)"):
         learner.partial_fit(x, z[:, :2])
     bad = x.copy()
     bad[1, 2] = np.nan
-    with pytest.raises(ValueError, match="X contains NaN"):
+    with pytest.raises(ValueError, match="Input X contains NaN"):
         WidrowHoff().fit(bad, z)
-    with pytest.raises(ValueError, match="Z contains NaN"):
+    with pytest.raises(ValueError, match="Input y contains infinity"):
         WidrowHoff().fit(x, np.full_like(z, np.inf))
     with pytest.raises(ValueError, match="0/1"):
         Perceptron().fit(x, z)
@@ -225,7 +225,7 @@ def test_train_rejects_bad_arguments():
     for eta in (0.0, -1.0, float("nan")):
         with pytest.raises(ValueError, match="eta"):
             train(net, x, z, "widrow-hoff", eta)
-    with pytest.raises(ValueError, match="X must be"):
+    with pytest.raises(ValueError, match="X has 5 features"):
         train(net, np.zeros((3, 5)), z, "widrow-hoff", 0.01)
     with pytest.raises(ValueError, match="Z must be"):
         train(net, x, np.zeros((3, 3)), "widrow-hoff", 0.01)
@@ -251,5 +251,5 @@ def test_train_a_threshold_preset_and_a_recurrent_one():
         warnings.simplefilter("error")
         out_r = train(rec, xr, np.ones((3, 3)), "perceptron", 0.5)
     assert out_r.recurrent and np.all(out_r.weights[~rec.mask] == 0.0)
-    with pytest.raises(ValueError, match=r"X must be \(n_samples, 7\)"):
+    with pytest.raises(ValueError, match="expecting 7 features"):
         train(rec, x, np.ones((3, 3)), "perceptron", 0.5)

@@ -21,7 +21,7 @@ from rich.table import Table
 from huntgather.config import ConfigError
 from huntgather.sim.network import Network
 from huntgather.sim.world import PlacementError, World
-from huntgather.teach.rules import RULES
+from huntgather.teach.rules import RULE_DEFAULTS, RULES, check_eta
 
 if TYPE_CHECKING:
     from huntgather.live.controls import Bindings
@@ -94,12 +94,6 @@ def compile_notice(fused: bool = True, stepwise: bool = False, force: bool = Fal
 
 TEACHERS = ("demonstrator", "tapping", "route")
 DRIVE_MODES = ("teach", "watch")
-#: The paper's settings for each rule (§3.2): initial weights, learning rate.
-RULE_DEFAULTS = {
-    "widrow-hoff": ("random", 0.01),
-    "perceptron": ("zero", 0.5),
-    "perceptron-literal": ("zero", 0.5),
-}
 DEFAULT_INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
 #: The default route runs this far inside the walls.
 ROUTE_INSET = 0.6
@@ -114,12 +108,6 @@ def _choice(option: str, value: str, known: Sequence[str]) -> str:
     raise ValueError(
         f"{option}: unknown {option.lstrip('-')} {value!r}{hint}; known: {', '.join(known)}"
     )
-
-
-def _check_eta(eta: float) -> float:
-    if not (math.isfinite(eta) and eta > 0):
-        raise ValueError(f"--eta must be a finite number > 0, got {eta:g}")
-    return eta
 
 
 class TeachingOptions(NamedTuple):
@@ -144,7 +132,7 @@ def teaching_options(
 
     rule = _choice("--rule", rule, list(RULES))
     mode = _choice("--mode", mode, DRIVE_MODES)
-    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
+    eta = check_eta(RULE_DEFAULTS[rule]["eta"] if eta is None else eta, "--eta")
     if no_record and record is not None:
         raise ValueError("give --record FILE or --no-record, not both")
     if not no_record:

@@ -15,11 +15,9 @@ from rich.table import Table
 from huntgather.cli.common import (
     DEFAULT_INPUTS,
     ROUTE_INSET,
-    RULE_DEFAULTS,
     TEACHERS,
     RobotOption,
     WorldOption,
-    _check_eta,
     _choice,
     _console,
     _default_route,
@@ -34,7 +32,7 @@ from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import Robot, load_robot
 from huntgather.sim.runner import run as run_episode
 from huntgather.sim.world import World, load_world
-from huntgather.teach.rules import RULES
+from huntgather.teach.rules import RULE_DEFAULTS, RULES, check_eta
 
 
 @app.command("teach")
@@ -120,12 +118,12 @@ def teach_command(
     teacher = _choice("--teacher", teacher, TEACHERS)
     if init is not None:
         init = _choice("--init", init, INITS)
-    default_init, default_eta = RULE_DEFAULTS[rule]
+    default_init, default_eta = RULE_DEFAULTS[rule]["init"], RULE_DEFAULTS[rule]["eta"]
     if teacher == "tapping":
         # The lesson the tapping demonstrator is measured with, unless told otherwise.
         default_eta = LESSON_ETA if rule == "widrow-hoff" else default_eta
         rounds = LESSON_ROUNDS if rounds is None else rounds
-    eta = _check_eta(default_eta if eta is None else eta)
+    eta = check_eta(default_eta if eta is None else eta, "--eta")
     if samples < 1:
         raise ValueError(f"--samples must be at least 1, got {samples}")
     if not (math.isfinite(try_seconds) and try_seconds > 0):
@@ -272,7 +270,7 @@ def replay_command(
     if rule is not None:
         rule = _choice("--rule", rule, list(RULES))
     if eta is not None:
-        _check_eta(eta)
+        check_eta(eta, "--eta")
     if passes < 1:
         raise ValueError(f"--passes must be at least 1, got {passes}")
     rec = load_recording(recording)

@@ -10,13 +10,13 @@ many taught networks (or many learning rates) are not bound by a Python loop per
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from huntgather.kernels.learning import fit_batch
+from huntgather.teach.checks import check_eta
 
 F64 = NDArray[np.float64]
 
@@ -51,8 +51,8 @@ def _etas(eta: float | ArrayLike, n_nets: int) -> F64:
         etas = np.full(n_nets, float(etas))
     if etas.shape != (n_nets,):
         raise ValueError(f"eta must be a number or one per network ({n_nets},), got {etas.shape}")
-    if not all(math.isfinite(e) and e > 0 for e in etas):
-        raise ValueError("eta (the learning rate) must be a finite number > 0 for every network")
+    for e in etas:
+        check_eta(float(e))
     return etas
 
 

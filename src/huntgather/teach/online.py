@@ -17,7 +17,7 @@ from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import command_table
 from huntgather.teach.recording import RecordingWriter, make_header
-from huntgather.teach.rules import RULES, Perceptron, WidrowHoff
+from huntgather.teach.rules import make_learner
 
 F64 = NDArray[np.float64]
 INITS = ("zero", "random", "network")
@@ -25,20 +25,9 @@ INITS = ("zero", "random", "network")
 
 def learner_for(network: Network, rule: str, eta: float, init: str, rng: np.random.Generator):
     """A learner of the rule's kind, starting from zero, small random or the network's weights."""
-    if rule not in RULES:
-        raise ValueError(f"unknown rule {rule!r}; known rules: {', '.join(RULES)}")
     if init not in INITS:
         raise ValueError(f"unknown init {init!r}; known: {', '.join(INITS)}")
-    units, variant = RULES[rule]
-    if network.units != units:
-        raise ValueError(f"rule {rule!r} trains {units} units; the network has {network.units}")
-    start: str | Network = network if init == "network" else init
-    if units == "linear":
-        learner = WidrowHoff(eta=eta, init=start, random_state=rng, mask=network.mask)
-    else:
-        learner = Perceptron(eta=eta, init=start, random_state=rng, mask=network.mask, rule=variant)
-    learner.partial_fit(np.zeros((0, network.weights.shape[1])), np.zeros((0, network.n_units)))
-    return learner
+    return make_learner(rule, network, eta=eta, init=init, random_state=rng)
 
 
 def input_names(network: Network) -> list[str]:
@@ -68,8 +57,6 @@ class Learning:
         seed: int | None = None,
         notes: dict | None = None,
     ) -> None:
-        if not np.isfinite(eta) or eta <= 0:
-            raise ValueError(f"eta must be a finite number > 0, got {eta}")
         self.robot, self.rule, self.eta, self.template = robot, rule, eta, network
         self.learner = learner_for(network, rule, eta, init, rng)
         self.table = command_table(robot, network.n_units)

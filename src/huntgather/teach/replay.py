@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from huntgather.sim.network import Network
 from huntgather.teach.recording import Recording
-from huntgather.teach.rules import RULES, Perceptron, WidrowHoff
+from huntgather.teach.rules import RULES, check_eta, check_rule, make_learner
 
 F64 = NDArray[np.float64]
 
@@ -66,20 +66,13 @@ def replay(
     """
     rule = recording.header["rule"] if rule is None else rule
     eta = float(recording.header["eta"]) if eta is None else eta
-    if rule not in RULES:
-        raise ValueError(f"unknown rule {rule!r}; known rules: {', '.join(RULES)}")
-    if not np.isfinite(eta) or eta <= 0:
-        raise ValueError(f"eta must be a finite number > 0, got {eta}")
+    check_rule(rule)
+    check_eta(eta)
     if isinstance(passes, bool) or not isinstance(passes, int) or passes < 1:
         raise ValueError(f"passes must be a whole number >= 1, got {passes!r}")
     start = template(recording, rule)
-    units, variant = RULES[rule]
-    if units == "linear":
-        learner = WidrowHoff(eta=eta, init=start, mask=start.mask)
-    else:
-        learner = Perceptron(eta=eta, init=start, mask=start.mask, rule=variant)
+    learner = make_learner(rule, start, eta=eta, init="network")
     weights, bias = [start.weights.copy()], [start.bias.copy()]
-    learner.partial_fit(np.zeros((0, start.weights.shape[1])), np.zeros((0, start.n_units)))
     xs, zs = np.tile(recording.x, (passes, 1)), np.tile(recording.zeta, (passes, 1))
     for x, z in zip(xs, zs, strict=True):
         learner.partial_fit(x[None], z[None])
