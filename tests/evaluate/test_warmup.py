@@ -25,6 +25,7 @@ from huntgather.sim.scene import Scene
 from huntgather.sim.sensors import sensor_distances
 from huntgather.teach.teachers import Demonstrator
 from huntgather.teach.lesson import teach
+from huntgather.teach.settings import TeachingSettings
 from huntgather.evaluate.warmup import EVERY_KIND
 
 with event.install_recorder("numba:compile") as seen:
@@ -35,8 +36,8 @@ with event.install_recorder("numba:compile") as seen:
     sensor_distances(Scene.from_worlds([room]), robot, np.zeros((1, 3)))
     run_batch([room] * 3, robot, [net] * 3, 0.3, [1, 2, 3], record=True)
     evaluate_controller(net, robot, 4, 0.3, 0)
-    teach(room, robot, hg.load_controller("paper-fig2"), Demonstrator(robot), "widrow-hoff",
-          0.01, 3, init="network")
+    teach(room, robot, hg.load_controller("paper-fig2"), Demonstrator(robot),
+          TeachingSettings(rule="widrow-hoff", eta=0.01, init="network"), 3)
 names = []
 for _, e in seen.buffer:
     f = getattr(e.data.get("dispatcher"), "py_func", None) if e.data else None

@@ -18,6 +18,7 @@ from huntgather.plots.trajectory import save
 from huntgather.sim.network import Network
 from huntgather.teach.lesson import teach
 from huntgather.teach.online import input_names
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import RouteFollower
 
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
@@ -38,7 +39,15 @@ def robot() -> hg.Robot:
 def session(robot: hg.Robot):
     net = Network("linear", INPUTS, np.zeros((2, 4)), np.zeros(2))
     route = RouteFollower([(2.4, 0.6), (2.4, 2.4), (0.6, 2.4), (0.6, 0.6)], loops=5)
-    return teach(hg.load_world(WORLD), robot, net, route, "widrow-hoff", 0.05, 200, seed=3)
+    return teach(
+        hg.load_world(WORLD),
+        robot,
+        net,
+        route,
+        TeachingSettings(rule="widrow-hoff", eta=0.05, init="zero"),
+        200,
+        seed=3,
+    )
 
 
 def _gids(ax, prefix: str) -> list[str]:
@@ -140,8 +149,7 @@ def test_a_demonstration_taught_in_rounds_is_drawn_with_a_gap_at_each_put_down()
         robot,
         taught_blank(),
         TappingDemonstrator(robot),
-        "widrow-hoff",
-        0.05,
+        TeachingSettings(rule="widrow-hoff", eta=0.05, init="zero"),
         300,
         rounds=1.0,
     )

@@ -8,6 +8,7 @@ from huntgather.envs.hunt_gather import HuntGatherEnv
 from huntgather.teach.datasets import export_minari, load_minari
 from huntgather.teach.lesson import teach
 from huntgather.teach.recording import load_recording
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import RouteFollower
 
 ROUTE = [(2.5, 1.0), (2.5, 2.5), (1.0, 2.5)]
@@ -24,7 +25,16 @@ def _recording(tmp_path, learn_hz=None):
     robot = hg.load_robot({"learning_rate_hz": learn_hz})
     net = hg.Network("linear", ["obstacle_left", "obstacle_right"], np.zeros((2, 2)), [0, 0])
     path = tmp_path / "session.jsonl"
-    teach(world, robot, net, RouteFollower(ROUTE), "widrow-hoff", 0.01, 600, seed=4, record=path)
+    teach(
+        world,
+        robot,
+        net,
+        RouteFollower(ROUTE),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        600,
+        seed=4,
+        record=path,
+    )
     return path
 
 

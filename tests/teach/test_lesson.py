@@ -15,6 +15,7 @@ from huntgather.teach.commands import FOUR_UNITS, TWO_UNITS, command_table
 from huntgather.teach.lesson import teach, with_start
 from huntgather.teach.recording import load_recording
 from huntgather.teach.replay import replay
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import Demonstrator, Humanised, RouteFollower
 
 ROBOT = hg.load_robot()
@@ -38,8 +39,22 @@ def arena() -> hg.World:
 
 
 def test_the_robot_moves_by_the_teachers_command_not_the_networks():
-    a = teach(arena(), ROBOT, blank("linear"), RouteFollower(SQUARE), "widrow-hoff", 0.01, 4000)
-    b = teach(arena(), ROBOT, blank("linear"), RouteFollower(SQUARE), "widrow-hoff", 0.2, 4000)
+    a = teach(
+        arena(),
+        ROBOT,
+        blank("linear"),
+        RouteFollower(SQUARE),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        4000,
+    )
+    b = teach(
+        arena(),
+        ROBOT,
+        blank("linear"),
+        RouteFollower(SQUARE),
+        TeachingSettings(rule="widrow-hoff", eta=0.2, init="zero"),
+        4000,
+    )
     np.testing.assert_array_equal(a.path, b.path)  # same driving whatever is learned
     assert not np.array_equal(a.network.weights, b.network.weights)
     assert np.hypot(*(a.path[-1, :2] - np.array(SQUARE[-1]))) <= 0.15  # route completed
@@ -52,10 +67,8 @@ def test_each_sample_is_the_rule_applied_to_what_the_network_saw():
         ROBOT,
         blank("linear"),
         RouteFollower(SQUARE),
-        "widrow-hoff",
-        0.05,
+        TeachingSettings(rule="widrow-hoff", eta=0.05, init="random"),
         500,
-        init="random",
         seed=4,
     )
     trained = hg.train(s.initial, s.x, s.zeta, "widrow-hoff", 0.05)
@@ -72,10 +85,8 @@ def test_random_initial_weights_are_small_and_come_from_the_seed():
         ROBOT,
         blank("linear"),
         RouteFollower(SQUARE),
-        "widrow-hoff",
-        0.01,
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="random"),
         1,
-        init="random",
         seed=9,
     )
     b = teach(
@@ -83,10 +94,8 @@ def test_random_initial_weights_are_small_and_come_from_the_seed():
         ROBOT,
         blank("linear"),
         RouteFollower(SQUARE),
-        "widrow-hoff",
-        0.01,
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="random"),
         1,
-        init="random",
         seed=9,
     )
     assert np.all(np.abs(a.initial.weights) <= 0.05) and np.any(a.initial.weights != 0)
@@ -99,7 +108,16 @@ def test_random_initial_weights_are_small_and_come_from_the_seed():
 def test_a_recording_replays_to_the_recorded_weights_exactly(tmp_path, rule, units, eta):
     path = tmp_path / "session.jsonl"
     world = hg.load_world("worlds/paper-arena.yaml")
-    s = teach(world, ROBOT, blank(units), Demonstrator(ROBOT), rule, eta, 1500, seed=2, record=path)
+    s = teach(
+        world,
+        ROBOT,
+        blank(units),
+        Demonstrator(ROBOT),
+        TeachingSettings(rule=rule, eta=eta, init="zero"),
+        1500,
+        seed=2,
+        record=path,
+    )
     rec = load_recording(path)
     assert len(rec) == len(s) == 1500 and rec.complete
     assert rec.header["rule"] == rule and rec.header["eta"] == eta
@@ -116,7 +134,15 @@ def test_replaying_several_passes_is_scikit_learns_sgd_over_the_samples_in_turn(
 
     path = tmp_path / "session.jsonl"
     world = hg.load_world("worlds/paper-arena.yaml")
-    teach(world, ROBOT, blank("linear"), Demonstrator(ROBOT), "widrow-hoff", 0.02, 300, record=path)
+    teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        Demonstrator(ROBOT),
+        TeachingSettings(rule="widrow-hoff", eta=0.02, init="zero"),
+        300,
+        record=path,
+    )
     rec = load_recording(path)
     three = replay(rec, passes=3)
     assert len(three.errors) == 3 * len(rec) and len(three.weights) == 3 * len(rec) + 1
@@ -142,11 +168,13 @@ def test_a_teaching_session_killed_midway_leaves_a_loadable_recording(tmp_path):
         "import numpy as np, huntgather as hg\n"
         "from huntgather.teach.lesson import teach\n"
         "from huntgather.teach.teachers import Demonstrator\n"
+        "from huntgather.teach.settings import TeachingSettings\n"
         "r = hg.load_robot()\n"
         "w = hg.load_world({'arena': {'width': 4.0, 'height': 4.0}, 'random': {'obstacles': 4,"
         " 'targets': 2}})\n"
         "net = hg.Network('linear', %r, np.zeros((2, 4)), [0.0, 0.0])\n"
-        "teach(w, r, net, Demonstrator(r), 'widrow-hoff', 0.01, 10**7, record=%r)\n"
+        "s = TeachingSettings(rule='widrow-hoff', eta=0.01, init='zero')\n"
+        "teach(w, r, net, Demonstrator(r), s, 10**7, record=%r)\n"
     ) % (INPUTS, str(path))
     child = subprocess.Popen([sys.executable, "-c", script])
     try:
@@ -168,7 +196,14 @@ def test_a_teaching_session_killed_midway_leaves_a_loadable_recording(tmp_path):
 
 def test_the_demonstrator_avoids_everything_and_gathers_targets():
     world = hg.load_world("worlds/paper-arena.yaml")
-    s = teach(world, ROBOT, blank("linear"), Demonstrator(ROBOT), "widrow-hoff", 0.01, 6000)
+    s = teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        Demonstrator(ROBOT),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        6000,
+    )
     kinds = [e.kind for e in s.events]
     assert "collision" not in kinds
     assert kinds.count("gather") >= 2
@@ -183,8 +218,7 @@ def test_a_left_biased_demonstrator_turns_left_more_often():
             ROBOT,
             blank("linear"),
             Demonstrator(ROBOT, prefer=prefer, bias=1.0),
-            "widrow-hoff",
-            0.01,
+            TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
             3000,
             seed=5,
         )
@@ -193,14 +227,20 @@ def test_a_left_biased_demonstrator_turns_left_more_often():
 
 
 def test_reaction_delay_shifts_the_commands_in_time():
-    quick = teach(arena(), ROBOT, blank("linear"), RouteFollower(SQUARE), "widrow-hoff", 0.01, 1000)
+    quick = teach(
+        arena(),
+        ROBOT,
+        blank("linear"),
+        RouteFollower(SQUARE),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        1000,
+    )
     slow = teach(
         arena(),
         ROBOT,
         blank("linear"),
         Humanised(RouteFollower(SQUARE), delay=0.2),
-        "widrow-hoff",
-        0.01,
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
         1000,
     )
     assert slow.commands[:20] == ["forward"] * 20
@@ -209,23 +249,35 @@ def test_reaction_delay_shifts_the_commands_in_time():
 
 def test_learning_rate_hz_sets_how_often_a_sample_is_taken():
     robot = hg.load_robot({"learning_rate_hz": 8})
-    s = teach(arena(), robot, blank("linear"), RouteFollower(SQUARE), "widrow-hoff", 0.01, 40)
+    s = teach(
+        arena(),
+        robot,
+        blank("linear"),
+        RouteFollower(SQUARE),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        40,
+    )
     assert len(s) == 40
     assert math.isclose(s.t[-1] - s.t[0], 39 / 8, abs_tol=0.011)
 
 
 def test_retraining_starts_from_the_trained_weights():
-    s = teach(arena(), ROBOT, blank("threshold"), RouteFollower(SQUARE), "perceptron", 0.5, 800)
+    s = teach(
+        arena(),
+        ROBOT,
+        blank("threshold"),
+        RouteFollower(SQUARE),
+        TeachingSettings(rule="perceptron", eta=0.5, init="zero"),
+        800,
+    )
     corner = with_start(arena(), (2.6, 1.0, 0.0))
     more = teach(
         corner,
         ROBOT,
         s.network,
         RouteFollower([(2.8, 2.0)]),
-        "perceptron",
-        0.5,
+        TeachingSettings(rule="perceptron", eta=0.5, init="network"),
         300,
-        init="network",
     )
     np.testing.assert_array_equal(more.initial.weights, s.network.weights)
 
@@ -253,7 +305,14 @@ def test_command_tables_for_one_and_two_units_per_motor():
 )
 def test_bad_teaching_arguments_are_refused(rule, eta, match):
     with pytest.raises(ValueError, match=match):
-        teach(arena(), ROBOT, blank("linear"), RouteFollower(SQUARE), rule, eta, 10)
+        teach(
+            arena(),
+            ROBOT,
+            blank("linear"),
+            RouteFollower(SQUARE),
+            TeachingSettings(rule=rule, eta=eta, init="zero"),
+            10,
+        )
 
 
 def test_a_demonstrator_steering_by_the_beams_turns_to_the_side_that_reads_more():
@@ -270,8 +329,7 @@ def test_a_demonstrator_steering_by_the_beams_turns_to_the_side_that_reads_more(
         ROBOT,
         blank("linear"),
         Demonstrator(ROBOT, steer_by_beams=True),
-        "widrow-hoff",
-        0.01,
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
         200,
     )
     left_only = (s.x[:, 2] > s.x[:, 3] + 0.05) & (s.x[:, 3] == 0)
@@ -289,7 +347,15 @@ def test_a_gentle_demonstrator_taps_stop_more_often_as_it_closes_in():
         }
     )
     gentle = Demonstrator(ROBOT, slow_gap=1.0)
-    s = teach(world, ROBOT, blank("linear"), gentle, "widrow-hoff", 0.01, 1500, seed=3)
+    s = teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        gentle,
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        1500,
+        seed=3,
+    )
     cmds = np.array(s.commands)
     seen = s.x[:, 2] > 0
     far, near = seen & (s.x[:, 2] < 0.4), seen & (s.x[:, 2] > 0.6)
@@ -305,9 +371,24 @@ def test_a_veering_demonstrator_turns_away_before_it_is_near():
             "start": {"x": 2.9, "y": 2.0, "heading_deg": 0},
         }
     )
-    plain = teach(world, ROBOT, blank("linear"), Demonstrator(ROBOT), "widrow-hoff", 0.01, 40)
+    plain = teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        Demonstrator(ROBOT),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        40,
+    )
     veer = Demonstrator(ROBOT, veer_gap=1.0)
-    early = teach(world, ROBOT, blank("linear"), veer, "widrow-hoff", 0.01, 40, seed=1)
+    early = teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        veer,
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        40,
+        seed=1,
+    )
     assert set(plain.commands) == {"forward"}  # the wall 0.9 m ahead is not yet near
     assert {"left", "right"} & set(early.commands)
 
@@ -320,8 +401,22 @@ def test_a_demonstrator_backs_off_from_what_is_too_close_ahead():
         }
     )
     careful = Demonstrator(ROBOT, back_gap=0.4)
-    s = teach(world, ROBOT, blank("linear"), careful, "widrow-hoff", 0.01, 30)
+    s = teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        careful,
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        30,
+    )
     assert s.commands[0] == "reverse"  # the wall is 0.27 m ahead of the front
     assert s.path[-1, 0] < s.path[0, 0]  # it backed away
-    plain = teach(world, ROBOT, blank("linear"), Demonstrator(ROBOT), "widrow-hoff", 0.01, 30)
+    plain = teach(
+        world,
+        ROBOT,
+        blank("linear"),
+        Demonstrator(ROBOT),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="zero"),
+        30,
+    )
     assert "reverse" not in plain.commands

@@ -12,6 +12,7 @@ from huntgather.sim.robot import load_robot
 from huntgather.sim.scene import Scene
 from huntgather.sim.simulator import Simulator
 from huntgather.teach.lesson import teach
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.tapping import (
     INTENT_BIAS,
     INTENT_WEIGHTS,
@@ -146,7 +147,9 @@ def lesson(samples: int, robot=ROBOT, teacher=None, **options):
     """A Widrow-Hoff lesson by the tapping demonstrator in the furnished room."""
     teacher = teacher or TappingDemonstrator(robot)
     world = hg.load_world(ROOM)
-    return teach(world, robot, taught_blank(), teacher, "widrow-hoff", 0.05, samples, **options)
+    init = options.pop("init", "zero")
+    settings = TeachingSettings(rule="widrow-hoff", eta=0.05, init=init)
+    return teach(world, robot, taught_blank(), teacher, settings, samples, **options)
 
 
 def test_teaching_in_rounds_puts_the_robot_down_afresh_every_round():

@@ -20,6 +20,7 @@ from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import targets_for
 from huntgather.teach.online import Learning
+from huntgather.teach.settings import TeachingSettings
 
 #: A command source: given the readings and the robot's time, the command to teach, or None.
 CommandSource = Callable[[np.ndarray, float], str | None]
@@ -98,9 +99,7 @@ def teach_loop(
     learning = Learning(
         robot,
         network,
-        rule,
-        eta,
-        init,
+        TeachingSettings(rule=rule, eta=eta, init=init),
         np.random.default_rng(seed),
         record,
         seed=seed,

@@ -33,6 +33,7 @@ from huntgather.sim.robot import Robot, load_robot
 from huntgather.sim.runner import run as run_episode
 from huntgather.sim.world import World, load_world
 from huntgather.teach.rules import RULE_DEFAULTS, RULES, check_eta
+from huntgather.teach.settings import TeachingSettings
 
 
 @app.command("teach")
@@ -181,7 +182,15 @@ def teach_command(
     record.parent.mkdir(parents=True, exist_ok=True)
     compile_notice(stepwise=True)
     session = teach(
-        w, r, net, guide, rule, eta, samples, seed=seed, init=init, record=record, rounds=rounds
+        w,
+        r,
+        net,
+        guide,
+        TeachingSettings(rule=rule, eta=eta, init=init),
+        samples,
+        seed=seed,
+        record=record,
+        rounds=rounds,
     )
     trained = session.network
     # The trained network drives itself in the same world (same random objects) from the start.

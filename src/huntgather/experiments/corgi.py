@@ -37,6 +37,7 @@ from huntgather.sim.robot import Robot, load_robot
 from huntgather.sim.runner import run_batch
 from huntgather.sim.world import World, load_world
 from huntgather.teach.lesson import TeachingSession, session_seconds, teach, with_start
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import Demonstrator
 
 KEY = "corgi"
@@ -136,11 +137,9 @@ def teach_corgi(robot: Robot, world: World, s: Settings, say: Progress):
             robot,
             net,
             joystick(robot, prefer, balls),
-            "perceptron",
-            s.eta,
+            TeachingSettings(rule="perceptron", eta=s.eta, init="zero" if i == 0 else "network"),
             n,
             seed=s.seed + i,
-            init="zero" if i == 0 else "network",
             tag=tag,
         )
         sess.network.name = f"corgi-taught-{tag}"

@@ -39,6 +39,7 @@ from huntgather.sim.presets import INPUTS, load_controller
 from huntgather.sim.robot import DT, load_robot
 from huntgather.sim.world import load_world
 from huntgather.teach.lesson import teach
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.tapping import (
     LESSON_ETA,
     LESSON_HZ,
@@ -188,11 +189,9 @@ def teach_curve(s: Settings, seed: int, how: tuple, score_many) -> list[dict[str
         robot,
         blank,
         guide,
-        rule,
-        eta,
+        TeachingSettings(rule=rule, eta=eta, init=init),
         s.samples,
         seed=seed,
-        init=init,
         rounds=rounds,
     )
     wall = time.perf_counter() - t0

@@ -29,6 +29,7 @@ from huntgather.sim.robot import load_robot
 from huntgather.sim.runner import run_batch
 from huntgather.sim.world import World, load_world
 from huntgather.teach.lesson import teach
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import Demonstrator
 
 KEY = "fig5"
@@ -93,11 +94,9 @@ def run(
         teaching_robot,
         blank,
         Demonstrator(teaching_robot),
-        "widrow-hoff",
-        s.eta,
+        TeachingSettings(rule="widrow-hoff", eta=s.eta, init="random"),
         s.samples,
         seed=s.seed,
-        init="random",
     )
     stops = list(range(s.every, len(session) + 1, s.every))
     nets = [session.network_at(k) for k in stops]

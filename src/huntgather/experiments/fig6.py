@@ -26,6 +26,7 @@ from huntgather.sim.robot import DT, load_robot
 from huntgather.sim.runner import run_batch
 from huntgather.sim.world import load_world
 from huntgather.teach.lesson import TeachingSession, teach, with_start
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import Demonstrator
 
 KEY = "fig6"
@@ -110,8 +111,7 @@ def run(
         teaching_robot,
         blank,
         Demonstrator(teaching_robot),
-        "perceptron",
-        s.eta,
+        TeachingSettings(rule="perceptron", eta=s.eta, init="zero"),
         s.samples,
         seed=s.seed,
     )
@@ -126,11 +126,9 @@ def run(
         teaching_robot,
         session.network,
         Demonstrator(teaching_robot),
-        "perceptron",
-        s.eta,
+        TeachingSettings(rule="perceptron", eta=s.eta, init="network"),
         corner - start + round(s.past_s * s.learn_hz),
         seed=s.seed,
-        init="network",
         tag="retrain",
     )
     retrained = again.network

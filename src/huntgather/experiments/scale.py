@@ -25,6 +25,7 @@ from huntgather.sim.robot import load_robot
 from huntgather.sim.runner import run_batch
 from huntgather.sim.world import load_world
 from huntgather.teach.lesson import teach
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.tapping import (
     LESSON_ETA,
     LESSON_HZ,
@@ -83,20 +84,32 @@ def taught() -> dict[str, Network]:
     wh = Network("linear", INPUTS[:2], np.zeros((2, 2)), [0.0, 0.0], name="taught, Widrow-Hoff")
     pe = Network("threshold", INPUTS, np.zeros((2, 4)), [0.0, 0.0], name="taught, Perceptron")
     a = teach(
-        room(), robot, wh, Demonstrator(robot), "widrow-hoff", 0.01, 2000, seed=0, init="random"
+        room(),
+        robot,
+        wh,
+        Demonstrator(robot),
+        TeachingSettings(rule="widrow-hoff", eta=0.01, init="random"),
+        2000,
+        seed=0,
     )
-    b = teach(load_world(ROOM), robot, pe, Demonstrator(robot), "perceptron", 0.5, 3000, seed=0)
+    b = teach(
+        load_world(ROOM),
+        robot,
+        pe,
+        Demonstrator(robot),
+        TeachingSettings(rule="perceptron", eta=0.5, init="zero"),
+        3000,
+        seed=0,
+    )
     tapper = load_robot({"learning_rate_hz": LESSON_HZ})
     c = teach(
         load_world(ROOM),
         tapper,
         taught_blank(),
         TappingDemonstrator(tapper),
-        "widrow-hoff",
-        LESSON_ETA,
+        TeachingSettings(rule="widrow-hoff", eta=LESSON_ETA, init="random"),
         3000,
         seed=0,
-        init="random",
         rounds=LESSON_ROUNDS,
     )
     tapped = "taught by tapping, Widrow-Hoff"

@@ -26,6 +26,7 @@ from huntgather.sim.presets import INPUTS
 from huntgather.sim.robot import DT, load_robot
 from huntgather.sim.world import load_world
 from huntgather.teach.lesson import teach
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import Demonstrator
 
 KEY = "separable"
@@ -96,8 +97,7 @@ def run(
             teaching_robot,
             blank,
             Demonstrator(teaching_robot),
-            "perceptron",
-            0.5,
+            TeachingSettings(rule="perceptron", eta=0.5, init="zero"),
             s.samples,
             seed=seed,
         )

@@ -22,6 +22,7 @@ from huntgather.sim.presets import INPUTS, load_controller
 from huntgather.sim.robot import load_robot
 from huntgather.sim.world import load_world
 from huntgather.teach.lesson import teach
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.tapping import (
     INTENT_BIAS,
     INTENT_WEIGHTS,
@@ -95,11 +96,9 @@ def run(
                 teaching_robot,
                 blank,
                 Demonstrator(teaching_robot),
-                rule,
-                cfg["eta"],
+                TeachingSettings(rule=rule, eta=cfg["eta"], init=cfg["init"]),
                 s.samples,
                 seed=seed,
-                init=cfg["init"],
             )
             snapshots[rule, seed] = [session.network_at(k) for k in s.stops]
     say(f"{sum(map(len, snapshots.values()))} snapshots in {s.worlds} random worlds")
@@ -142,11 +141,9 @@ def _tapping_lessons(s: Settings, room, say) -> dict[int, Network]:
             robot,
             taught_blank(),
             TappingDemonstrator(robot),
-            "widrow-hoff",
-            s.tapping_eta,
+            TeachingSettings(rule="widrow-hoff", eta=s.tapping_eta, init="random"),
             s.samples,
             seed=seed,
-            init="random",
             rounds=s.tapping_rounds,
         )
         out[seed] = session.network

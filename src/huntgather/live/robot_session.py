@@ -29,6 +29,7 @@ from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import Robot
 from huntgather.teach.online import Learning
+from huntgather.teach.settings import TeachingSettings
 
 from .session import MAX_CATCH_UP, TAKEOVER_TAG, ModeSwitch
 
@@ -84,9 +85,7 @@ class RobotSession(ModeSwitch):
         return Learning(
             self.robot,
             network,
-            self.rule,
-            self.eta,
-            init,
+            TeachingSettings(rule=self.rule, eta=self.eta, init=init),
             np.random.default_rng(self.seed),
             record,
             seed=self.seed,

@@ -33,6 +33,7 @@ from huntgather.sim.world import World
 from huntgather.teach.commands import targets_for
 from huntgather.teach.lesson import Lesson
 from huntgather.teach.online import Learning
+from huntgather.teach.settings import TeachingSettings
 
 __all__ = [
     "ERROR_WINDOW",
@@ -310,9 +311,14 @@ class LiveSession(ModeSwitch):
     def _new_learning(self, network: Network, record: Path | None, init: str = "network") -> Lesson:
         """A lesson from the session's world and seed."""
         return Lesson(
-            self._world, self.robot, network, self.rule, self.eta, self.seed, init, record,
+            self._world,
+            self.robot,
+            network,
+            TeachingSettings(rule=self.rule, eta=self.eta, init=init),
+            self.seed,
+            record,
             notes=_NOTES,
-        )  # fmt: skip
+        )
 
     def _started_again(self) -> None:
         self._carry = 0.0

@@ -22,6 +22,7 @@ from huntgather.sim.simulator import Event, Simulator, due
 from huntgather.sim.world import World
 from huntgather.teach.commands import targets_for
 from huntgather.teach.online import Learning
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import Teacher
 
 F64 = NDArray[np.float64]
@@ -89,6 +90,8 @@ class Lesson(Learning):
     """A teaching session in the simulator that advances one 10 ms step at a time.
 
     `teach` drives it with a scripted teacher; the live window drives it with a person's keys.
+    A learning step is taken at settings.learn_hz (None: the robot file's learning_rate_hz;
+    both None: every 10 ms step), by `simulator.due`.
     Each `step` moves the robot by the given command (or, with command None, by the network's
     own output: watching, not teaching) and, on learning steps, updates the weights online.
     """
@@ -98,10 +101,8 @@ class Lesson(Learning):
         world: World,
         robot: Robot,
         network: Network,
-        rule: str,
-        eta: float,
+        settings: TeachingSettings,
         seed: int = 0,
-        init: str = "zero",
         record: str | os.PathLike[str] | None = None,
         notes: dict | None = None,
     ) -> None:
@@ -112,9 +113,7 @@ class Lesson(Learning):
         super().__init__(
             robot,
             network,
-            rule,
-            eta,
-            init,
+            settings,
             self.rng,
             record,
             world_json=self.world.config.model_dump(mode="json", by_alias=True),
@@ -123,6 +122,8 @@ class Lesson(Learning):
         )
         self.sim = Simulator(Scene.from_worlds([self.world]), robot, [self.rng])
         self.path = [self.sim.pose[0].copy()]
+        hz = settings.learn_hz
+        self.learn_hz = robot.config.learning_rate_hz if hz is None else hz
         self.previous = np.zeros(network.n_units)
         self.outputs = np.zeros(network.n_units)
 
@@ -139,7 +140,7 @@ class Lesson(Learning):
             out = self.unit_outputs(inputs)
         else:
             out = targets_for(self.table, command)
-            if due(sim.step_index, self.robot.config.learning_rate_hz):
+            if due(sim.step_index, self.learn_hz):
                 self.learn(sim.time, sim.pose[0].copy(), inputs, command, out, tag)
                 learned = True
         self.previous = self.outputs = out
@@ -186,11 +187,9 @@ def teach(
     robot: Robot,
     network: Network,
     teacher: Teacher,
-    rule: str,
-    eta: float,
+    settings: TeachingSettings,
     samples: int,
     seed: int = 0,
-    init: str = "zero",
     record: str | os.PathLike[str] | None = None,
     max_seconds: float | None = None,
     tag: str | None = None,
@@ -200,14 +199,13 @@ def teach(
 
     Args:
         world: where to teach (random objects are placed from seed).
-        robot: the robot driven; its `learning_rate_hz` sets how often a sample is taken.
-        network: the shape (and, with init="network", the starting weights) to train.
+        robot: the robot driven; its `learning_rate_hz` sets how often a sample is taken,
+            unless settings.learn_hz does.
+        network: the shape (and, with init "network", the starting weights) to train.
         teacher: picks a command at every step.
-        rule: "widrow-hoff" (linear units) or "perceptron" (threshold units).
-        eta: learning rate, > 0.
+        settings: the rule, η, where the weights start and the learning options.
         samples: learning updates to make (fewer if the teacher finishes first).
-        seed: seeds the world's random objects, the initial weights and the teacher.
-        init: "zero", "random" (small, from the seed) or "network" (continue its weights).
+        seed: seeds the world's random objects, random initial weights and the teacher.
         record: a recording file to write as the session happens (must not exist).
         max_seconds: stop after this much simulated time even if samples remain.
         tag: a label written with every sample (e.g. "retrain").
@@ -222,10 +220,8 @@ def teach(
         world,
         robot,
         network,
-        rule,
-        eta,
+        settings,
         seed,
-        init,
         record,
         notes={"teacher": type(teacher).__name__, "samples": samples, "rounds": rounds},
     )

@@ -17,17 +17,10 @@ from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import command_table
 from huntgather.teach.recording import RecordingWriter, make_header
-from huntgather.teach.rules import make_learner
+from huntgather.teach.settings import TeachingSettings
 
 F64 = NDArray[np.float64]
-INITS = ("zero", "random", "network")
-
-
-def learner_for(network: Network, rule: str, eta: float, init: str, rng: np.random.Generator):
-    """A learner of the rule's kind, starting from zero, small random or the network's weights."""
-    if init not in INITS:
-        raise ValueError(f"unknown init {init!r}; known: {', '.join(INITS)}")
-    return make_learner(rule, network, eta=eta, init=init, random_state=rng)
+INITS = ("zero", "random", "network")  # where the weights start: see TeachingSettings.init
 
 
 def input_names(network: Network) -> list[str]:
@@ -48,17 +41,16 @@ class Learning:
         self,
         robot: Robot,
         network: Network,
-        rule: str,
-        eta: float,
-        init: str,
+        settings: TeachingSettings,
         rng: np.random.Generator,
         record: str | os.PathLike[str] | None = None,
         world_json: dict | None = None,
         seed: int | None = None,
         notes: dict | None = None,
     ) -> None:
-        self.robot, self.rule, self.eta, self.template = robot, rule, eta, network
-        self.learner = learner_for(network, rule, eta, init, rng)
+        self.robot, self.settings, self.template = robot, settings, network
+        self.rule, self.eta = settings.rule, settings.eta
+        self.learner = settings.learner(network, rng)
         self.table = command_table(robot, network.n_units)
         self.index = np.array([robot.names.index(n) for n in network.inputs])
         self.initial = self.learner.to_network(network, name=network.name)
@@ -67,8 +59,8 @@ class Learning:
         self.writer = None
         if record is not None:
             header = make_header(
-                rule=rule,
-                eta=eta,
+                rule=settings.rule,
+                eta=settings.eta,
                 inputs=input_names(network),
                 units=network.units,
                 initial_weights=self.initial.weights,
@@ -77,7 +69,11 @@ class Learning:
                 world=world_json,
                 robot=robot.config.model_dump(mode="json"),
                 seed=seed,
-                notes={**(notes or {}), "motors": network.motors.tolist()},
+                notes={
+                    **(notes or {}),
+                    "motors": network.motors.tolist(),
+                    "learning": settings.learning,
+                },
             )
             self.writer = RecordingWriter(record, header)
 

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from huntgather.sim.network import Network
 from huntgather.teach.recording import Recording
 from huntgather.teach.rules import RULES, check_eta, check_rule, make_learner
+from huntgather.teach.settings import OPTIONS
 
 F64 = NDArray[np.float64]
 
@@ -63,6 +64,9 @@ def replay(
         eta: learning rate (> 0); default: the recorded one.
         passes: how many times to go through the samples (epochs), in the same order each time;
             the session itself made one.
+
+    The recorded learning options (average, pocket, learning_rate, power_t; a recording's
+    notes["learning"]) are used too, so that the recorded rule and η give the recorded weights.
     """
     rule = recording.header["rule"] if rule is None else rule
     eta = float(recording.header["eta"]) if eta is None else eta
@@ -71,7 +75,11 @@ def replay(
     if isinstance(passes, bool) or not isinstance(passes, int) or passes < 1:
         raise ValueError(f"passes must be a whole number >= 1, got {passes!r}")
     start = template(recording, rule)
-    learner = make_learner(rule, start, eta=eta, init="network")
+    recorded = (recording.header.get("notes") or {}).get("learning") or {}
+    options = {k: v for k, v in recorded.items() if k in OPTIONS}
+    if not rule.startswith("perceptron"):
+        options.pop("pocket", None)
+    learner = make_learner(rule, start, eta=eta, init="network", **options)
     weights, bias = [start.weights.copy()], [start.bias.copy()]
     xs, zs = np.tile(recording.x, (passes, 1)), np.tile(recording.zeta, (passes, 1))
     for x, z in zip(xs, zs, strict=True):

@@ -1,0 +1,86 @@
+"""One frozen object for how a teaching session learns: the rule, η, the start and the options.
+
+`TeachingSettings.for_rule` fills the paper's settings for a rule from `rules.RULE_DEFAULTS`,
+``learner`` makes the learner through `rules.make_learner` (which judges every number, once),
+and ``learning`` is what a recording's header keeps of the options, so that `replay` re-learns
+a session with averaging or a decaying rate bit for bit.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal, Self
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from huntgather.sim.network import Network
+from huntgather.teach.checks import LEARNING_RATES, check_learner_params
+from huntgather.teach.estimators import Perceptron, WidrowHoff
+from huntgather.teach.rules import RULE_DEFAULTS, check_rule, make_learner
+
+#: Where the weights start: zero, small random (from the session's seed) or the network's.
+Init = Literal["zero", "random", "network"]
+#: The options a recording's header keeps (under notes["learning"]) besides rule and eta.
+OPTIONS = ("init_scale", "average", "pocket", "learning_rate", "power_t")
+
+
+class TeachingSettings(BaseModel):
+    """How a teaching session learns. Frozen; unknown keys are errors.
+
+    Attributes:
+        rule: "widrow-hoff", "perceptron" or "perceptron-literal".
+        eta: learning rate η (a finite number > 0).
+        init: "zero", "random" or "network" (continue the given network's weights).
+        init_scale: half-width of random initial weights.
+        average: False, True or n: average the weights from the n-th update (coef_ is then
+            the average, and so is the network the session hands on).
+        pocket: Perceptron rules only: keep the weights of the longest run of correct outputs.
+        learning_rate: "constant", "invscaling" (η / t^power_t) or "normalised" (η/(1+|x|²)).
+        power_t: the exponent of "invscaling".
+        learn_hz: how often a sample is learned from in the simulator (None: every 10 ms
+            step); a finite number > 0.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+
+    rule: str
+    eta: float = Field(strict=True)
+    init: Init = "network"
+    init_scale: float = 0.05
+    average: bool | int = False
+    pocket: bool = False
+    learning_rate: Literal[LEARNING_RATES] = "constant"  # type: ignore[valid-type]
+    power_t: float = 0.25
+    learn_hz: float | None = Field(default=None, allow_inf_nan=False, gt=0)
+
+    @model_validator(mode="after")
+    def _check(self) -> Self:
+        check_rule(self.rule)
+        params = self.learner_params()
+        check_learner_params({**params, "init": "zero" if self.init == "network" else self.init})
+        if self.pocket and not self.rule.startswith("perceptron"):
+            raise ValueError("pocket is a Perceptron option; rule 'widrow-hoff' has none")
+        return self
+
+    @classmethod
+    def for_rule(cls, rule: str, **changes: Any) -> Self:
+        """The paper's settings for rule (`RULE_DEFAULTS`: init and η), with changes over them."""
+        return cls(**{"rule": check_rule(rule), **RULE_DEFAULTS[rule], **changes})
+
+    def learner_params(self) -> dict[str, Any]:
+        """The estimator parameters these settings give (init "network" stays a name)."""
+        params = self.model_dump(exclude={"rule", "learn_hz"})
+        if not self.rule.startswith("perceptron"):
+            params.pop("pocket")
+        return params
+
+    @property
+    def learning(self) -> dict[str, Any]:
+        """What a recording keeps of the options besides rule, η and the initial weights."""
+        return {key: getattr(self, key) for key in OPTIONS} | {"init": self.init}
+
+    def learner(
+        self, network: Network, rng: np.random.Generator | None = None
+    ) -> WidrowHoff | Perceptron:
+        """The learner for network: weights created, from rng when init is "random"."""
+        return make_learner(self.rule, network, random_state=rng, **self.learner_params())
