@@ -100,8 +100,10 @@ class _OnlineLearner(BaseEstimator):
             raise ValueError(
                 f"{type(self).__name__} requires y to be passed, but the target y is None"
             )
-        check_learner_params(self.get_params())
+        check_learner_params(vars(self))  # the parameters, as set (and fitted state)
         first = not hasattr(self, "coef_")
+        if not first and self._plain(X, Y):  # a taught sample: numpy's checks suffice
+            return X, Y.astype(float)
         if min_samples == 0 and len(X) == 0:  # no samples: only create the weights
             x, z = np.asarray(X, dtype=float), np.asarray(Y, dtype=float)
             if x.ndim != 2 or z.ndim != 2 or len(z):
@@ -135,6 +137,24 @@ class _OnlineLearner(BaseEstimator):
         if first:
             self._initialise(n_units, x.shape[1])
         return x, zeta
+
+    def _plain(self, X: Any, Y: Any) -> bool:
+        """Whether X and Y are float arrays of the fitted shapes, finite (and 0/1 if threshold),
+        as teaching hands them over sample by sample: then scikit-learn's validation, which
+        costs more than the update itself, has nothing to add."""
+        return (
+            not self._one_output
+            and not hasattr(self, "feature_names_in_")
+            and isinstance(X, np.ndarray)
+            and isinstance(Y, np.ndarray)
+            and X.dtype == np.float64
+            and Y.dtype == np.float64
+            and X.ndim == 2
+            and X.shape[1] == self.n_features_in_
+            and Y.shape == (X.shape[0], self.coef_.shape[0])
+            and bool(np.isfinite(X).all() and np.isfinite(Y).all())
+            and (not self.threshold or bool(((Y == 0.0) | (Y == 1.0)).all()))
+        )
 
     def partial_fit(self, X: ArrayLike, Y: ArrayLike, classes: ArrayLike | None = None) -> Self:
         """Apply the online rule to each (x, ζ) pair in order; weights are created on first use.
