@@ -14,6 +14,7 @@ from huntgather.teach.commands import targets_from_wheels
 from huntgather.teach.lesson import Lesson
 from huntgather.teach.recording import RecordingError, load_recording
 from huntgather.teach.replay import replay
+from huntgather.teach.settings import TeachingSettings
 
 ROBOT = hg.load_robot()
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
@@ -30,6 +31,10 @@ def world() -> hg.World:
             "start": {"x": 1.0, "y": 1.0, "heading_deg": 20},
         }
     )
+
+
+def wh(**changes) -> TeachingSettings:
+    return TeachingSettings(rule="widrow-hoff", eta=0.05, init="zero", **changes)
 
 
 def blank(units: str = "linear") -> hg.Network:
@@ -71,7 +76,7 @@ def test_wheel_targets_of_the_wrong_width_are_refused():
 
 def test_a_graded_step_drives_by_the_targets_and_records_them(tmp_path):
     path = tmp_path / "graded.jsonl"
-    lesson = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=1, record=path)
+    lesson = Lesson(world(), ROBOT, blank(), wh(), seed=1, record=path)
     start = lesson.sim.pose[0].copy()
     for _ in range(50):
         lesson.step(np.array([0.5, 0.5]))
@@ -87,7 +92,7 @@ def test_a_graded_step_drives_by_the_targets_and_records_them(tmp_path):
 
 def test_rounds_are_counted_and_recorded(tmp_path):
     path = tmp_path / "rounds.jsonl"
-    lesson = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=2, record=path)
+    lesson = Lesson(world(), ROBOT, blank(), wh(), seed=2, record=path)
     drive(lesson, 10, 0)
     lesson.new_round()
     drive(lesson, 10, 1)
@@ -101,7 +106,7 @@ def test_rounds_are_counted_and_recorded(tmp_path):
 
 def test_undo_puts_back_the_weights_from_before_the_withdrawn_samples(tmp_path):
     path = tmp_path / "undo.jsonl"
-    lesson = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=3, record=path)
+    lesson = Lesson(world(), ROBOT, blank(), wh(), seed=3, record=path)
     drive(lesson, 200, 0)
     kept = lesson.network
     drive(lesson, 100, 1)
@@ -126,7 +131,7 @@ def test_undo_puts_back_the_weights_from_before_the_withdrawn_samples(tmp_path):
 
 
 def test_undo_of_nothing_and_of_everything():
-    lesson = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=4)
+    lesson = Lesson(world(), ROBOT, blank(), wh(), seed=4)
     assert lesson.undo(5.0) == 0
     drive(lesson, 30, 0)
     assert lesson.undo(60.0) == 30 and len(lesson) == 0
@@ -138,7 +143,7 @@ def test_undo_of_nothing_and_of_everything():
 @pytest.mark.parametrize("bad, reason", [(5, "from 0 to 3"), (-1, "from 0 to 3"), ("x", "from 0")])
 def test_a_bad_undo_line_names_the_line(tmp_path, bad, reason):
     path = tmp_path / "bad.jsonl"
-    lesson = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=5, record=path)
+    lesson = Lesson(world(), ROBOT, blank(), wh(), seed=5, record=path)
     drive(lesson, 3, 0)
     lesson.close()
     with path.open("a") as f:
@@ -148,15 +153,17 @@ def test_a_bad_undo_line_names_the_line(tmp_path, bad, reason):
 
 
 def test_threshold_units_learn_graded_input_as_on_or_off(tmp_path):
-    lesson = Lesson(world(), ROBOT, blank("threshold"), "perceptron", 0.5, seed=6)
+    lesson = Lesson(
+        world(), ROBOT, blank("threshold"), TeachingSettings(rule="perceptron", eta=0.5), seed=6
+    )
     lesson.step(np.array([0.7, 0.2]))
     np.testing.assert_array_equal(lesson.log["zeta"][-1], [1.0, 0.0])
     np.testing.assert_array_equal(lesson.outputs, [1.0, 0.0])  # driven as the units would
 
 
 def test_a_reaction_delay_pairs_each_target_with_what_was_seen_before_it():
-    plain = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=7)
-    late = Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, seed=7, delay=0.2)
+    plain = Lesson(world(), ROBOT, blank(), wh(), seed=7)
+    late = Lesson(world(), ROBOT, blank(), wh(delay=0.2), seed=7)
     seen = []
     for k in range(60):
         wheels = np.array([0.6, 0.4 + 0.005 * k])
@@ -171,5 +178,5 @@ def test_a_reaction_delay_pairs_each_target_with_what_was_seen_before_it():
     late.new_round()  # what was seen before the robot moved does not count
     late.step(np.array([0.5, 0.5]))
     assert len(late) == 40
-    with pytest.raises(ValueError, match=r"delay must be from 0 to 2\.0 seconds"):
-        Lesson(world(), ROBOT, blank(), "widrow-hoff", 0.05, delay=-0.1)
+    with pytest.raises(ValueError, match="delay"):
+        Lesson(world(), ROBOT, blank(), wh(delay=-0.1))

@@ -9,13 +9,14 @@ import pytest
 
 import huntgather as hg
 from huntgather.teach.lesson import teach
+from huntgather.teach.rules import RULE_DEFAULTS
 from huntgather.teach.scripted import (
     ROUTE_INSET,
-    RULE_DEFAULTS,
     blank_network,
     default_route,
     scripted_lesson,
 )
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.tapping import LESSON_ETA, LESSON_HZ, LESSON_ROUNDS
 from huntgather.teach.teachers import RouteFollower
 
@@ -61,11 +62,11 @@ def test_the_lesson_is_teach_itself_and_session_json_says_what_it_did(tmp_path) 
         samples=60, route=route, seed=3, try_seconds=2.0,
     )  # fmt: skip
     # The same lesson by hand: the paper's defaults for the rule, the blank network, teach().
-    init, eta = RULE_DEFAULTS["perceptron"]
+    init, eta = RULE_DEFAULTS["perceptron"]["init"], RULE_DEFAULTS["perceptron"]["eta"]
     world, robot = hg.load_world(WORLD), hg.load_robot()
     alone = teach(
         world, robot, blank_network("threshold"), RouteFollower(route, loops=1_000_000),
-        "perceptron", eta, 60, seed=3, init=init,
+        TeachingSettings(rule="perceptron", eta=eta, init=init), 60, seed=3,
     )  # fmt: skip
     assert np.array_equal(lesson.session.network.weights, alone.network.weights)
     assert np.array_equal(lesson.session.network.bias, alone.network.bias)

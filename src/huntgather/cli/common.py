@@ -22,8 +22,6 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from huntgather.config.limits import check
-
 if TYPE_CHECKING:
     from huntgather.live.controls import Bindings
     from huntgather.sim.network import Network
@@ -116,7 +114,10 @@ def _choice(option: str, value: str, known: Sequence[str]) -> str:
 
 
 def _check_eta(eta: float) -> float:
-    return check("eta", eta, "--eta")
+    """The learning rate, checked where every learner's is (`teach.checks.check_eta`)."""
+    from huntgather.teach.checks import check_eta
+
+    return check_eta(eta, "--eta")
 
 
 class TeachingOptions(NamedTuple):
@@ -138,12 +139,11 @@ def teaching_options(
     bindings (loaded over the defaults)."""
     from huntgather.live.controls import default_bindings, load_bindings
     from huntgather.live.session import default_recording_path
-    from huntgather.teach.rules import RULES
-    from huntgather.teach.scripted import RULE_DEFAULTS
+    from huntgather.teach.rules import RULE_DEFAULTS, RULES
 
     rule = _choice("--rule", rule, list(RULES))
     mode = _choice("--mode", mode, DRIVE_MODES)
-    eta = _check_eta(RULE_DEFAULTS[rule][1] if eta is None else eta)
+    eta = _check_eta(RULE_DEFAULTS[rule]["eta"] if eta is None else eta)
     if no_record and record is not None:
         raise ValueError("give --record FILE or --no-record, not both")
     if not no_record:

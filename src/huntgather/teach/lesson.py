@@ -23,11 +23,10 @@ from huntgather.sim.simulator import Event, Simulator, due
 from huntgather.sim.world import World
 from huntgather.teach.commands import targets_for, targets_from_wheels
 from huntgather.teach.online import Learning
+from huntgather.teach.settings import TeachingSettings
 from huntgather.teach.teachers import Teacher
 
 F64 = NDArray[np.float64]
-#: The longest reaction delay a lesson takes, seconds.
-MAX_DELAY = 2.0
 
 
 @dataclass
@@ -92,6 +91,8 @@ class Lesson(Learning):
     """A teaching session in the simulator that advances one 10 ms step at a time.
 
     `teach` drives it with a scripted teacher; the live window drives it with a person's keys.
+    A learning step is taken at settings.learn_hz (None: the robot file's learning_rate_hz;
+    both None: every 10 ms step), by `simulator.due`.
     Each `step` moves the robot by the given command (or, with command None, by the network's
     own output: watching, not teaching) and, on learning steps, updates the weights online.
     """
@@ -101,16 +102,12 @@ class Lesson(Learning):
         world: World,
         robot: Robot,
         network: Network,
-        rule: str,
-        eta: float,
+        settings: TeachingSettings,
         seed: int = 0,
-        init: str = "zero",
         record: str | os.PathLike[str] | None = None,
         notes: dict | None = None,
-        delay: float = 0.0,
     ) -> None:
-        if not (np.isfinite(delay) and 0.0 <= delay <= MAX_DELAY):
-            raise ValueError(f"delay must be from 0 to {MAX_DELAY} seconds, got {delay}")
+        delay = settings.delay
         self.rng = np.random.default_rng(seed)
         # Gathered targets come back elsewhere, so the teacher always has something to show.
         cfg = world.populate(self.rng).config.model_copy(update={"on_gather": "replace"})
@@ -118,9 +115,7 @@ class Lesson(Learning):
         super().__init__(
             robot,
             network,
-            rule,
-            eta,
-            init,
+            settings,
             self.rng,
             record,
             world_json=self.world.config.model_dump(mode="json", by_alias=True),
@@ -133,6 +128,8 @@ class Lesson(Learning):
         self._seen: deque[NDArray[np.float64]] = deque(maxlen=self.delay_steps + 1)
         self.sim = Simulator(Scene.from_worlds([self.world]), robot, [self.rng])
         self.path = [self.sim.pose[0].copy()]
+        hz = settings.learn_hz
+        self.learn_hz = robot.config.learning_rate_hz if hz is None else hz
         self.previous = np.zeros(network.n_units)
         self.outputs = np.zeros(network.n_units)
         #: The round being taught (`new_round` counts them) and the targets of the last step
@@ -167,7 +164,7 @@ class Lesson(Learning):
                 command = "graded"
             self.taught = out
             seen = len(self._seen) == self._seen.maxlen
-            if seen and due(sim.step_index, self.robot.config.learning_rate_hz):
+            if seen and due(sim.step_index, self.learn_hz):
                 pose = sim.pose[0].copy()
                 shown = self._seen[0]  # what the teacher saw delay_steps ago
                 # The counts so far let a dataset give each sample the environment's reward.
@@ -244,36 +241,30 @@ def teach(
     robot: Robot,
     network: Network,
     teacher: Teacher,
-    rule: str,
-    eta: float,
+    settings: TeachingSettings,
     samples: int,
     seed: int = 0,
-    init: str = "zero",
     record: str | os.PathLike[str] | None = None,
     max_seconds: float | None = None,
     tag: str | None = None,
     rounds: float | None = None,
-    delay: float = 0.0,
 ) -> TeachingSession:
     """Drive the robot with a teacher for `samples` learning updates and learn online.
 
     Args:
         world: where to teach (random objects are placed from seed).
-        robot: the robot driven; its `learning_rate_hz` sets how often a sample is taken.
-        network: the shape (and, with init="network", the starting weights) to train.
+        robot: the robot driven; its `learning_rate_hz` sets how often a sample is taken,
+            unless settings.learn_hz does.
+        network: the shape (and, with init "network", the starting weights) to train.
         teacher: picks a command at every step.
-        rule: "widrow-hoff" (linear units) or "perceptron" (threshold units).
-        eta: learning rate, > 0.
+        settings: the rule, η, where the weights start and the learning options.
         samples: learning updates to make (fewer if the teacher finishes first).
-        seed: seeds the world's random objects, the initial weights and the teacher.
-        init: "zero", "random" (small, from the seed) or "network" (continue its weights).
+        seed: seeds the world's random objects, random initial weights and the teacher.
         record: a recording file to write as the session happens (must not exist).
         max_seconds: stop after this much simulated time even if samples remain.
         tag: a label written with every sample (e.g. "retrain").
         rounds: every this many simulated seconds, put the robot down somewhere else and
             scatter the targets (`Lesson.new_round`); None: one round from the start pose.
-        delay: the teacher's reaction time, seconds: each command is learned with the inputs
-            of that long before it (0: the same step's).
     """
     if samples < 0:
         raise ValueError(f"samples must be >= 0, got {samples}")
@@ -283,13 +274,10 @@ def teach(
         world,
         robot,
         network,
-        rule,
-        eta,
+        settings,
         seed,
-        init,
         record,
         notes={"teacher": type(teacher).__name__, "samples": samples, "rounds": rounds},
-        delay=delay,
     )
     teacher.reset(lesson.rng)
     limit = np.inf if max_seconds is None else max_seconds

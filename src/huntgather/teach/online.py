@@ -16,39 +16,11 @@ from numpy.typing import NDArray
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import command_table
-from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.recording import RecordingWriter, make_header
-from huntgather.teach.rules import RULES, Perceptron, WidrowHoff
+from huntgather.teach.settings import TeachingSettings
 
 F64 = NDArray[np.float64]
-INITS = ("zero", "random", "network")
-#: Recursive least squares (linear units): the rule the teaching window uses by default.
-LEAST_SQUARES = "least-squares"
-
-
-def learner_for(network: Network, rule: str, eta: float, init: str, rng: np.random.Generator):
-    """A learner of the rule's kind, starting from zero, small random or the network's weights."""
-    if rule == LEAST_SQUARES:
-        if network.units != "linear":
-            raise ValueError(f"rule {rule!r} trains linear units; the network has {network.units}")
-        start_ = network if init == "network" else init
-        rls = RecursiveLeastSquares(init=start_, random_state=rng, mask=network.mask)
-        rls.partial_fit(np.zeros((0, network.weights.shape[1])), np.zeros((0, network.n_units)))
-        return rls
-    if rule not in RULES:
-        raise ValueError(f"unknown rule {rule!r}; known rules: {', '.join(RULES)}")
-    if init not in INITS:
-        raise ValueError(f"unknown init {init!r}; known: {', '.join(INITS)}")
-    units, variant = RULES[rule]
-    if network.units != units:
-        raise ValueError(f"rule {rule!r} trains {units} units; the network has {network.units}")
-    start: str | Network = network if init == "network" else init
-    if units == "linear":
-        learner = WidrowHoff(eta=eta, init=start, random_state=rng, mask=network.mask)
-    else:
-        learner = Perceptron(eta=eta, init=start, random_state=rng, mask=network.mask, rule=variant)
-    learner.partial_fit(np.zeros((0, network.weights.shape[1])), np.zeros((0, network.n_units)))
-    return learner
+INITS = ("zero", "random", "network")  # where the weights start: see TeachingSettings.init
 
 
 def input_names(network: Network) -> list[str]:
@@ -69,19 +41,16 @@ class Learning:
         self,
         robot: Robot,
         network: Network,
-        rule: str,
-        eta: float,
-        init: str,
+        settings: TeachingSettings,
         rng: np.random.Generator,
         record: str | os.PathLike[str] | None = None,
         world_json: dict | None = None,
         seed: int | None = None,
         notes: dict | None = None,
     ) -> None:
-        if not np.isfinite(eta) or eta <= 0:
-            raise ValueError(f"eta must be a finite number > 0, got {eta}")
-        self.robot, self.rule, self.eta, self.template = robot, rule, eta, network
-        self.learner = learner_for(network, rule, eta, init, rng)
+        self.robot, self.settings, self.template = robot, settings, network
+        self.rule, self.eta = settings.rule, settings.eta
+        self.learner = settings.learner(network, rng)
         self._rng = rng
         self.table = command_table(robot, network.n_units)
         self.index = np.array([robot.names.index(n) for n in network.inputs])
@@ -91,8 +60,8 @@ class Learning:
         self.writer = None
         if record is not None:
             header = make_header(
-                rule=rule,
-                eta=eta,
+                rule=settings.rule,
+                eta=settings.eta,
                 inputs=input_names(network),
                 units=network.units,
                 initial_weights=self.initial.weights,
@@ -101,7 +70,11 @@ class Learning:
                 world=world_json,
                 robot=robot.config.model_dump(mode="json"),
                 seed=seed,
-                notes={**(notes or {}), "motors": network.motors.tolist()},
+                notes={
+                    **(notes or {}),
+                    "motors": network.motors.tolist(),
+                    "learning": settings.learning,
+                },
             )
             self.writer = RecordingWriter(record, header)
 
@@ -177,7 +150,8 @@ class Learning:
             del values[to:]
         del self.weights[to + 1 :]
         del self.bias[to + 1 :]
-        self.learner = learner_for(self.initial, self.rule, self.eta, "network", self._rng)
+        start = self.settings.model_copy(update={"init": "network"})
+        self.learner = start.learner(self.initial, self._rng)
         if to:
             self.learner.partial_fit(np.array(self.log["x"]), np.array(self.log["zeta"]))
         if self.writer is not None:

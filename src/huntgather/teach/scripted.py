@@ -24,12 +24,6 @@ if TYPE_CHECKING:
 
 #: The programmed teachers, by name.
 TEACHERS = ("demonstrator", "tapping", "route")
-#: The paper's settings for each rule (§3.2): initial weights, learning rate.
-RULE_DEFAULTS = {
-    "widrow-hoff": ("random", 0.01),
-    "perceptron": ("zero", 0.5),
-    "perceptron-literal": ("zero", 0.5),
-}
 #: The default route runs this far inside the walls (m).
 ROUTE_INSET = 0.6
 
@@ -140,10 +134,11 @@ def scripted_lesson(
     from huntgather.sim.runner import run
     from huntgather.sim.world import World, load_world
     from huntgather.teach.lesson import teach
-    from huntgather.teach.rules import RULES
+    from huntgather.teach.rules import RULE_DEFAULTS, RULES
+    from huntgather.teach.settings import TeachingSettings
     from huntgather.teach.tapping import LESSON_ETA, LESSON_HZ, LESSON_ROUNDS, taught_blank
 
-    default_init, default_eta = RULE_DEFAULTS[rule]
+    default_init, default_eta = RULE_DEFAULTS[rule]["init"], RULE_DEFAULTS[rule]["eta"]
     if teacher == "tapping":
         # The lesson the tapping demonstrator is measured with, unless told otherwise.
         default_eta = LESSON_ETA if rule == "widrow-hoff" else default_eta
@@ -172,9 +167,8 @@ def scripted_lesson(
 
     out.mkdir(parents=True, exist_ok=True)
     record.parent.mkdir(parents=True, exist_ok=True)
-    session = teach(
-        w, r, net, guide, rule, eta, samples, seed=seed, init=init, record=record, rounds=rounds
-    )
+    learning = TeachingSettings(rule=rule, eta=eta, init=init)
+    session = teach(w, r, net, guide, learning, samples, seed=seed, record=record, rounds=rounds)
     # The trained network drives itself in the same world (same random objects) from the start.
     alone = World(session.world.config.model_copy(update={"on_gather": w.config.on_gather}))
     episode = run(alone, r, session.network, try_seconds, seed)
@@ -233,7 +227,6 @@ def session_summary(
 
 __all__ = [
     "ROUTE_INSET",
-    "RULE_DEFAULTS",
     "TEACHERS",
     "ScriptedLesson",
     "blank_network",
