@@ -225,7 +225,7 @@ def test_make_learner_fills_the_paper_defaults_and_checks_once():
     assert isinstance(lit, Perceptron) and lit.rule == "literal" and lit.init == "zero"
     assert RULE_DEFAULTS["perceptron"] == {"init": "zero", "eta": 0.5}
     for bad in (0.0, float("nan"), -1.0, "0.1"):
-        with pytest.raises(ValueError, match="eta must be a finite number > 0"):
+        with pytest.raises(ValueError, match="eta: expected a finite number > 0"):
             make_learner("perceptron", eta=bad)
     with pytest.raises(ValueError, match="did you mean 'average'"):
         make_learner("widrow-hoff", averge=True)

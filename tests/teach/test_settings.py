@@ -31,7 +31,7 @@ def test_for_rule_fills_the_paper_defaults():
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
-        ({"eta": float("nan")}, "eta must be a finite number > 0, got nan"),
+        ({"eta": float("nan")}, "eta: expected a finite number > 0 and <= 1000, got nan"),
         ({"eta": "0.1"}, "valid number"),
         ({"averge": True}, "Extra inputs are not permitted"),
         ({"learn_hz": 0.0}, "greater than 0"),

@@ -47,10 +47,17 @@ RobotOption = Annotated[
     Path | None, typer.Option("--robot", help="Robot file (YAML); default: the paper's.")
 ]
 RuleOption = Annotated[
-    str, typer.Option("--rule", help="widrow-hoff (linear units) or perceptron (threshold).")
+    str,
+    typer.Option(
+        "--rule",
+        help="widrow-hoff or least-squares (linear units), perceptron (threshold units).",
+    ),
 ]
 EtaOption = Annotated[
-    float | None, typer.Option("--eta", help="Learning rate; default: the paper's (0.01 / 0.5).")
+    float | None,
+    typer.Option(
+        "--eta", help="Learning rate; default: the paper's (0.01 / 0.5); least squares has none."
+    ),
 ]
 BindingsOption = Annotated[
     Path | None,

@@ -22,6 +22,7 @@ from huntgather.cli.common import (
     compile_notice,
     teaching_options,
 )
+from huntgather.teach.defaults import WINDOW_LESSON
 
 DRIVE_WORLD = {
     "name": "drive-room",
@@ -51,7 +52,7 @@ def drive_command(
             help="Preset or controller file to continue teaching; default: a zero network.",
         ),
     ] = None,
-    rule: RuleOption = "widrow-hoff",
+    rule: RuleOption = WINDOW_LESSON["rule"],
     eta: EtaOption = None,
     record: RecordOption = None,
     no_record: NoRecordOption = False,
@@ -83,6 +84,28 @@ def drive_command(
         Path | None,
         typer.Option("--video", help="Record the window to FILE.gif or FILE.mp4 (15 frames/s)."),
     ] = None,
+    delay: Annotated[
+        float,
+        typer.Option(
+            "--delay",
+            help="Your reaction time, s: each target is learned with what you saw this long "
+            "before it.",
+        ),
+    ] = WINDOW_LESSON["delay"],
+    rounds: Annotated[
+        float,
+        typer.Option("--rounds", help="A new round (robot put down elsewhere) every N seconds."),
+    ] = WINDOW_LESSON["rounds"],
+    no_rounds: Annotated[
+        bool, typer.Option("--no-rounds", help="No rounds but the ones you ask for (N key).")
+    ] = False,
+    score: Annotated[
+        bool,
+        typer.Option(
+            "--score/--no-score",
+            help="Score the weights every few seconds on unseen worlds, beside paper-fig2.",
+        ),
+    ] = True,
     force: Annotated[
         bool, typer.Option("--force", help="Replace an existing --video file.")
     ] = False,
@@ -124,7 +147,11 @@ def drive_command(
     try:
         if record is not None:
             record.parent.mkdir(parents=True, exist_ok=True)
-        session = LiveSession(w, r, net, rule, eta, init="network", record=record, mode=mode)
+        init = "network" if controller is not None else WINDOW_LESSON["init"]
+        session = LiveSession(
+            w, r, net, rule, eta, init=init, record=record, mode=mode, delay=delay,
+            rounds=None if no_rounds else rounds, score=score,
+        )  # fmt: skip
     except BaseException:
         pygame_quit()
         raise
@@ -136,6 +163,9 @@ def drive_command(
         f"{session.samples} samples, gathered {session.gathered}, "
         f"collisions {session.collisions}"
     )
+    saved = _save_on_quit(session)
+    for line in saved:
+        console.print(line)
     if session.recording is not None:
         console.print(f"recording: {session.recording}")
     if writer is not None:
@@ -144,3 +174,31 @@ def drive_command(
             if stats["video_frames"]
             else "video: no frames, nothing written"
         )
+
+
+def _save_on_quit(session) -> list[str]:
+    """Save the taught controller (and the best the live score kept) beside the recording,
+    under names no other file has; returns what to print."""
+    from datetime import UTC, datetime
+
+    where = Path(session.recording).parent if session.recording else Path.cwd()
+    stamp = datetime.now(UTC).strftime("%Y%m%dT%H%M%SZ")
+    lines = []
+    if session.samples:
+        final = _free(where / f"controller-{stamp}.yaml")
+        lines.append(f"controller: {session.save_controller(final)}")
+        best = session.save_best(_free(where / f"controller-{stamp}-best.yaml"))
+        if best is not None:
+            lines.append(f"best scored: {best}")
+        if session.recording is not None:
+            lines.append(f"re-learn it: huntgather replay {session.recording} --passes 5")
+    return lines
+
+
+def _free(path: Path) -> Path:
+    """path, or path with -2, -3, ... when it exists: nothing is overwritten."""
+    n, out = 2, path
+    while out.exists():
+        out = path.with_name(f"{path.stem}-{n}{path.suffix}")
+        n += 1
+    return out

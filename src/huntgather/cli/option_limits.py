@@ -36,6 +36,7 @@ OPTION_LIMITS: dict[str, str] = {
     "--max-seconds": "seconds",
     "--try-seconds": "seconds",
     "--rounds": "seconds",
+    "--delay": "delay",
     "--seed": "seed",
     "--density": "random_objects",
     "--targets": "random_objects",

@@ -24,8 +24,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from joblib import Parallel, delayed
 
-from huntgather.evaluate.evaluation import random_world
+from huntgather.evaluate.evaluation import FLOOR, random_world
 from huntgather.evaluate.intervals import confidence_interval
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates
@@ -66,6 +67,8 @@ class Settings:
     score_arenas: int = 16
     #: Lessons at the paper's settings, per device.
     paper_lessons: int = 3
+    #: Processes the lessons are spread over (each lesson is a function of its seed alone).
+    jobs: int = 2
 
 
 class SchemeState:
@@ -149,7 +152,8 @@ def drive_lesson(
     while elapsed < seconds - 1e-9:
         seat.look()
         command = drive.update(seat.keys, dt, seat.axes)
-        elapsed += session.advance(dt, command, False) * session.sim.dt
+        # the window cuts its last frame to the time left, as here
+        elapsed += session.advance(min(dt, seconds - elapsed), command, False) * session.sim.dt
         if on_frame is not None:
             on_frame(session)
 
@@ -172,7 +176,17 @@ def _lesson(kind: str, seed: int, s: Settings, lesson: dict[str, Any] | None) ->
     drive_lesson(session, kind, seed, s.seconds, scored)
     session.close()
     best = score.best_network or session.network
-    return {"final": session.network, "best": best, "samples": session.samples}
+    minutes = session.time / 60.0
+    return {
+        "final": session.network,
+        "best": best,
+        "samples": session.samples,
+        # how the person drove while teaching, for the table
+        "person": {
+            "gathered": session.gathered / minutes,
+            "collisions": session.collisions / minutes,
+        },
+    }
 
 
 def _judge(r: np.ndarray, ref: np.ndarray) -> dict[str, Any]:
@@ -196,14 +210,26 @@ def run(
         for f, r in ref.items()
     }
     plans = [("window", None, s.lessons), ("paper", PAPER_LESSON, s.paper_lessons)]
+    tasks = [
+        (label, lesson, kind, seed)
+        for label, lesson, count in plans
+        for kind in s.people
+        for seed in range(1, count + 1)
+    ]
+    say(f"teaching: {len(tasks)} lessons of {s.seconds:g} s, {s.jobs} at a time")
+    lessons = Parallel(n_jobs=s.jobs)(
+        delayed(_lesson)(kind, seed, s, lesson) for _label, lesson, kind, seed in tasks
+    )
+    taught_by = {(t[0], t[2], t[3]): out for t, out in zip(tasks, lessons, strict=True)}
     rows = []
-    for label, lesson, count in plans:
+    for label, _lesson_settings, count in plans:
         for kind in s.people:
             per = []
             for seed in range(1, count + 1):
-                say(f"teaching: {label} settings, {kind}, lesson {seed} of {count}")
-                taught = _lesson(kind, seed, s, lesson)
-                entry: dict[str, Any] = {"seed": seed, "samples": taught["samples"]}
+                taught = taught_by[(label, kind, seed)]
+                entry: dict[str, Any] = {
+                    "seed": seed, "samples": taught["samples"], "person": taught["person"],
+                }  # fmt: skip
                 for which in ("final", "best"):
                     net = taught[which]
                     entry[which] = {
@@ -227,8 +253,11 @@ def _row(label, kind, per, families, ref) -> list[str]:
         g = [e["final"][f]["gathered"] for e in per]
         c = [e["final"][f]["collisions"] for e in per]
         lo, hi = confidence_interval(g) if len(g) > 1 else (g[0], g[0])
+        lo = max(lo, FLOOR)
         good = sum(e["final"][f]["good"] for e in per)
         cells.append(f"{np.mean(g):.2f} [{lo:.2f}, {hi:.2f}] / {np.mean(c):.2f} · {good}")
+    person = np.mean([[e["person"]["gathered"], e["person"]["collisions"]] for e in per], axis=0)
+    cells.append(f"{person[0]:.2f} / {person[1]:.2f}")
     cells.append(str(sum(e["final"]["good_everywhere"] for e in per)))
     cells.append(str(sum(e["best"]["good_everywhere"] for e in per)))
     return cells
@@ -245,7 +274,7 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
         "lessons",
         *(f"{f}: gathered / collisions · good" for f in s.families),
     ]
-    headers += ["good everywhere (final)", "(best kept)"]
+    headers += ["the person while teaching", "good everywhere (final)", "(best kept)"]
     return "\n".join(
         [
             f"Lessons of {s.seconds:g} simulated seconds, rounds as the window's defaults; each "

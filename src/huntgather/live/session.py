@@ -35,6 +35,7 @@ from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import DT, Robot
 from huntgather.sim.world import World
 from huntgather.teach.commands import targets_for, targets_from_wheels
+from huntgather.teach.defaults import WINDOW_LESSON
 from huntgather.teach.lesson import Lesson
 from huntgather.teach.online import Learning
 from huntgather.teach.settings import TeachingSettings
@@ -44,6 +45,7 @@ __all__ = [
     "MAX_CATCH_UP",
     "MODES",
     "SPEEDS",
+    "WINDOW_LESSON",
     "LiveSession",
     "default_recording_path",
 ]
@@ -56,17 +58,6 @@ ERROR_WINDOW = 600
 #: Most simulated seconds one call of `advance` runs, so a stalled window does not run away.
 MAX_CATCH_UP = 0.25
 TAKEOVER_TAG = "takeover"
-#: How the window teaches unless told otherwise: recursive least squares from zero weights (the
-#: weights that fit everything shown; eta is not used by it), each target learned with what the
-#: person saw a quarter of a second before (a person's reaction time), and a new round every 30
-#: simulated seconds. The teaching study measures these with scripted people.
-WINDOW_LESSON: dict = {
-    "rule": "least-squares",
-    "eta": 1.0,
-    "init": "zero",
-    "delay": 0.25,
-    "rounds": 30.0,
-}
 
 
 def default_recording_path(directory: str | os.PathLike[str] = ".") -> Path:

@@ -22,16 +22,16 @@ def _number(value: Any) -> bool:
 
 
 def check_eta(eta: Any, name: str = "eta") -> float:
-    """η itself, if it is a finite number > 0; else the one ValueError every caller reports.
+    """η itself, if it is a finite number in the limits' range (`config.limits`, "eta"); else
+    the one ValueError every caller reports.
 
     Args:
         eta: the learning rate to check.
         name: what the caller calls it in the message (the command line: "--eta").
     """
-    if not (_number(eta) and math.isfinite(eta) and eta > 0):
-        shown = f"{eta:g}" if _number(eta) else repr(eta)
-        raise ValueError(f"{name} must be a finite number > 0, got {shown}")
-    return float(eta)
+    from huntgather.config.limits import check
+
+    return float(check("eta", eta, name))
 
 
 def check_learner_params(params: dict[str, Any]) -> None:

@@ -13,13 +13,14 @@ from typing import Any, Literal, Self
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from huntgather.config.limits import LIMITS
 from huntgather.sim.network import Network
 from huntgather.teach.checks import LEARNING_RATES, check_learner_params
 from huntgather.teach.estimators import Perceptron, WidrowHoff
 from huntgather.teach.rules import RULE_DEFAULTS, check_rule, make_learner
 
-#: The longest reaction delay a lesson takes, seconds.
-MAX_DELAY = 2.0
+#: The longest reaction delay a lesson takes, seconds (the limits table's).
+MAX_DELAY = LIMITS["delay"].high
 #: Where the weights start: zero, small random (from the session's seed) or the network's.
 Init = Literal["zero", "random", "network"]
 #: The options a recording's header keeps (under notes["learning"]) besides rule and eta.

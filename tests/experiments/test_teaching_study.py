@@ -1,0 +1,128 @@
+"""The teaching study: its lessons run headless exactly as through the real window loop."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from huntgather.experiments import teaching
+from huntgather.experiments.families import FAMILIES, rates, world_of
+from huntgather.experiments.people import FPS
+from huntgather.live.controls import default_bindings
+from huntgather.live.graded import DriveInput
+from huntgather.live.window import run_window
+from huntgather.sim.presets import load_controller
+from huntgather.sim.robot import load_robot
+
+
+class FrameClock:
+    """A clock whose every tick is one frame of the window's fixed step."""
+
+    def tick(self, fps: int) -> float:
+        return 1000.0 / FPS
+
+
+class Stick:
+    """A gamepad whose axes are what the scripted person holds this frame."""
+
+    def __init__(self, seat: teaching.Seat) -> None:
+        self.seat = seat
+        js = default_bindings().joystick
+        self.axis = {js.turn_axis: 0, js.forward_axis: 1}
+
+    def get_name(self) -> str:
+        return "scripted thumb"
+
+    def get_numaxes(self) -> int:
+        return 2
+
+    def get_axis(self, i: int) -> float:
+        axes = self.seat.axes or (0.0, 0.0)
+        return axes[self.axis[i]]
+
+    def get_numbuttons(self) -> int:
+        return 0
+
+    def get_button(self, i: int) -> bool:
+        return False
+
+
+def _samples(path) -> list[str]:
+    lines = path.read_text().splitlines()
+    header = json.loads(lines[0])
+    header.pop("created")
+    return [json.dumps(header), *lines[1:]]
+
+
+@pytest.mark.parametrize("kind", ["graded-keys", "gamepad", "plain-keys"])
+def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind):
+    seconds, seed = 3.0, 4
+    headless = teaching.new_session(seed, record=tmp_path / "headless.jsonl")
+    teaching.drive_lesson(headless, kind, seed, seconds)
+    headless.close()
+
+    windowed = teaching.new_session(seed, record=tmp_path / "window.jsonl")
+    keys = "plain" if kind == "plain-keys" else "graded"
+    seat = teaching.Seat(kind, seed, windowed, DriveInput(default_bindings(), keys))
+    if kind == "graded-keys":  # the person reads the window's own graded keys
+        seat.person.scheme = None
+
+    def pressed() -> set[str]:
+        seat.look()
+        return set(seat.keys)
+
+    stick = Stick(seat) if kind == "gamepad" else None
+    renderer_keys = {"keys": keys}
+
+    def on_frame(n, session, surface):
+        return None
+
+    # The window builds its own DriveInput; the person must read that one's state.
+    from huntgather.live import window as window_module
+
+    made = []
+    real = window_module.DriveInput
+
+    def spy(*args, **kw):
+        made.append(real(*args, **kw))
+        if kind == "graded-keys":
+            seat.person.scheme = teaching.SchemeState(made[-1])
+        return made[-1]
+
+    window_module.DriveInput = spy
+    try:
+        run_window(
+            windowed, default_bindings(), max_seconds=seconds, clock=FrameClock(),
+            pressed=pressed, joystick=stick, on_frame=on_frame, **renderer_keys,
+        )  # fmt: skip
+    finally:
+        window_module.DriveInput = real
+    assert len(made) == 1
+    a, b = _samples(tmp_path / "headless.jsonl"), _samples(tmp_path / "window.jsonl")
+    assert len(a) > 100 and a == b
+
+
+def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
+    s = teaching.Settings(
+        people=("graded-keys",), lessons=1, seconds=4.0, worlds=3, paper_lessons=1,
+        score_every=2.0, score_arenas=2, jobs=1,
+    )  # fmt: skip
+    section = teaching.run(tmp_path, None, s)
+    m = section.metrics
+    for key in ("window/graded-keys", "paper/graded-keys"):
+        (entry,) = m[key]
+        assert entry["samples"] > 0
+        for which in ("final", "best"):
+            assert set(FAMILIES) <= set(entry[which]) and len(entry[which]["weights"]) == 2
+    assert "| window | graded-keys | 1 |" in section.body
+
+
+def test_every_family_is_laid_out_and_paper_fig2_hunts_there():
+    robot, net = load_robot(), load_controller("paper-fig2")
+    for family in FAMILIES:
+        r = rates(net, robot, family, range(100_000, 100_004), seconds=20.0)
+        assert r.shape == (4, 2) and np.isfinite(r).all()
+    with pytest.raises(ValueError, match="unknown family"):
+        world_of("moon", 1)
