@@ -161,14 +161,15 @@ def test_the_score_runs_in_the_background_while_the_robot_drives():
     live = LiveScore(ROBOT, hg.load_controller("paper-fig2"), every=0.0, rates=rates)
     s = session(score=live)
     s.advance(0.05, "forward")
-    assert live.busy and s.score == {"reference": "paper-fig2", "busy": True}
+    assert live.busy and s.score == {"reference": "paper-fig2", "busy": True, "samples": 32}
     s.advance(0.05, "forward")  # the session goes on while the score is busy
     assert s.samples == 10
     gate.set()
     live.wait()
     score = s.score
-    assert score is not None and score["current"]["gathered"] == 0.4
-    assert score["current"]["samples"] == 5
+    assert score is not None and score["gathered"] == 0.4 and score["collisions"] == 0.2
+    assert score["taught_on"] == 5 and score["best"]["gathered"] == 0.4
+    assert score["ref_gathered"] == 0.4  # the fake scores the reference the same
 
 
 def test_save_best_writes_the_best_weights(tmp_path):

@@ -459,15 +459,14 @@ def test_the_robots_eye_view_fogs_everything_outside_the_sensors_sectors():
     px, py = renderer.world_to_px(*ahead)
     np.testing.assert_array_equal(views["robot"][py, px], views["map"][py, px])
     bx, by = renderer.world_to_px(*behind)
-    dark = views["map"][by, bx] * FOG_SHADE / 255
-    np.testing.assert_allclose(views["robot"][by, bx], dark, atol=2)
+    np.testing.assert_array_equal(views["robot"][by, bx], [FOG_SHADE] * 3)  # flat: nothing shows
     # the panel is never fogged, and the robot itself is drawn over the fog
     np.testing.assert_array_equal(views["robot"][:, 700:], views["map"][:, 700:])
     cx, cy = renderer.world_to_px(*(float(v) for v in robot.body_centre(pose)))
     assert tuple(views["robot"][cy, cx]) == ROBOT_COLOUR
     # fogged pixels: most of the arena
     arena = slice(20, 680), slice(20, 620)
-    fogged = np.all(views["robot"][arena] < views["map"][arena], axis=-1)
+    fogged = np.all(views["robot"][arena] == FOG_SHADE, axis=-1)
     assert 0.6 < fogged.mean() < 0.98
     session.close()
 

@@ -98,6 +98,7 @@ class Renderer(PanelDrawing):
         self.view = view
         self.drive = None
         self._fog: pygame.Surface | None = None
+        self._fog_grey: pygame.Surface | None = None
         self._text_cache: dict[tuple, pygame.Surface] = {}
         if world is None:
             self._layout_robot()
@@ -245,19 +246,26 @@ class Renderer(PanelDrawing):
         return out
 
     def _draw_fog(self, pose: NDArray[np.float64]) -> None:
-        """The robot's-eye view: darken the arena but for the sensors' sectors.
+        """The robot's-eye view: hide the arena but for the sensors' sectors.
 
-        One opaque surface a frame, grey (FOG_SHADE) with the sectors in white, multiplied
-        onto the frame: the fastest of pygame's ways (per-pixel alpha takes twice as long).
+        Outside the sectors the frame becomes one flat grey (FOG_SHADE), so that nothing the
+        sensors cannot see shows through: a mask (black, the sectors white) multiplied onto the
+        frame, then the grey (the sectors black) taken where it is brighter. Two opaque blits a
+        frame, the fastest of pygame's ways (per-pixel alpha takes twice as long).
         """
         size = (min(ARENA_WIDTH, self.size[0]), self.size[1])
         if self._fog is None or self._fog.get_size() != size:
             self._fog = pygame.Surface(size)
-        fog = self._fog
-        fog.fill((FOG_SHADE,) * 3)
-        for pts in self._sectors(pose):
-            pygame.draw.polygon(fog, (255, 255, 255), [tuple(p) for p in pts])
-        self.surface.blit(fog, (0, 0), special_flags=pygame.BLEND_MULT)
+            self._fog_grey = pygame.Surface(size)
+        sectors = [[tuple(p) for p in pts] for pts in self._sectors(pose)]
+        mask, grey = self._fog, self._fog_grey
+        mask.fill((0, 0, 0))
+        grey.fill((FOG_SHADE,) * 3)
+        for pts in sectors:
+            pygame.draw.polygon(mask, (255, 255, 255), pts)
+            pygame.draw.polygon(grey, (0, 0, 0), pts)
+        self.surface.blit(mask, (0, 0), special_flags=pygame.BLEND_MULT)
+        self.surface.blit(grey, (0, 0), special_flags=pygame.BLEND_MAX)
 
     def view_now(self, session) -> str:
         """The view drawn for the session now: "auto" is DEFAULT_VIEW while teaching."""

@@ -287,21 +287,31 @@ class LiveSession(ModeSwitch):
 
     @property
     def score(self) -> dict | None:
-        """The live score for the window: the current weights' and the reference's gathered
-        and collisions per minute on the same unseen arenas, and the best kept; None before
-        the first evaluation."""
+        """The live score as the window's panel reads it: the current weights' gathered and
+        collisions per minute, the reference's (ref_*) on the same unseen arenas, the best
+        kept, the arenas scored on (samples) and how long ago (age); None without a score."""
         live = self.live_score
         if live is None:
             return None
-        out: dict = {"reference": reference_for(self.robot.config.name), "busy": live.busy}
+        out: dict = {
+            "reference": reference_for(self.robot.config.name),
+            "busy": live.busy,
+            "samples": live.arenas,  # the panel shows it as the worlds scored on
+        }
         if live.error:
             out["error"] = live.error
-        for key in ("current", "reference", "best"):
-            s = getattr(live, key)
-            if s is not None:
-                out[key if key != "reference" else "ref"] = {
-                    "gathered": s.gathered, "collisions": s.collisions, "samples": s.samples,
-                }  # fmt: skip
+        if live.current is not None:
+            out["gathered"], out["collisions"] = live.current.gathered, live.current.collisions
+            out["taught_on"] = live.current.samples
+            out["age"] = max(0.0, live.clock() - live.current.at)
+        if live.reference is not None:
+            out["ref_gathered"] = live.reference.gathered
+            out["ref_collisions"] = live.reference.collisions
+        if live.best is not None:
+            best = live.best
+            out["best"] = {
+                "gathered": best.gathered, "collisions": best.collisions, "taught_on": best.samples,
+            }  # fmt: skip
         return out
 
     @property
