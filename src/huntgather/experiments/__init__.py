@@ -10,6 +10,7 @@ from types import ModuleType
 
 from huntgather.experiments import (
     corgi,
+    correcting,
     experience,
     fig1,
     fig2,
@@ -33,6 +34,7 @@ EXPERIMENTS: dict[str, ModuleType] = {
         fig4,
         fig5,
         fig6,
+        correcting,
         study,
         teaching,
         corgi,
