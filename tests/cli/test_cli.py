@@ -167,3 +167,12 @@ def test_compile_notice_tells_only_when_the_engine_must_compile(monkeypatch, cap
         monkeypatch.setattr(kernels, "compiled_on_disk", lambda fused, stepwise, c=cached: c)
         assert compile_notice(force=True) is False
     assert capsys.readouterr() == ("", "")
+
+
+def test_reproduce_help_names_every_experiment():
+    from huntgather.cli.episodes import EXPERIMENT_NAMES
+    from huntgather.experiments import EXPERIMENTS, GROUPS
+
+    named = EXPERIMENT_NAMES.replace("fig1 ... fig6", "fig1, fig2, fig3, fig4, fig5, fig6")
+    for key in [*EXPERIMENTS, *GROUPS, "all"]:
+        assert key in named, key

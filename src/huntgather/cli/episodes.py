@@ -21,6 +21,13 @@ from huntgather.cli.common import (
 from huntgather.cli.option_limits import episode_bytes
 from huntgather.config.limits import check_memory
 
+#: What `reproduce` can run, for its --help (the experiments package is not imported for help;
+#: a test checks this against `huntgather.experiments.EXPERIMENTS` and `GROUPS`).
+EXPERIMENT_NAMES = (
+    "fig1 ... fig6, correcting, study, teaching, corgi, scale, experience, separable, "
+    "claims (experience and separable), or all"
+)
+
 
 @app.command("run")
 def run_command(
@@ -77,7 +84,7 @@ def presets_command() -> None:
 @app.command("reproduce")
 def reproduce_command(
     names: Annotated[
-        list[str] | None, typer.Argument(help="Experiments: fig1 ... fig6, study, or all.")
+        list[str] | None, typer.Argument(help=f"Experiments: {EXPERIMENT_NAMES}.")
     ] = None,
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out"),
     jobs: Annotated[
