@@ -122,6 +122,14 @@ def test_unit_actions_drive_the_motors_through_the_motor_matrix():
     np.testing.assert_array_equal(env.motors_for(np.array([0, 0, 1, 0])), [0.0, 1.0])
 
 
+@pytest.mark.parametrize("action", [[0.7, 0, 0, 0], [2, 0, 0, 0], [-1, 0, 0, 0], [0, 0, 0.5, 1]])
+def test_unit_actions_other_than_0_and_1_are_refused_not_rounded(action):
+    env = gym.make("huntgather/HuntGatherCorgi-v0").unwrapped
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="must hold only 0 and 1"):
+        env.step(np.array(action, dtype=float))
+
+
 def test_the_vector_environment_steps_every_world_as_its_single_environment_would():
     vec = gym.make_vec(
         "huntgather/HuntGather-v0", num_envs=3, vectorization_mode="vector_entry_point"

@@ -50,6 +50,7 @@ ACTION_TYPES = ("motors", "units")
 COLLISION_PENALTY = 1.0
 BAD_ACTION_SHAPE = "action must have shape {expected}, got {got}"
 BAD_ACTION_VALUE = "action must be finite numbers, got {action!r}"
+BAD_UNIT_ACTION = "a unit action (MultiBinary) must hold only 0 and 1, got {action!r}"
 BAD_ACTION_TYPE = "action_type must be one of {known}, got {got!r}"
 NOT_RESET = "call reset() before step()"
 NO_RENDER_MODE = "render() needs a render_mode: 'human' or 'rgb_array'"
@@ -232,7 +233,8 @@ def motor_commands(
     """Motor commands for one action or a batch, or a clear error for a bad one.
 
     Args:
-        action: motor values in [-1, 1] (clipped), or unit outputs (on above 0.5).
+        action: motor values in [-1, 1] (clipped), or unit outputs: each 0 or 1, as the
+            MultiBinary space holds (anything else is refused, not rounded).
         shape: the shape the action space expects.
         motor_matrix: motors x units for unit actions; None when the action is motors already.
     """
@@ -243,7 +245,9 @@ def motor_commands(
         raise ValueError(BAD_ACTION_VALUE.format(action=action))
     if motor_matrix is None:
         return np.clip(a, -1.0, 1.0)
-    return (a > 0.5).astype(float) @ motor_matrix.T
+    if not np.all((a == 0.0) | (a == 1.0)):
+        raise ValueError(BAD_UNIT_ACTION.format(action=action))
+    return a @ motor_matrix.T
 
 
 def target_distance(sim: Simulator) -> NDArray[np.float64]:
