@@ -38,7 +38,12 @@ def run_command(
     ] = "paper-fig2",
     seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds.")] = 60.0,
     seed: Annotated[int, typer.Option("--seed", help="Seed for random objects and noise.")] = 0,
-    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/run"),
+    out: Annotated[
+        Path,
+        typer.Option(
+            "--out", help="Output directory; its episode.json and episode.png are replaced."
+        ),
+    ] = Path("out/run"),
 ) -> None:
     """Run one episode; write DIR/episode.json and DIR/episode.png and print its metrics."""
     from huntgather.plots.trajectory import plot_episode, save
