@@ -167,3 +167,58 @@ def test_compile_notice_tells_only_when_the_engine_must_compile(monkeypatch, cap
         monkeypatch.setattr(kernels, "compiled_on_disk", lambda fused, stepwise, c=cached: c)
         assert compile_notice(force=True) is False
     assert capsys.readouterr() == ("", "")
+
+
+#: Loaded on first use only: `huntgather --version` must load none of them.
+HEAVY = ("numpy", "numba", "scipy", "matplotlib", "sklearn", "pygame")
+
+
+def test_version_prints_the_package_version_and_loads_nothing_heavy() -> None:
+    """A fresh interpreter: the version line, exit 0, and no heavy library in sys.modules."""
+    from huntgather.version import __version__
+
+    code = (
+        "import contextlib, json, sys\n"
+        "from huntgather.cli import main\n"
+        "try:\n"
+        "    main(['--version'])\n"
+        "except SystemExit as stop:\n"
+        "    code = stop.code or 0\n"
+        "print(json.dumps([code, sorted(sys.modules)]))\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60
+    )
+    first, last = proc.stdout.strip().splitlines()[0], proc.stdout.strip().splitlines()[-1]
+    status, modules = json.loads(last)
+    assert first == f"huntgather {__version__}"
+    assert status == 0
+    assert {m for m in modules if m.split(".")[0] in HEAVY} == set()
+
+
+def _help_texts() -> dict[str, list[str]]:
+    """Every command's help and its options' help, by command name ("" for the app)."""
+    import typer
+
+    group = typer.main.get_command(app)
+    texts = {"": [group.help or ""]}
+    for name, command in group.commands.items():
+        texts[name] = [command.help or ""] + [getattr(p, "help", "") or "" for p in command.params]
+    return texts
+
+
+@pytest.mark.parametrize("command", sorted(_help_texts()))
+def test_help_keeps_every_bracketed_word(command: str) -> None:
+    """Rich markup would eat "[data]" in "(needs huntgather[data])": every "[...]" written in a
+    help text appears in the rendered --help."""
+    import re
+
+    argv = ([command] if command else []) + ["--help"]
+    result = CliRunner().invoke(app, argv, terminal_width=400)
+    assert result.exit_code == 0
+    shown = " ".join(result.output.split())
+    written = [m for text in _help_texts()[command] for m in re.findall(r"\[[^\]]*\]", text)]
+    missing = [m for m in written if m.replace("\\[", "[") not in shown]
+    assert missing == []
+    if command == "export":
+        assert "(needs huntgather[data])" in shown

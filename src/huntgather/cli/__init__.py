@@ -8,6 +8,7 @@ imports the library it calls inside each command, so that ``huntgather --help`` 
 from __future__ import annotations
 
 import sys
+from typing import Annotated
 
 import typer
 
@@ -33,6 +34,28 @@ ORDER = (
     "sweep", "bench", "compile",
 )  # fmt: skip
 app.registered_commands.sort(key=lambda c: ORDER.index(c.name) if c.name in ORDER else len(ORDER))
+
+
+def _print_version(value: bool) -> None:
+    """Print the package's version and stop (read from its metadata: nothing heavy loads)."""
+    if value:
+        from huntgather.version import __version__
+
+        typer.echo(f"huntgather {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_print_version, is_eager=True, help="Print the version and exit."
+        ),
+    ] = False,
+) -> None:
+    """The options before any command (the app's help text stays the one given to Typer)."""
+
 
 __all__ = [
     "EXIT_USER_ERROR",

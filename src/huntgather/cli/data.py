@@ -27,7 +27,7 @@ def export_command(
         bool, typer.Option("--force", help="Replace a dataset of that id if there is one.")
     ] = False,
 ) -> None:
-    """Write teaching recordings as one Minari dataset, an episode a round (huntgather[data])."""
+    r"""Write recordings as one Minari dataset, an episode a round (needs huntgather\[data])."""
     try:
         from huntgather.teach.datasets import export_minari
     except ImportError as exc:
