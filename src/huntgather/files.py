@@ -17,6 +17,7 @@ from typing import Any
 KINDS = ("worlds", "robots", "controllers")
 _HERE = Path(__file__).resolve().parent
 UNKNOWN_FILE = "no shipped {kind} file {name!r}{hint}; shipped: {known}"
+BUNDLED_HINT = "; a bundled {kind} of that name exists: use --{kind} {stem}"
 
 
 def shipped_dir(kind: str) -> Path:
@@ -80,3 +81,23 @@ def by_name(kind: str, source: str | os.PathLike[str] | Mapping[str, Any]):
         hint = f"{NO_SUCH_FILE} (did you mean the shipped {kind[:-1]} {close[0]!r}?)"
         raise ConfigError(os.fspath(source), "", hint)
     return source
+
+
+def bundled_hint(source: str | os.PathLike[str]) -> str:
+    """The hint for a missing path whose stem names a shipped file, else "".
+
+    `--world worlds/paper-arena.yaml` run outside the checkout finds no file, while
+    `--world paper-arena` would: this says so, to end the "no such file" line. A folder named
+    after a kind ("robots/paper.yaml") looks in that kind only; otherwise in each kind in turn.
+    """
+    path = Path(source)
+    if path.suffix not in ("", ".yaml"):
+        return ""
+    kinds = [path.parent.name] if path.parent.name in KINDS else KINDS
+    for kind in kinds:
+        try:
+            if (shipped_dir(kind) / f"{path.stem}.yaml").is_file():
+                return BUNDLED_HINT.format(kind=kind[:-1], stem=path.stem)
+        except FileNotFoundError:
+            continue
+    return ""

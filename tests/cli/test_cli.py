@@ -222,3 +222,42 @@ def test_help_keeps_every_bracketed_word(command: str) -> None:
     assert missing == []
     if command == "export":
         assert "(needs huntgather[data])" in shown
+
+
+@pytest.mark.parametrize(
+    ("option", "path", "name"),
+    [
+        ("--world", "worlds/paper-arena.yaml", "paper-arena"),
+        ("--robot", "robots/corgi.yaml", "corgi"),
+        ("--controller", "controllers/aggression.yaml", "aggression"),
+    ],
+)
+def test_a_missing_path_naming_a_bundled_file_says_how_to_name_it(
+    option, path, name, tmp_path, monkeypatch, cli
+) -> None:
+    """Run outside the checkout, a checkout-relative path is missing; the one line says that a
+    bundled file of that name exists and the option that names it."""
+    from huntgather.files import shipped
+
+    monkeypatch.chdir(tmp_path)
+    argv = ["run", "--world", "paper-arena", "--out", str(tmp_path / "o"), option, path]
+    code, _, err = cli(argv)
+    kind = option.removeprefix("--")
+    assert code == 2
+    assert err.strip().splitlines() == [
+        f"error: {path}: no such file; a bundled {kind} of that name exists: use {option} {name}"
+    ]
+    assert shipped(f"{kind}s", name).is_file()
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_missing_path_naming_nothing_bundled_gets_no_hint(tmp_path, monkeypatch) -> None:
+    """A folder named after a kind looks in that kind only: "paper" is a robot, not a world."""
+    from huntgather.config import ConfigError
+    from huntgather.sim.world import load_world
+
+    monkeypatch.chdir(tmp_path)
+    for path in ("worlds/paper.yaml", "nowhere.yaml"):
+        with pytest.raises(ConfigError) as caught:
+            load_world(path)
+        assert str(caught.value) == f"{path}: no such file"

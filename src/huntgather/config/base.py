@@ -35,6 +35,7 @@ from huntgather.config.errors import (
 from huntgather.config.explain import explain
 from huntgather.config.limits import MAX_DEPTH, bounded
 from huntgather.config.reading import NOT_REGULAR, UnreadableFile, read_regular
+from huntgather.files import bundled_hint
 
 __all__ = [
     "ConfigModel",
@@ -127,7 +128,7 @@ def read_yaml(source: str | os.PathLike | Mapping, allow_empty: bool = True) -> 
         raise ConfigError(label, "", NOT_READABLE.format(reason="not UTF-8 text")) from None
     except UnreadableFile as exc:
         if exc.missing:
-            raise ConfigError(label, "", NO_SUCH_FILE) from None
+            raise ConfigError(label, "", NO_SUCH_FILE + bundled_hint(label)) from None
         if exc.problem.startswith(NOT_REGULAR.split("{")[0]):
             raise ConfigError(label, "", exc.problem) from None
         raise ConfigError(label, "", NOT_READABLE.format(reason=exc.problem)) from None
