@@ -10,6 +10,7 @@ import pytest
 
 import huntgather as hg
 from huntgather.cli import main
+from huntgather.evaluate import sweep
 from huntgather.evaluate.evaluation import random_world
 from huntgather.evaluate.sweep import SWEEP_SCHEMA_VERSION, run_sweep, with_sensor_range
 
@@ -48,6 +49,27 @@ def scheduler() -> Iterator[str]:
         yield cluster.scheduler_address
 
 
+@pytest.fixture(scope="module")
+def loky(nets):
+    return run_sweep(nets, hg.load_robot(), jobs=2, chunk=2, **GRID)
+
+
+@pytest.fixture
+def light_local(monkeypatch) -> list:
+    """ "local" starts two worker processes of one thread; the clusters it started, to check."""
+    distributed = pytest.importorskip("distributed")
+    started = []
+
+    class Recorded(distributed.LocalCluster):
+        def __init__(self, *args, **kwargs) -> None:
+            super().__init__(*args, **kwargs)
+            started.append(self)
+
+    monkeypatch.setattr(distributed, "LocalCluster", Recorded)
+    monkeypatch.setitem(sweep.LOCAL_CLUSTER, "n_workers", 2)
+    return started
+
+
 def test_sensor_range_override() -> None:
     robot = hg.load_robot()
     short = with_sensor_range(robot, 0.5)
@@ -83,13 +105,37 @@ def test_cells_are_direct_runs_in_grid_order(nets, serial) -> None:
     assert summary["worlds"] == 3 and summary["metrics"]["coverage"].n == 3
 
 
-def test_joblib_and_dask_give_the_same_results(nets, serial, scheduler) -> None:
+def test_joblib_and_dask_give_the_same_results(nets, serial, loky, scheduler) -> None:
     robot = hg.load_robot()
-    loky = run_sweep(nets, robot, jobs=2, chunk=2, **GRID)
     dask = run_sweep(nets, robot, scheduler=scheduler, chunk=2, **GRID)
     assert (loky.settings["backend"], dask.settings["backend"]) == ("loky", "dask")
     assert loky.rows == serial.rows and dask.rows == serial.rows
     assert loky.summaries == serial.summaries and dask.summaries == serial.summaries
+
+
+def test_a_client_given_runs_the_sweep_and_stays_open(nets, loky, scheduler) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.Client(scheduler) as client:
+        dask = run_sweep(nets, hg.load_robot(), scheduler=client, chunk=2, **GRID)
+        assert client.status == "running"
+    assert dask.settings["backend"] == "dask"
+    assert dask.rows == loky.rows and dask.summaries == loky.summaries
+
+
+def test_a_local_cluster_is_started_closed_and_gives_the_joblib_numbers(
+    nets, loky, light_local
+) -> None:
+    dask = run_sweep(nets, hg.load_robot(), scheduler="local", chunk=2, **GRID)
+    (cluster,) = light_local
+    assert cluster.status.name == "closed"
+    assert dask.settings["backend"] == "dask"
+    assert dask.rows == loky.rows and dask.summaries == loky.summaries
+
+
+def test_scheduler_of_another_type_is_refused(nets) -> None:
+    pytest.importorskip("distributed")
+    with pytest.raises(TypeError, match=r"distributed\.Client"):
+        run_sweep(nets, hg.load_robot(), scheduler=8786, **GRID)
 
 
 def test_sweep_command_locally_and_on_dask(tmp_path: Path, scheduler, capsys) -> None:
@@ -108,6 +154,22 @@ def test_sweep_command_locally_and_on_dask(tmp_path: Path, scheduler, capsys) ->
     assert len(local["cells"]) == 2 * 2 * 1 * 2
     assert local["cells"] == remote["cells"] and local["summaries"] == remote["summaries"]
     assert remote["settings"]["backend"] == "dask"
+
+
+def test_sweep_command_on_a_local_cluster(tmp_path: Path, light_local, capsys) -> None:
+    args = ["sweep", "--controllers", "paper-fig2", "--densities", "0,4", "--seeds", "2"]
+    args += ["--seconds", "0.5", "--jobs", "2"]
+    code, _, _ = _main([*args, "--json", str(tmp_path / "loky.json")], capsys)
+    assert code == 0
+    code, out, _ = _main(
+        [*args, "--scheduler", "local", "--json", str(tmp_path / "d.json")], capsys
+    )
+    assert code == 0 and "(dask)" in out
+    assert [c.status.name for c in light_local] == ["closed"]
+    loky = json.loads((tmp_path / "loky.json").read_text())
+    dask = json.loads((tmp_path / "d.json").read_text())
+    assert loky["settings"]["backend"] == "loky" and dask["settings"]["backend"] == "dask"
+    assert loky["cells"] == dask["cells"] and loky["summaries"] == dask["summaries"]
 
 
 @pytest.mark.parametrize(

@@ -60,7 +60,11 @@ def sweep_command(
     jobs: JobsOption = 1,
     scheduler: Annotated[
         str | None,
-        typer.Option("--scheduler", help="Dask scheduler address (tcp://HOST:PORT) to run on."),
+        typer.Option(
+            "--scheduler",
+            help="Dask: a scheduler's address (tcp://HOST:PORT), or local for a cluster of this "
+            "machine's cores, started and closed here.",
+        ),
     ] = None,
     json_path: JsonOption = None,
     force: ForceOption = False,

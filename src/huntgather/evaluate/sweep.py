@@ -14,7 +14,7 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from huntgather.evaluate.evaluation import (
     MetricSummary,
@@ -30,6 +30,9 @@ from huntgather.evaluate.evaluation import (
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.version import __version__
+
+if TYPE_CHECKING:
+    from distributed import Client
 
 #: Version of the sweep JSON layout; bump when a field changes meaning.
 SWEEP_SCHEMA_VERSION = 2
@@ -89,15 +92,53 @@ def _joblib(tasks: Sequence[Task], jobs: int, done: Callable[[int], None]) -> li
     return out
 
 
-def _dask(tasks: Sequence[Task], scheduler: str, done: Callable[[int], None]) -> list[list]:
-    from distributed import Client, as_completed
+#: The --scheduler value that starts a Dask cluster of this machine's cores for one sweep.
+LOCAL_SCHEDULER = "local"
+#: How that cluster is laid out: a worker process per core (n_workers, unless set here), one
+#: thread each, on this machine only; its web server takes a free port (":0"), so two sweeps
+#: at once, or another cluster on 8787, do not clash.
+LOCAL_CLUSTER: dict[str, Any] = {
+    "threads_per_worker": 1,
+    "processes": True,
+    "dashboard_address": ":0",
+    "host": "127.0.0.1",
+}
 
-    with Client(scheduler, timeout="10s") as client:
-        futures = client.map(run_task, tasks, pure=False)
-        size = {f.key: len(t.seeds) for f, t in zip(futures, tasks, strict=True)}
-        for future in as_completed(futures):
-            done(size[future.key])
-        return client.gather(futures)
+
+def _dask(tasks: Sequence[Task], scheduler: Any, done: Callable[[int], None]) -> list[list]:
+    """Run tasks on Dask: on a Client given, on the scheduler at an address, or on a local
+    cluster started (and closed) here for "local"; a Client given stays open."""
+    from contextlib import ExitStack
+
+    from distributed import Client, LocalCluster
+
+    with ExitStack() as stack:
+        if isinstance(scheduler, Client):
+            client = scheduler
+        elif scheduler == LOCAL_SCHEDULER:
+            workers = LOCAL_CLUSTER.get("n_workers", os.cpu_count() or 1)
+            settings = LOCAL_CLUSTER | {"n_workers": workers}
+            cluster = stack.enter_context(LocalCluster(**settings))
+            client = stack.enter_context(Client(cluster))
+        elif isinstance(scheduler, str):
+            client = stack.enter_context(Client(scheduler, timeout="10s"))
+        else:
+            raise TypeError(
+                f"scheduler: expected an address, {LOCAL_SCHEDULER!r} or a distributed.Client,"
+                f" got {type(scheduler).__name__}"
+            )
+        return _on_client(client, tasks, done)
+
+
+def _on_client(client: Any, tasks: Sequence[Task], done: Callable[[int], None]) -> list[list]:
+    """Tasks mapped over client's workers, gathered in task order as they finish."""
+    from distributed import as_completed
+
+    futures = client.map(run_task, tasks, pure=False)
+    size = {f.key: len(t.seeds) for f, t in zip(futures, tasks, strict=True)}
+    for future in as_completed(futures):
+        done(size[future.key])
+    return client.gather(futures)
 
 
 @dataclass
@@ -164,7 +205,7 @@ def run_sweep(
     seconds: float,
     targets: int = 4,
     jobs: int = 1,
-    scheduler: str | None = None,
+    scheduler: str | Client | None = None,
     chunk: int = 64,
     level: float = 0.95,
     progress: Callable[[int], None] | None = None,
@@ -180,7 +221,9 @@ def run_sweep(
         seconds: simulated seconds per run.
         targets: random targets per arena.
         jobs: local processes (joblib, loky backend) when no scheduler is given; 1 runs here.
-        scheduler: address of a Dask scheduler (e.g. tcp://127.0.0.1:8786) to run the tasks on.
+        scheduler: where to run the tasks on Dask: a scheduler's address (e.g.
+            tcp://127.0.0.1:8786), "local" for a cluster of this machine's cores started and
+            closed for this sweep (LOCAL_CLUSTER), or a distributed.Client (left open).
         chunk: most seeds in one task.
         level: confidence level of the summaries' intervals.
         progress: called with the number of cells finished so far.
