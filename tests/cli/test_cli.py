@@ -176,3 +176,97 @@ def test_reproduce_help_names_every_experiment():
     named = EXPERIMENT_NAMES.replace("fig1 ... fig6", "fig1, fig2, fig3, fig4, fig5, fig6")
     for key in [*EXPERIMENTS, *GROUPS, "all"]:
         assert key in named, key
+
+
+#: Loaded on first use only: `huntgather --version` must load none of them.
+HEAVY = ("numpy", "numba", "scipy", "matplotlib", "sklearn", "pygame")
+
+
+def test_version_prints_the_package_version_and_loads_nothing_heavy() -> None:
+    """A fresh interpreter: the version line, exit 0, and no heavy library in sys.modules."""
+    from huntgather.version import __version__
+
+    code = (
+        "import contextlib, json, sys\n"
+        "from huntgather.cli import main\n"
+        "try:\n"
+        "    main(['--version'])\n"
+        "except SystemExit as stop:\n"
+        "    code = stop.code or 0\n"
+        "print(json.dumps([code, sorted(sys.modules)]))\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60
+    )
+    first, last = proc.stdout.strip().splitlines()[0], proc.stdout.strip().splitlines()[-1]
+    status, modules = json.loads(last)
+    assert first == f"huntgather {__version__}"
+    assert status == 0
+    assert {m for m in modules if m.split(".")[0] in HEAVY} == set()
+
+
+def _help_texts() -> dict[str, list[str]]:
+    """Every command's help and its options' help, by command name ("" for the app)."""
+    import typer
+
+    group = typer.main.get_command(app)
+    texts = {"": [group.help or ""]}
+    for name, command in group.commands.items():
+        texts[name] = [command.help or ""] + [getattr(p, "help", "") or "" for p in command.params]
+    return texts
+
+
+@pytest.mark.parametrize("command", sorted(_help_texts()))
+def test_help_keeps_every_bracketed_word(command: str) -> None:
+    """Rich markup would eat "[data]" in "(needs huntgather[data])": every "[...]" written in a
+    help text appears in the rendered --help."""
+    import re
+
+    argv = ([command] if command else []) + ["--help"]
+    result = CliRunner().invoke(app, argv, terminal_width=400)
+    assert result.exit_code == 0
+    shown = " ".join(result.output.split())
+    written = [m for text in _help_texts()[command] for m in re.findall(r"\[[^\]]*\]", text)]
+    missing = [m for m in written if m.replace("\\[", "[") not in shown]
+    assert missing == []
+    if command == "export":
+        assert "(needs huntgather[data])" in shown
+
+
+@pytest.mark.parametrize(
+    ("option", "path", "name"),
+    [
+        ("--world", "worlds/paper-arena.yaml", "paper-arena"),
+        ("--robot", "robots/corgi.yaml", "corgi"),
+        ("--controller", "controllers/aggression.yaml", "aggression"),
+    ],
+)
+def test_a_missing_path_naming_a_bundled_file_says_how_to_name_it(
+    option, path, name, tmp_path, monkeypatch, cli
+) -> None:
+    """Run outside the checkout, a checkout-relative path is missing; the one line says that a
+    bundled file of that name exists and the option that names it."""
+    from huntgather.files import shipped
+
+    monkeypatch.chdir(tmp_path)
+    argv = ["run", "--world", "paper-arena", "--out", str(tmp_path / "o"), option, path]
+    code, _, err = cli(argv)
+    kind = option.removeprefix("--")
+    assert code == 2
+    assert err.strip().splitlines() == [
+        f"error: {path}: no such file; a bundled {kind} of that name exists: use {option} {name}"
+    ]
+    assert shipped(f"{kind}s", name).is_file()
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_missing_path_naming_nothing_bundled_gets_no_hint(tmp_path, monkeypatch) -> None:
+    """A folder named after a kind looks in that kind only: "paper" is a robot, not a world."""
+    from huntgather.config import ConfigError
+    from huntgather.sim.world import load_world
+
+    monkeypatch.chdir(tmp_path)
+    for path in ("worlds/paper.yaml", "nowhere.yaml"):
+        with pytest.raises(ConfigError) as caught:
+            load_world(path)
+        assert str(caught.value) == f"{path}: no such file"
