@@ -265,3 +265,75 @@ def test_teach_preset_of_the_wrong_unit_type_is_one_line(world_file, tmp_path, c
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "perceptron" in lines[0] and "Traceback" not in err
+
+
+# ------------------------------------------------------------------ drive: its room and options
+#: The room drive opened in when it was written inline in the command (the reference).
+DRIVE_ROOM_MAPPING = {
+    "name": "drive-room",
+    "arena": {"width": 4.0, "height": 4.0},
+    "obstacles": [
+        {"shape": "polygon", "points": [[1.5, 1.7], [2.3, 1.7], [2.3, 2.3], [1.5, 2.3]]},
+        {"shape": "disc", "x": 3.3, "y": 3.2, "radius": 0.25},
+        {"shape": "disc", "x": 0.8, "y": 3.0, "radius": 0.15},
+        {"shape": "segment", "from": [2.8, 0.0], "to": [2.8, 1.2]},
+    ],
+    "targets": [{"x": 3.4, "y": 0.6}, {"x": 1.8, "y": 1.2}],
+    "start": {"x": 0.5, "y": 0.5, "heading_deg": 45},
+}
+
+
+def test_the_drive_room_is_a_shipped_world_equal_to_the_inline_one() -> None:
+    from huntgather.cli.live import DRIVE_ROOM
+
+    shipped = hg.load_world(DRIVE_ROOM).config
+    assert shipped == hg.load_world(DRIVE_ROOM_MAPPING).config
+
+
+def test_run_names_the_drive_room(tmp_path, cli) -> None:
+    code, _, err = cli(["run", "--world", "drive-room", "--seconds", "1", "--out", str(tmp_path)])
+    assert code == 0, err
+    assert json.loads((tmp_path / "episode.json").read_text())["metrics"]["seconds"] == 1.0
+
+
+def test_drive_takes_seed_init_and_learn_hz(tmp_path, cli) -> None:
+    record = tmp_path / "drive.jsonl"
+    argv = ["drive", "--max-seconds", "0.1", "--record", str(record), "--no-score"]
+    code, _, err = cli([*argv, "--seed", "7", "--init", "random", "--learn-hz", "5"])
+    assert code == 0, err
+    header = load_recording(record).header
+    assert header["seed"] == 7
+    assert header["notes"]["learning"]["init"] == "random"
+    assert np.any(np.array(header["initial_weights"]) != 0)  # random, not the lesson's zeros
+
+
+def test_live_session_learns_at_learn_hz() -> None:
+    from huntgather.live.session import LiveSession
+    from huntgather.teach.scripted import blank_network
+
+    world, robot = hg.load_world("drive-room"), hg.load_robot(None)
+    counts = {}
+    for hz in (None, 5.0):
+        s = LiveSession(world, robot, blank_network("linear"), "least-squares", 1.0, learn_hz=hz)
+        for _ in range(100):  # one simulated second, driven forward
+            s.step("forward")
+        counts[hz] = s.samples
+    assert counts == {None: 100, 5.0: 5}
+
+
+@pytest.mark.parametrize(
+    ("extra", "expected"),
+    [
+        (["--learn-hz", "0"], "--learn-hz"),
+        (["--learn-hz", "nan"], "--learn-hz"),
+        (["--learn-hz", "-3"], "--learn-hz"),
+        (["--init", "ones"], "--init"),
+        (["--init", "network"], "--init network"),
+        (["--seed", "-1"], "--seed"),
+    ],
+)
+def test_drive_bad_teaching_options_are_one_line(extra, expected, cli) -> None:
+    code, out, err = cli(["drive", "--no-record", "--max-seconds", "0.1", *extra])
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and expected in err
+    assert "Traceback" not in err + out

@@ -24,25 +24,17 @@ from huntgather.cli.common import (
 )
 from huntgather.teach.defaults import WINDOW_LESSON
 
-DRIVE_WORLD = {
-    "name": "drive-room",
-    "arena": {"width": 4.0, "height": 4.0},
-    "obstacles": [
-        {"shape": "polygon", "points": [[1.5, 1.7], [2.3, 1.7], [2.3, 2.3], [1.5, 2.3]]},
-        {"shape": "disc", "x": 3.3, "y": 3.2, "radius": 0.25},
-        {"shape": "disc", "x": 0.8, "y": 3.0, "radius": 0.15},
-        {"shape": "segment", "from": [2.8, 0.0], "to": [2.8, 1.2]},
-    ],
-    "targets": [{"x": 3.4, "y": 0.6}, {"x": 1.8, "y": 1.2}],
-    "start": {"x": 0.5, "y": 0.5, "heading_deg": 45},
-}
+#: The world drive opens in without --world: a small furnished room (worlds/drive-room.yaml).
+DRIVE_ROOM = "drive-room"
 
 
 @app.command("drive")
 def drive_command(
     world: Annotated[
         Path | None,
-        typer.Option("--world", help="World file (YAML); default: a small furnished room."),
+        typer.Option(
+            "--world", help=f"World file (YAML); default: {DRIVE_ROOM}, a small furnished room."
+        ),
     ] = None,
     robot: RobotOption = None,
     controller: Annotated[
@@ -54,6 +46,24 @@ def drive_command(
     ] = None,
     rule: RuleOption = WINDOW_LESSON["rule"],
     eta: EtaOption = None,
+    init: Annotated[
+        str | None,
+        typer.Option(
+            "--init",
+            help=f"Initial weights: zero, random or network; default: {WINDOW_LESSON['init']} "
+            "(network with --controller).",
+        ),
+    ] = None,
+    learn_hz: Annotated[
+        float | None,
+        typer.Option(
+            "--learn-hz",
+            help="Learning samples per second; default: the robot file's, else every step.",
+        ),
+    ] = None,
+    seed: Annotated[
+        int, typer.Option("--seed", help="Seed for the world's random objects and weights.")
+    ] = 0,
     record: RecordOption = None,
     no_record: NoRecordOption = False,
     bindings: BindingsOption = None,
@@ -118,6 +128,7 @@ def drive_command(
     from huntgather.sim.presets import load_controller
     from huntgather.sim.robot import load_robot
     from huntgather.sim.world import load_world
+    from huntgather.teach.online import INITS
     from huntgather.teach.rules import RULES
     from huntgather.teach.scripted import blank_network
 
@@ -126,7 +137,11 @@ def drive_command(
     view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
     if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
         raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
-    w = load_world(DRIVE_WORLD if world is None else world)
+    if init is not None:
+        init = _choice("--init", init, INITS)
+    if init == "network" and controller is None:
+        raise ValueError("--init network needs a starting network: give --controller")
+    w = load_world(DRIVE_ROOM if world is None else world)
     r = load_robot(robot)
     net = blank_network(RULES[rule][0]) if controller is None else load_controller(controller)
     missing = [n for n in net.inputs if n not in r.names]
@@ -147,10 +162,11 @@ def drive_command(
     try:
         if record is not None:
             record.parent.mkdir(parents=True, exist_ok=True)
-        init = "network" if controller is not None else WINDOW_LESSON["init"]
+        if init is None:
+            init = "network" if controller is not None else WINDOW_LESSON["init"]
         session = LiveSession(
-            w, r, net, rule, eta, init=init, record=record, mode=mode, delay=delay,
-            rounds=None if no_rounds else rounds, score=score,
+            w, r, net, rule, eta, seed=seed, init=init, record=record, mode=mode, delay=delay,
+            rounds=None if no_rounds else rounds, score=score, learn_hz=learn_hz,
         )  # fmt: skip
     except BaseException:
         pygame_quit()

@@ -206,9 +206,10 @@ class LiveSession(ModeSwitch):
         rounds: float | None = None,
         score: LiveScore | bool = False,
         delay: float = 0.0,
+        learn_hz: float | None = None,
     ) -> None:
         record_to = self._begin(mode, record)
-        self.delay = delay
+        self.delay, self.learn_hz = delay, learn_hz
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
         self.learning: Lesson = self._new_learning(network, record_to, init)
         if rounds is not None and not (math.isfinite(rounds) and rounds > 0):
@@ -427,7 +428,9 @@ class LiveSession(ModeSwitch):
             self._world,
             self.robot,
             network,
-            TeachingSettings(rule=self.rule, eta=self.eta, init=init, delay=self.delay),
+            TeachingSettings(
+                rule=self.rule, eta=self.eta, init=init, delay=self.delay, learn_hz=self.learn_hz
+            ),
             self.seed,
             record,
             notes=_NOTES,
