@@ -337,3 +337,37 @@ def test_drive_bad_teaching_options_are_one_line(extra, expected, cli) -> None:
     assert code == 2
     assert len(err.strip().splitlines()) == 1 and expected in err
     assert "Traceback" not in err + out
+
+
+# ------------------------------------------------------------------ replay of several recordings
+def test_replay_learns_several_recordings_in_turn(taught, world_file, tmp_path, cli) -> None:
+    from huntgather.teach.replay import replay
+
+    (first,) = taught.glob("teaching-*.jsonl")
+    second = tmp_path / "teaching-second.jsonl"
+    argv = _teach(world_file, tmp_path / "t", "--teacher", "route", "--eta", "0.05")
+    code, _, err = cli([*argv, "--seed", "4", "--record", str(second)])
+    assert code == 0, err
+    code, out, err = cli(["replay", str(first), str(second), "--out", str(tmp_path / "r")])
+    assert code == 0, err
+    assert f"{first}: 150 samples" in out and f"{second}: 150 samples" in out
+    assert "no exactness check" in out
+    both = replay([load_recording(first), load_recording(second)])
+    written = hg.load_controller(tmp_path / "r" / "controller.yaml")
+    np.testing.assert_array_equal(written.weights, both.network.weights)
+
+
+def test_replay_refuses_recordings_of_another_rule_in_one_line(
+    taught, world_file, tmp_path, cli
+) -> None:
+    (first,) = taught.glob("teaching-*.jsonl")
+    other = tmp_path / "perceptron.jsonl"
+    argv = _teach(world_file, tmp_path / "t", "--rule", "perceptron", "--record", str(other))
+    code, _, err = cli(argv)
+    assert code == 0, err
+    code, out, err = cli(["replay", str(first), str(other)])
+    assert code == 2 and "Traceback" not in err + out
+    assert err.strip().splitlines() == [
+        f"error: {other}: rule 'perceptron' differs from {first}'s 'widrow-hoff'; "
+        "recordings replayed together must share their rule, units and inputs"
+    ]

@@ -140,15 +140,22 @@ def teach_command(
 
 @app.command("replay")
 def replay_command(
-    recording: Annotated[Path, typer.Argument(help="A teaching recording (.jsonl).")],
+    recordings: Annotated[
+        list[Path],
+        typer.Argument(
+            help="Teaching recordings (.jsonl), learned one after another in the order given."
+        ),
+    ],
     rule: Annotated[
         str | None, typer.Option("--rule", help="Rule to re-learn with; default: the recorded.")
     ] = None,
     eta: Annotated[
-        float | None, typer.Option("--eta", help="Learning rate; default: the recorded one.")
+        float | None,
+        typer.Option("--eta", help="Learning rate; default: the (first) recorded one."),
     ] = None,
     passes: Annotated[
-        int, typer.Option("--passes", help="Times through the samples (epochs); the session: 1.")
+        int,
+        typer.Option("--passes", help="Times through all the samples (epochs); the session: 1."),
     ] = 1,
     out: Annotated[
         Path | None,
@@ -156,10 +163,11 @@ def replay_command(
     ] = None,
     force: ForceOption = False,
 ) -> None:
-    """Re-learn a recorded session; with the recorded rule and eta, check the weights match.
+    """Re-learn recorded sessions; one with its recorded rule and eta: check the weights match.
 
-    Exit status 1 if the recorded rule and eta, in one pass, do not reproduce the recorded
-    weights exactly.
+    Several recordings are learned one after another, from the first's initial weights; they
+    must share their rule, units and inputs. Exit status 1 if one recording's rule and eta, in
+    one pass, do not reproduce its recorded weights exactly.
     """
     import numpy as np
 
@@ -168,7 +176,7 @@ def replay_command(
     from huntgather.plots.trajectory import save
     from huntgather.teach.online import input_names
     from huntgather.teach.recording import load_recording
-    from huntgather.teach.replay import replay
+    from huntgather.teach.replay import check_alike, replay
     from huntgather.teach.rules import RULES
 
     if rule is not None:
@@ -178,21 +186,27 @@ def replay_command(
     if out is not None:
         for name in ("controller.yaml", "learning.png"):
             fresh_output(out / name, "--out", force)
-    rec = load_recording(recording)
+    recs = [load_recording(path) for path in recordings]
+    check_alike(recs, [str(path) for path in recordings])
+    rec = recs[0]
     recorded_rule, recorded_eta = rec.header["rule"], float(rec.header["eta"])
-    result = replay(rec, rule, eta, passes)
+    result = replay(recs, rule, eta, passes)
     rule = recorded_rule if rule is None else rule
     eta = recorded_eta if eta is None else eta
     net = result.network
     console = _console()
-    note = "" if rec.complete else " (its last line was cut off and dropped)"
     times = "" if passes == 1 else f", {passes} passes"
-    console.print(
-        f"{recording}: {len(rec)} samples{note}; replayed with {rule}, eta {eta:g}{times}"
-    )
+    for path, each in zip(recordings, recs, strict=True):
+        note = "" if each.complete else " (its last line was cut off and dropped)"
+        console.print(f"{path}: {len(each)} samples{note}")
+    console.print(f"replayed with {rule}, eta {eta:g}{times}")
     console.print(_weights_table(net, "replayed weights"))
     mismatch = False
-    if rule == recorded_rule and eta == recorded_eta and passes == 1:
+    if len(recs) > 1:
+        console.print(
+            f"({len(recs)} recordings one after another: no exactness check; that is for one)"
+        )
+    elif rule == recorded_rule and eta == recorded_eta and passes == 1:
         w_rec, b_rec = rec.weights_at(len(rec))
         same = np.array_equal(net.weights, w_rec) and np.array_equal(net.bias, b_rec)
         if same:
@@ -215,12 +229,13 @@ def replay_command(
         out.mkdir(parents=True, exist_ok=True)
         controller_path = out / "controller.yaml"
         dump_controller_config(net.to_config(), controller_path)
+        what = recordings[0].name if len(recs) == 1 else f"{len(recs)} recordings"
         fig = plot_learning(
             result.errors,
             result.weights,
             result.bias,
             input_names(net),
-            title=f"{recording.name} replayed with {rule}, η = {eta:g}{times}",
+            title=f"{what} replayed with {rule}, η = {eta:g}{times}",
             motors=net.motors,
         )
         png_path = save(fig, out / "learning.png")

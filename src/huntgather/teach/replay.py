@@ -1,9 +1,10 @@
-"""Re-learning from a recording without the simulator, so one demonstration can be compared
-across rules, learning rates and numbers of passes (and checked: the same rule and rate, in one
-pass, give the same weights)."""
+"""Re-learning from recordings without the simulator, so one demonstration (or several, one
+after another) can be compared across rules, learning rates and numbers of passes (and checked:
+one recording, with the same rule and rate, in one pass, gives the same weights)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -13,6 +14,8 @@ from huntgather.sim.network import Network
 from huntgather.teach.recording import Recording
 from huntgather.teach.rules import RULES, check_eta, check_rule, make_learner
 from huntgather.teach.settings import OPTIONS
+
+__all__ = ["Replay", "check_alike", "replay", "template"]
 
 F64 = NDArray[np.float64]
 
@@ -53,21 +56,66 @@ def template(recording: Recording, rule: str) -> Network:
     )
 
 
-def replay(
-    recording: Recording, rule: str | None = None, eta: float | None = None, passes: int = 1
-) -> Replay:
-    """Apply a rule online to a recording's samples, in order, from its initial weights.
+def _shape(recording: Recording) -> dict[str, object]:
+    """What recordings must share to be learned one after another: the rule, the unit type,
+    the inputs, the number of units, the mask and the motors."""
+    h = recording.header
+    return {
+        "rule": h["rule"],
+        "units": h["units"],
+        "inputs": list(h["inputs"]),
+        "number of units": len(h["initial_weights"]),
+        "mask": h.get("mask"),
+        "motors": (h.get("notes") or {}).get("motors"),
+    }
+
+
+def check_alike(recordings: Sequence[Recording], names: Sequence[str] | None = None) -> None:
+    """Refuse recordings that cannot be learned one after another by one network.
 
     Args:
-        recording: a loaded teaching recording.
-        rule: "widrow-hoff", "perceptron" or "perceptron-literal"; default: the recorded one.
-        eta: learning rate (> 0); default: the recorded one.
-        passes: how many times to go through the samples (epochs), in the same order each time;
-            the session itself made one.
+        recordings: loaded recordings, at least one.
+        names: what to call each in a message (default: "recording 1", "recording 2", ...).
 
-    The recorded learning options (average, pocket, learning_rate, power_t; a recording's
+    Raises:
+        ValueError: one line naming the first recording that differs from the first one, and
+            in what (`_shape`).
+    """
+    if not recordings:
+        raise ValueError("no recordings to replay")
+    names = names or [f"recording {k + 1}" for k in range(len(recordings))]
+    first = _shape(recordings[0])
+    for name, rec in zip(names[1:], recordings[1:], strict=True):
+        for key, value in _shape(rec).items():
+            if value != first[key]:
+                raise ValueError(
+                    f"{name}: {key} {value!r} differs from {names[0]}'s {first[key]!r}; "
+                    "recordings replayed together must share their rule, units and inputs"
+                )
+
+
+def replay(
+    recording: Recording | Sequence[Recording],
+    rule: str | None = None,
+    eta: float | None = None,
+    passes: int = 1,
+) -> Replay:
+    """Apply a rule online to recordings' samples, in order, from the first's initial weights.
+
+    Args:
+        recording: a loaded teaching recording, or several (`check_alike`), learned one after
+            another: their samples in order, as if one session.
+        rule: "widrow-hoff", "perceptron" or "perceptron-literal"; default: the recorded one.
+        eta: learning rate (> 0); default: the (first) recorded one.
+        passes: how many times to go through all the samples (epochs), in the same order each
+            time; the session itself made one.
+
+    The (first) recording's learning options (average, pocket, learning_rate, power_t; its
     notes["learning"]) are used too, so that the recorded rule and η give the recorded weights.
     """
+    recordings = [recording] if isinstance(recording, Recording) else list(recording)
+    check_alike(recordings)
+    recording = recordings[0]
     rule = recording.header["rule"] if rule is None else rule
     eta = float(recording.header["eta"]) if eta is None else eta
     check_rule(rule)
@@ -81,7 +129,9 @@ def replay(
         options.pop("pocket", None)
     learner = make_learner(rule, start, eta=eta, init="network", **options)
     weights, bias = [start.weights.copy()], [start.bias.copy()]
-    xs, zs = np.tile(recording.x, (passes, 1)), np.tile(recording.zeta, (passes, 1))
+    x = np.concatenate([rec.x for rec in recordings]) if len(recordings) > 1 else recording.x
+    z = np.concatenate([rec.zeta for rec in recordings]) if len(recordings) > 1 else recording.zeta
+    xs, zs = np.tile(x, (passes, 1)), np.tile(z, (passes, 1))
     for x, z in zip(xs, zs, strict=True):
         learner.partial_fit(x[None], z[None])
         weights.append(learner.coef_.copy())
