@@ -371,3 +371,24 @@ def test_replay_refuses_recordings_of_another_rule_in_one_line(
         f"error: {other}: rule 'perceptron' differs from {first}'s 'widrow-hoff'; "
         "recordings replayed together must share their rule, units and inputs"
     ]
+
+
+# ------------------------------------------------------------------ teach: the progress bar
+def test_teach_calls_progress_after_every_sample_taught(world_file, tmp_path) -> None:
+    from huntgather.teach.scripted import scripted_lesson
+
+    calls: list[int] = []
+    lesson = scripted_lesson(
+        world_file, tmp_path / "r.jsonl", tmp_path, samples=40, try_seconds=1.0,
+        progress=calls.append,
+    )  # fmt: skip
+    assert calls == list(range(1, 41)) and len(lesson.session) == 40
+
+
+def test_teach_shows_a_progress_bar_only_when_asked(world_file, tmp_path, cli) -> None:
+    code, _, err = cli([*_teach(world_file, tmp_path / "a"), "--progress"])
+    assert code == 0, err
+    assert "teaching" in err and "150/150" in err
+    code, out, err = cli(_teach(world_file, tmp_path / "b"))
+    assert code == 0, err
+    assert "150/150" not in err + out  # not a terminal, not asked: no bar

@@ -235,8 +235,11 @@ def load_pair(controller: str, robot_file: Path | None) -> tuple[Network, Robot]
 
 
 @contextmanager
-def progress_bar(description: str, total: int) -> Iterator[Callable[[int], None]]:
-    """A rich progress bar on stderr (a terminal only, gone when done).
+def progress_bar(
+    description: str, total: int, show: bool | None = None
+) -> Iterator[Callable[[int], None]]:
+    """A rich progress bar on stderr: at a terminal only (gone when done), unless show says
+    (show=True off a terminal: the finished bar, once, at the end).
 
     Yields a function taking the number done so far.
     """
@@ -258,7 +261,10 @@ def progress_bar(description: str, total: int) -> Iterator[Callable[[int], None]
     )
     console = Console(stderr=True)
     with Progress(
-        *columns, console=console, transient=True, disable=not console.is_terminal
+        *columns,
+        console=console,
+        transient=console.is_terminal,
+        disable=not (console.is_terminal if show is None else show),
     ) as bar:
         task = bar.add_task(description, total=total)
         yield lambda done: bar.update(task, completed=done)

@@ -21,6 +21,7 @@ from huntgather.cli.common import (
     _weights_table,
     app,
     compile_notice,
+    progress_bar,
 )
 from huntgather.cli.option_limits import ForceOption, fresh_output
 from huntgather.teach.scripted import ROUTE_INSET
@@ -89,6 +90,13 @@ def teach_command(
         typer.Option("--try-seconds", help="Seconds the trained network then drives itself."),
     ] = 60.0,
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out/teach"),
+    progress: Annotated[
+        bool | None,
+        typer.Option(
+            "--progress/--no-progress",
+            help="A progress bar of the samples taught, on stderr; default: at a terminal.",
+        ),
+    ] = None,
 ) -> None:
     """Teach a network by driving it; write DIR/controller.yaml, teaching.png, session.json."""
     from huntgather.teach.online import INITS
@@ -118,10 +126,11 @@ def teach_command(
         raise ValueError(f"--record {record}: already exists; refusing to overwrite a recording")
 
     compile_notice(stepwise=True)
-    lesson = scripted_lesson(
-        world, record, out, robot, teacher, rule, eta, samples, init, controller, learn_hz,
-        seed, rounds, waypoints, try_seconds,
-    )  # fmt: skip
+    with progress_bar("teaching", samples, show=progress) as done:
+        lesson = scripted_lesson(
+            world, record, out, robot, teacher, rule, eta, samples, init, controller, learn_hz,
+            seed, rounds, waypoints, try_seconds, progress=done,
+        )  # fmt: skip
 
     table = Table(title=lesson.title)
     table.add_column("")

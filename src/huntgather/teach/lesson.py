@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -248,6 +249,7 @@ def teach(
     max_seconds: float | None = None,
     tag: str | None = None,
     rounds: float | None = None,
+    progress: Callable[[int], None] | None = None,
 ) -> TeachingSession:
     """Drive the robot with a teacher for `samples` learning updates and learn online.
 
@@ -265,6 +267,8 @@ def teach(
         tag: a label written with every sample (e.g. "retrain").
         rounds: every this many simulated seconds, put the robot down somewhere else and
             scatter the targets (`Lesson.new_round`); None: one round from the start pose.
+        progress: called with the number of samples learned so far after each one (a
+            progress bar).
     """
     if samples < 0:
         raise ValueError(f"samples must be >= 0, got {samples}")
@@ -288,7 +292,8 @@ def teach(
                 break
             if every and lesson.sim.step_index and lesson.sim.step_index % every == 0:
                 lesson.new_round()
-            lesson.step(teacher.command(lesson.sim), tag)
+            if lesson.step(teacher.command(lesson.sim), tag) and progress is not None:
+                progress(len(lesson))
     finally:
         lesson.close()
     return lesson.session()

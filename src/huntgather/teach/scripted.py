@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -103,6 +104,7 @@ def scripted_lesson(
     rounds: float | None = None,
     route: list[tuple[float, float]] | None = None,
     try_seconds: float = 60.0,
+    progress: Callable[[int], None] | None = None,
 ) -> ScriptedLesson:
     """Teach a network with a programmed teacher and write what it learned.
 
@@ -120,6 +122,7 @@ def scripted_lesson(
         rounds: seconds between moving the robot and scattering the targets.
         route: waypoints for the route teacher (default: `default_route`).
         try_seconds: how long the trained network then drives itself, from the same start.
+        progress: called with the samples taught so far after each one (`lesson.teach`).
 
     Raises:
         ValueError: a network that does not fit the robot, or a route outside the arena.
@@ -168,7 +171,10 @@ def scripted_lesson(
     out.mkdir(parents=True, exist_ok=True)
     record.parent.mkdir(parents=True, exist_ok=True)
     learning = TeachingSettings(rule=rule, eta=eta, init=init)
-    session = teach(w, r, net, guide, learning, samples, seed=seed, record=record, rounds=rounds)
+    session = teach(
+        w, r, net, guide, learning, samples, seed=seed, record=record, rounds=rounds,
+        progress=progress,
+    )  # fmt: skip
     # The trained network drives itself in the same world (same random objects) from the start.
     alone = World(session.world.config.model_copy(update={"on_gather": w.config.on_gather}))
     episode = run(alone, r, session.network, try_seconds, seed)
