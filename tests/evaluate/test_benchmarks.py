@@ -17,6 +17,7 @@ from huntgather.cli import main
 from huntgather.evaluate.benchmarks import (
     BENCH_SCHEMA_VERSION,
     QUICK,
+    QUICK_WINDOW_SECONDS,
     cold_start,
     distinct_layouts,
     layouts,
@@ -91,7 +92,25 @@ def test_quick_bench_writes_every_field(tmp_path: Path, capsys) -> None:
     assert all(_number(data["compile"][k]) for k in times)
     assert isinstance(data["compile"]["run_first_call_compiled"], bool)
     assert data["compile"]["cold_start"] is None  # not timed by --quick unless asked
-    assert "best batch" in out
+    assert data["window"] is None  # measured with --window only
+    assert "best batch" in out and "live window" not in out
+
+
+def test_bench_window_reports_the_live_windows_frame_rate(tmp_path: Path, capsys) -> None:
+    """The figure is reported (frames per second, and while the live score ran), not judged."""
+    path = tmp_path / "bench.json"
+    before = os.environ.get("SDL_VIDEODRIVER")
+    with pytest.raises(SystemExit) as stop:
+        main(["bench", "--quick", "--threads", "1", "--window", "--json", str(path)])
+    out, _ = capsys.readouterr()
+    assert stop.value.code in (0, None)
+    assert os.environ.get("SDL_VIDEODRIVER") == before  # headless only while it measured
+    window = json.loads(path.read_text())["window"]
+    assert window["sim_seconds"] == pytest.approx(QUICK_WINDOW_SECONDS)
+    assert window["frames"] > 1 and window["samples"] > 0 and window["cap"] == 60
+    assert _number(window["fps"]) and _number(window["seconds"])
+    assert window["scoring_fps"] is None or _number(window["scoring_fps"])
+    assert "live window, live score running" in out and f"{window['fps']:.1f} frames" in out
 
 
 def test_bench_measures_batches_on_the_thread_counts_asked() -> None:

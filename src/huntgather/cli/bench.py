@@ -78,6 +78,16 @@ def throughput_table(result: dict) -> Table:
             f"{cold['run_first_call_seconds']:.1f} / {cold['process_seconds']:.1f}",
             "",
         )
+    window = result.get("window")
+    if window is not None:
+        scoring = window["scoring_fps"]
+        table.add_row(
+            "live window, live score running (headless)",
+            f"{window['frames']} frames, {window['sim_seconds']:g} s driven",
+            f"{window['seconds']:.2f}",
+            f"{window['fps']:.1f} frames (cap {window['cap']})"
+            + ("" if scoring is None else f"; {scoring:.1f} while scoring"),
+        )
     return table
 
 
@@ -137,6 +147,14 @@ def bench_command(
             "(default: 3, or 1 with --quick; more on a busy machine).",
         ),
     ] = None,
+    window: Annotated[
+        bool,
+        typer.Option(
+            "--window",
+            help="Also measure the live window's frames per second while a script drives it "
+            "and the live score runs (headless).",
+        ),
+    ] = False,
 ) -> None:
     """Measure robot-steps/s (1 to 16384 robots), learning updates/s and evaluations/s."""
     from huntgather.evaluate.benchmarks import run_benchmarks
@@ -150,7 +168,12 @@ def bench_command(
         check_count("--repeats", repeats, 1)
     with Console(stderr=True).status("benchmarking") as status:
         result = run_benchmarks(
-            quick, lambda what: status.update(f"benchmarking: {what}"), counts, cold, repeats
+            quick,
+            lambda what: status.update(f"benchmarking: {what}"),
+            counts,
+            cold,
+            repeats,
+            window,
         )
     console = wide_console()
     console.print(throughput_table(result))

@@ -9,7 +9,9 @@ controller; learning updates per second, one sample at a time with ``partial_fit
 thread and on every thread (`kernels.set_threads`), and the full run also times a cold start:
 the first ``run`` in a fresh process with an empty kernel cache, as after installing. Numbers
 only: what they mean depends on the machine, which the result describes. Each timing of the
-engine and of evaluations is the best of a few runs (`BenchSettings.repeats`).
+engine and of evaluations is the best of a few runs (`BenchSettings.repeats`). Asked to,
+it also measures the live window's frame rate while a script drives it and the live score
+runs in the background (`bench_window`, headless).
 """
 
 from __future__ import annotations
@@ -43,10 +45,14 @@ from huntgather.teach.rules import WidrowHoff
 from huntgather.version import __version__
 
 #: Version of the benchmark JSON layout; bump when a field changes meaning.
-BENCH_SCHEMA_VERSION = 3
+BENCH_SCHEMA_VERSION = 4
 OBSTACLES, TARGETS = 12, 4
 CONTROLLER = "paper-fig2"
 T = TypeVar("T")
+#: The window benchmark's scripted drive: the key held and for how many frames, in turn.
+WINDOW_SCRIPT = (("up", 90), ("left", 20), ("up", 60), ("right", 30))
+#: Simulated seconds the window benchmark drives for (quick: QUICK_WINDOW_SECONDS).
+WINDOW_SECONDS, QUICK_WINDOW_SECONDS = 5.0, 1.0
 #: What the cold-start process runs: `short_run` (its first call), printed as JSON.
 COLD_START = """
 import json
@@ -295,18 +301,94 @@ def cold_start(timeout: float = 900.0) -> dict[str, Any]:
     }
 
 
+@contextlib.contextmanager
+def _headless() -> Iterator[None]:
+    """SDL's dummy video driver while the block runs: no window opens, the drawing is real."""
+    before = os.environ.get("SDL_VIDEODRIVER")
+    os.environ["SDL_VIDEODRIVER"] = "dummy"
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop("SDL_VIDEODRIVER", None)
+        else:
+            os.environ["SDL_VIDEODRIVER"] = before
+
+
+def bench_window(seconds: float = WINDOW_SECONDS) -> dict[str, Any]:
+    """The live window's frames per second (capped at 60) while WINDOW_SCRIPT drives it in the
+    drive room with the window's lesson and the live score on, headless.
+
+    The engine is compiled first (`warmup.warm_up`), so that the frames measure drawing,
+    stepping and learning, not compilation; the live score's evaluations run in their
+    background thread as they do in the window. ``fps`` counts the frames from the first to
+    the last; ``scoring_fps`` only the frames drawn while an evaluation was running.
+    """
+    from huntgather.evaluate.warmup import warm_up
+    from huntgather.live.controls import default_bindings
+    from huntgather.live.render import Renderer
+    from huntgather.live.session import LiveSession
+    from huntgather.live.window import open_window, run_window
+    from huntgather.sim.world import load_world
+    from huntgather.teach.defaults import WINDOW_LESSON
+    from huntgather.teach.rules import RULES
+    from huntgather.teach.scripted import blank_network
+
+    robot = load_robot()
+    warm_up(robot)
+    keys = [key for key, frames in WINDOW_SCRIPT for _ in range(frames)]
+    stamps: list[tuple[float, bool]] = []
+    rule = WINDOW_LESSON["rule"]
+    with _headless():
+        open_window(Renderer.DEFAULT_SIZE)
+        session = LiveSession(
+            load_world("drive-room"), robot, blank_network(RULES[rule][0]), rule,
+            WINDOW_LESSON["eta"], init=WINDOW_LESSON["init"], delay=WINDOW_LESSON["delay"],
+            rounds=WINDOW_LESSON["rounds"], score=True,
+        )  # fmt: skip
+        score = session.live_score
+
+        def on_frame(frame: int, _session: Any, _surface: Any) -> None:
+            stamps.append((time.perf_counter(), score is not None and score.busy))
+
+        stats = run_window(
+            session,
+            default_bindings(),
+            max_seconds=seconds,
+            on_frame=on_frame,
+            pressed=lambda: {keys[len(stamps) % len(keys)]},
+            joystick=None,
+        )
+    times = np.array([t for t, _ in stamps])
+    busy = np.array([b for _, b in stamps[1:]], dtype=bool)
+    gaps = np.diff(times)
+    return {
+        "frames": len(stamps),
+        "sim_seconds": stats["sim_seconds"],
+        "seconds": float(times[-1] - times[0]) if len(times) > 1 else 0.0,
+        "fps": _rate(len(gaps), float(gaps.sum())) if len(gaps) else 0.0,
+        "scoring_frames": int(busy.sum()),
+        "scoring_fps": _rate(int(busy.sum()), float(gaps[busy].sum())) if busy.any() else None,
+        "samples": session.samples,
+        "cap": 60,
+    }
+
+
 def run_benchmarks(
     quick: bool = False,
     note: Callable[[str], None] | None = None,
     threads: Sequence[int] | None = None,
     cold: bool | None = None,
     repeats: int | None = None,
+    window: bool = False,
 ) -> dict:
     """Every measurement, as a JSON-ready dict; note is told what is being measured.
 
     threads: the thread counts batches are measured on (default: 1 and all of them); cold:
     whether to time a cold start too (default: not when quick); repeats: how many runs each
-    timing of the engine and of evaluations is the best of (default: the settings').
+    timing of the engine and of evaluations is the best of (default: the settings'); window:
+    whether to measure the live window's frame rate too (`bench_window`; None in the result
+    when not).
     """
     s = QUICK if quick else FULL
     if repeats is not None:
@@ -342,6 +424,10 @@ def run_benchmarks(
         started = cold_start()
     else:
         started = None
+    shown = None
+    if window:
+        note("the live window, with the live score running")
+        shown = bench_window(QUICK_WINDOW_SECONDS if quick else WINDOW_SECONDS)
     return {
         "schema_version": BENCH_SCHEMA_VERSION,
         "huntgather_version": __version__,
@@ -371,4 +457,5 @@ def run_benchmarks(
             "learning_first_call_seconds": learning["first_call_seconds"],
             "learning_warm_call_seconds": learning["warm_call_seconds"],
         },
+        "window": shown,
     }
