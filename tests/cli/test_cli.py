@@ -143,7 +143,8 @@ def test_console_script_gives_no_traceback(tmp_path) -> None:
 
 
 def test_resolve_names() -> None:
-    assert list(EXPERIMENTS)[:7] == ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "study"]
+    paper = ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "correcting", "study", "teaching"]
+    assert list(EXPERIMENTS)[:9] == paper
     assert resolve(["all"]) == list(EXPERIMENTS)
     assert resolve([]) == resolve(["all"])
     assert resolve(["fig4", "fig1", "fig4"]) == ["fig1", "fig4"]
