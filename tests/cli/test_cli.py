@@ -271,3 +271,23 @@ def test_a_missing_path_naming_nothing_bundled_gets_no_hint(tmp_path, monkeypatc
         with pytest.raises(ConfigError) as caught:
             load_world(path)
         assert str(caught.value) == f"{path}: no such file"
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["eval", "--worlds", "1e11"], "'--worlds'"),
+        (["run", "--no-such-option"], "--no-such-option"),
+        (["no-such-command"], "no-such-command"),
+        (["replay"], "Missing argument"),
+    ],
+)
+def test_the_command_lines_own_usage_errors_are_one_line(cli, argv, words):
+    code, out, err = cli(argv)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("error: ") and words in err
+
+
+def test_help_and_version_still_exit_0(cli):
+    assert cli(["--help"])[0] == 0
+    assert cli(["run", "--help"])[0] == 0

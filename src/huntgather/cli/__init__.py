@@ -75,11 +75,30 @@ __all__ = [
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Console entry point: run the app, turning bad input into one line and exit status 2."""
+    """Console entry point: run the app, turning bad input into one line and exit status 2.
+
+    Click runs outside its standalone mode, so that its own usage errors (an unknown option, a
+    value of the wrong type, a missing argument) become the same one line as every other bad
+    input, not a boxed usage message.
+    """
+    usage_error = _usage_error()
     try:
-        with_limits(typer.main.get_command(app))(args=argv, prog_name="huntgather")
+        command = with_limits(typer.main.get_command(app))
+        code = command(args=argv, prog_name="huntgather", standalone_mode=False)
+    except usage_error as exc:
+        _fail(" ".join(exc.format_message().split()))
     except USER_ERRORS as exc:
         _fail(" ".join(str(exc).split()) or type(exc).__name__)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, typer.Abort):
         typer.secho("interrupted", err=True, fg=typer.colors.RED)
         sys.exit(130)
+    sys.exit(code if isinstance(code, int) else 0)
+
+
+def _usage_error() -> type[Exception]:
+    """Click's UsageError: typer's own copy of click where it carries one, else click's."""
+    try:
+        from typer._click.exceptions import UsageError
+    except ImportError:  # a typer that uses click itself
+        from click.exceptions import UsageError
+    return UsageError
