@@ -229,3 +229,20 @@ def test_default_geometry_and_batch_shapes():
     np.testing.assert_allclose(fy, [0.0, 2.18], atol=1e-15)
     # the default sensors are mounted at the front of the body
     np.testing.assert_allclose(robot.mount, [[0.18, 0.0]] * 4)
+
+
+def test_a_body_that_does_not_fit_in_the_arena_is_refused_in_one_line():
+    import huntgather as hg
+
+    world = hg.load_world({"arena": {"width": 4.0, "height": 4.0}})
+    big = hg.load_robot({"body_radius": 2.0})
+    net = hg.load_controller("paper-fig2")
+    for call in (
+        lambda: hg.run(world, big, net, 1.0),
+        lambda: hg.run_batch([world], big, net, 1.0, [0]),
+    ):
+        with pytest.raises(
+            ValueError, match=r"radius 2 m\) does not fit in the arena \(4 m x 4 m\)"
+        ):
+            call()
+    hg.run(world, hg.load_robot({"body_radius": 1.9}), net, 0.1)  # just fits

@@ -85,6 +85,16 @@ class Robot:
         """Probability that a sensor reports the truth in a frame, (S,)."""
         return np.array([s.reliability for s in self.config.sensors])
 
+    def check_fits(self, width: float, height: float) -> None:
+        """Refuse, in one line, an arena too small for the body (its diameter is not less
+        than the arena's shorter side), where every step would be a collision."""
+        r = self.config.body_radius
+        if 2.0 * r >= min(width, height):
+            raise ValueError(
+                f"the robot's body (radius {r:g} m) does not fit in the arena "
+                f"({width:g} m x {height:g} m)"
+            )
+
     @cached_property
     def sensor_table(self) -> F64:
         """The sensors as the compiled kernels take them: one row each, columns S_*."""

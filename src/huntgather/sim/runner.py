@@ -64,6 +64,8 @@ def run_batch(
     if len(nets) != len(worlds):
         raise ValueError(f"one controller per world is needed: {len(nets)} for {len(worlds)}")
     distinct = list({id(w): w for w in worlds}.values())  # batches often repeat a few worlds
+    for w in distinct:
+        robot.check_fits(w.config.arena.width, w.config.arena.height)
     can = fusable(distinct, robot)
     if fused and not can:
         raise ValueError("noisy sensors and on_gather: replace need the stepwise engine")

@@ -115,6 +115,8 @@ class Simulator:
     ) -> None:
         if len(rngs) != scene.size:
             raise ValueError("one generator per world is needed")
+        for w, h in {(float(w), float(h)) for w, h in zip(scene.width, scene.height, strict=True)}:
+            robot.check_fits(w, h)
         self.scene, self.robot, self.rngs, self.dt = scene, robot, list(rngs), dt
         self.step_index = 0
         self.targets = dataclasses.replace(
