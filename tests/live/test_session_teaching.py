@@ -192,3 +192,12 @@ def test_the_real_score_uses_arenas_apart_from_the_tests_and_the_robots_referenc
     live.wait()
     assert live.reference is not None and live.current is not None
     assert live.reference.gathered >= 0 and live.current.collisions >= 0
+
+
+def test_a_robot_with_noisy_sensors_is_taught_without_a_live_score():
+    # Its score would need the stepwise engine, which would hold the window for many seconds.
+    corgi = hg.load_robot("corgi")
+    net = hg.load_controller("corgi-fig7")
+    s = LiveSession(arena(), corgi, net, "perceptron", 0.5, score=True)
+    assert s.live_score is None and s.score is None
+    assert session(score=True).live_score is not None  # the paper's robot keeps its score

@@ -33,6 +33,7 @@ from huntgather.live.score import LiveScore, reference_for
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import DT, Robot
+from huntgather.sim.runner import fusable
 from huntgather.sim.world import World
 from huntgather.teach.commands import targets_for, targets_from_wheels
 from huntgather.teach.defaults import WINDOW_LESSON
@@ -215,6 +216,10 @@ class LiveSession(ModeSwitch):
         if rounds is not None and not (math.isfinite(rounds) and rounds > 0):
             raise ValueError(f"rounds must be a finite number of seconds > 0, got {rounds}")
         self.rounds = rounds
+        if score is True and not fusable([], robot):
+            # Noisy sensors need the stepwise engine: one score would take some 25 s of Python
+            # holding the window's thread, so such a robot is taught without a live score.
+            score = False
         if score is True:
             reference = _load_network(reference_for(robot.config.name))
             score = LiveScore(robot, reference)

@@ -51,7 +51,7 @@ __all__ = [
 
 FORMAT = "huntgather-teaching"
 #: Optional numeric sample fields a loaded Recording keeps in `extra` when every sample has them.
-OPTIONAL_COUNTS = ("gathered", "collisions", "round")
+OPTIONAL_COUNTS = ("gathered", "collisions")
 SCHEMA_VERSION = 2
 #: Versions this huntgather reads: 1 (before graded targets, rounds and undo) and 2.
 READABLE_SCHEMAS = (1, 2)
@@ -254,7 +254,7 @@ class Recording:
     round: list[int] = field(default_factory=list)
     wheels: NDArray[np.float64] | None = None
     undone: int = 0
-    #: Optional per-sample fields (e.g. "gathered", "collisions", "round"), where every sample
+    #: Optional per-sample counts ("gathered", "collisions"), where every sample
     #: has them; older recordings have none.
     extra: dict[str, NDArray[np.float64]] = field(default_factory=dict)
 
