@@ -509,6 +509,17 @@ def test_the_panel_shows_the_networks_v_beside_the_teachers_targets():
     assert "paper-fig2" in texts and "best so far" in texts
 
 
+def test_the_panel_says_who_drives_in_watch_mode():
+    session = Recorder("watch")
+    joined = "\n".join(_panel_texts(session))
+    assert "the network drives" in joined and "nothing held" not in joined
+    session.inner.takeover = True  # taking over: the line shows what the person asks again
+    joined = "\n".join(_panel_texts(session))
+    assert "the network drives" not in joined
+    teach = Recorder("teach")
+    assert "nothing held" in "\n".join(_panel_texts(teach))
+
+
 def test_the_networks_path_has_its_own_colour():
     session = Recorder()
     for command in ["forward"] * 120:

@@ -134,9 +134,15 @@ class PanelDrawing:
         return y + 26
 
     def _drive_line(self, session) -> str:
-        """What the person asks for: the graded wheel targets, or the plain command."""
+        """What the person asks for: the graded wheel targets, or the plain command.
+
+        In watch mode, unless the person takes over, the network drives whatever is held: the
+        line says so rather than what the keys ask.
+        """
         drive = self.drive
         scheme = f"keys {drive.scheme}" if drive is not None else "keys"
+        if getattr(session, "mode", "teach") == "watch" and not getattr(session, "takeover", False):
+            return f"{scheme}   the network drives (hold take-over to correct it)"
         wheels = None if drive is None else drive.wheels
         if wheels is not None:
             return f"{scheme}   wheels asked  L {wheels[0]:+.2f}  R {wheels[1]:+.2f}"
