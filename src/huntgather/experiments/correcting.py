@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from huntgather.experiments.analysis import BALL_GAP, readings_at_a_ball, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM
 from huntgather.experiments.fig6 import Settings as Fig6Settings
@@ -25,7 +26,7 @@ from huntgather.experiments.taught import evaluate, random_worlds
 from huntgather.live.session import LiveSession
 from huntgather.sim.network import Network
 from huntgather.sim.presets import INPUTS, load_controller
-from huntgather.sim.robot import DT, load_robot
+from huntgather.sim.robot import DT, Robot, load_robot
 from huntgather.sim.runner import run_batch
 from huntgather.sim.world import load_world
 from huntgather.teach.commands import targets_for
@@ -88,6 +89,27 @@ def correct(net: Network, s: Settings) -> tuple[Network, dict[str, float]]:
     }
 
 
+def _why_not_still(net: Network, robot: Robot, wheels: np.ndarray) -> str:
+    """One sentence on why the corrected robot does or does not stand still at a ball: each
+    unit's net input there, from its bias and its weights on what it reads."""
+    if not np.any(wheels):
+        return "The corrected robot stands still there."
+    readings = readings_at_a_ball(robot)
+    x = readings[[robot.names.index(name) for name in net.inputs]]
+    act = net.weights @ x + net.bias
+    on = [
+        f"unit {i + 1}'s {act[i]:+.2f} (its bias {net.bias[i]:g} outweighs the "
+        f"{act[i] - net.bias[i]:+.2f} its weights take away)"
+        for i in range(len(act))
+        if act[i] > 0
+    ]
+    return (
+        f"Its target sensors read {x.max():.2f} there, and the net input "
+        + ", ".join(on)
+        + " stays above 0: that unit stays on, so the robot never rests at a ball."
+    )
+
+
 def run(
     out_dir: Path, progress: Progress | None = None, settings: Settings = Settings()
 ) -> Section:
@@ -109,6 +131,7 @@ def run(
     seeds = list(range(f.first_world_seed, f.first_world_seed + f.worlds))
     scores = evaluate(nets, random_worlds(f.obstacles, f.targets), robot, f.world_seconds, seeds)
     labels = ["taught (one pass)", "corrected by taking over", "paper-fig4b (hand-wired)"]
+    at_ball = [wheels_at_a_ball(net, robot) for net in nets]
     rows = [
         [
             label,
@@ -116,8 +139,9 @@ def run(
             ep.metrics["collisions"],
             f"{sc['gathered_per_minute']:.2f}",
             f"{sc['collisions_per_minute']:.2f}",
+            f"{wheels[0]:+.0f} {wheels[1]:+.0f}",
         ]
-        for label, ep, sc in zip(labels, runs, scores, strict=True)
+        for label, ep, sc, wheels in zip(labels, runs, scores, at_ball, strict=True)
     ]
     as_good = (
         scores[1]["gathered_per_minute"] >= scores[2]["gathered_per_minute"]
@@ -139,13 +163,17 @@ def run(
                     "collisions (room)",
                     "gathered/min (random)",
                     "collisions/min (random)",
+                    "wheels at a ball ahead",
                 ],
                 rows,
             ),
             "",
             "The corrected robot "
             + ("gathers in the room and at least as well as" if as_good else "falls short of")
-            + " paper-fig4b in the random worlds.",
+            + " paper-fig4b in the random worlds. A ball is gathered only when the robot rests "
+            "beside it; 'wheels at a ball ahead' are the motor commands with one ball "
+            f"{BALL_GAP:g} m past the front of the body and nothing else in sight, where both "
+            "must be 0. " + _why_not_still(corrected, robot, at_ball[1]),
         ]
     )
     metrics = {
@@ -153,6 +181,7 @@ def run(
         "room": {lab: ep.metrics for lab, ep in zip(labels, runs, strict=True)},
         "random": dict(zip(labels, scores, strict=True)),
         "as_good_as_fig4b": as_good,
+        "wheels_at_a_ball": dict(zip(labels, (w.tolist() for w in at_ball), strict=True)),
         "weights_corrected": corrected.weights.tolist(),
         "bias_corrected": corrected.bias.tolist(),
     }

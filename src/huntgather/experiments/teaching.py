@@ -28,6 +28,7 @@ from joblib import Parallel, delayed
 
 from huntgather.evaluate.evaluation import FLOOR, random_world
 from huntgather.evaluate.intervals import confidence_interval
+from huntgather.experiments.analysis import BALL_GAP, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates
 from huntgather.experiments.people import FPS, PEOPLE, Person
@@ -209,6 +210,9 @@ def run(
         f: {"gathered": float(np.nanmean(r[:, 0])), "collisions": float(np.nanmean(r[:, 1]))}
         for f, r in ref.items()
     }
+    results["paper-fig2"]["wheels_at_a_ball"] = wheels_at_a_ball(
+        load_controller("paper-fig2"), robot
+    ).tolist()
     plans = [("window", None, s.lessons), ("paper", PAPER_LESSON, s.paper_lessons)]
     tasks = [
         (label, lesson, kind, seed)
@@ -235,6 +239,7 @@ def run(
                     entry[which] = {
                         "weights": net.weights.tolist(),
                         "bias": net.bias.tolist(),
+                        "wheels_at_a_ball": wheels_at_a_ball(net, robot).tolist(),
                         **{f: _judge(rates(net, robot, f, seeds), ref[f]) for f in s.families},
                     }
                     entry[which]["good_everywhere"] = all(
@@ -258,6 +263,8 @@ def _row(label, kind, per, families, ref) -> list[str]:
         cells.append(f"{np.mean(g):.2f} [{lo:.2f}, {hi:.2f}] / {np.mean(c):.2f} · {good}")
     person = np.mean([[e["person"]["gathered"], e["person"]["collisions"]] for e in per], axis=0)
     cells.append(f"{person[0]:.2f} / {person[1]:.2f}")
+    at_ball = np.median([np.abs(e["final"]["wheels_at_a_ball"]).max() for e in per])
+    cells.append(f"{at_ball:.2f}")
     cells.append(str(sum(e["final"]["good_everywhere"] for e in per)))
     cells.append(str(sum(e["best"]["good_everywhere"] for e in per)))
     return cells
@@ -268,13 +275,19 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
     ref = ", ".join(
         f"{f} {fig2[f]['gathered']:.2f} / {fig2[f]['collisions']:.2f}" for f in s.families
     )
+    fig2_ball = max(abs(w) for w in fig2["wheels_at_a_ball"])
     headers = [
         "settings",
         "person",
         "lessons",
         *(f"{f}: gathered / collisions · good" for f in s.families),
     ]
-    headers += ["the person while teaching", "good everywhere (final)", "(best kept)"]
+    headers += [
+        "the person while teaching",
+        "wheel at a ball ahead",
+        "good everywhere (final)",
+        "(best kept)",
+    ]
     return "\n".join(
         [
             f"Lessons of {s.seconds:g} simulated seconds, rounds as the window's defaults; each "
@@ -284,6 +297,15 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             "lessons with a 95 % t interval; 'good' counts the lessons as good as paper-fig2.",
             "",
             table(headers, rows, "ll" + "r" * (len(headers) - 2)),
+            "",
+            "Why the taught robots gather less: a ball is gathered only when the robot rests "
+            "beside it, both wheels still. 'Wheel at a ball ahead' is the faster wheel's command "
+            f"(the median over lessons, of the final weights) with one ball {BALL_GAP:g} m past "
+            "the front of the body and nothing else in sight, where a hunting robot must stand "
+            f"still: paper-fig2 gives {fig2_ball:.2f}. A taught robot that is still moving there "
+            "drives on through the ball; the people rest at every ball, but a single layer of "
+            "linear units fitted to how they slow down (a ramp in the last 0.35 m, full speed "
+            "before it) cannot be still at the ball and fast far from it at once.",
         ]
     )
 
