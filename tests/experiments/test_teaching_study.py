@@ -43,10 +43,10 @@ class Stick:
         return axes[self.axis[i]]
 
     def get_numbuttons(self) -> int:
-        return 0
+        return 1
 
     def get_button(self, i: int) -> bool:
-        return False
+        return self.seat.takeover  # button 0 is the take-over button
 
 
 def _samples(path) -> list[str]:
@@ -56,22 +56,33 @@ def _samples(path) -> list[str]:
     return [json.dumps(header), *lines[1:]]
 
 
-@pytest.mark.parametrize("kind", ["graded-keys", "gamepad", "plain-keys"])
-def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind):
+@pytest.mark.parametrize(
+    ("kind", "correct_after"),
+    [
+        ("graded-keys", None),
+        ("gamepad", None),
+        ("plain-keys", None),
+        ("graded-keys", 1.0),
+        ("gamepad", 1.0),
+    ],
+)
+def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind, correct_after):
     seconds, seed = 3.0, 4
     headless = teaching.new_session(seed, record=tmp_path / "headless.jsonl")
-    teaching.drive_lesson(headless, kind, seed, seconds)
+    teaching.drive_lesson(headless, kind, seed, seconds, correct_after=correct_after)
     headless.close()
 
     windowed = teaching.new_session(seed, record=tmp_path / "window.jsonl")
     keys = "plain" if kind == "plain-keys" else "graded"
-    seat = teaching.Seat(kind, seed, windowed, DriveInput(default_bindings(), keys))
+    seat = teaching.Seat(kind, seed, windowed, DriveInput(default_bindings(), keys), correct_after)
     if kind == "graded-keys":  # the person reads the window's own graded keys
         seat.person.scheme = None
 
     def pressed() -> set[str]:
         seat.look()
-        return set(seat.keys)
+        # at the keyboard, the take-over key is a shift held beside the drive keys
+        shift = {"left shift"} if seat.takeover and kind != "gamepad" else set()
+        return set(seat.keys) | shift
 
     stick = Stick(seat) if kind == "gamepad" else None
     renderer_keys = {"keys": keys}
@@ -102,16 +113,20 @@ def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind):
     assert len(made) == 1
     a, b = _samples(tmp_path / "headless.jsonl"), _samples(tmp_path / "window.jsonl")
     assert len(a) > 100 and a == b
+    if correct_after is not None:  # it did turn to correcting, and took over
+        assert windowed.mode == "watch"
+        assert any(json.loads(line).get("tag") == "takeover" for line in b[1:])
 
 
 def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
     s = teaching.Settings(
         people=("graded-keys",), lessons=1, seconds=4.0, worlds=3, paper_lessons=1,
-        score_every=2.0, score_arenas=2, jobs=1,
+        score_every=2.0, score_arenas=2, jobs=1, correct_lessons=1, correct_after=2.0,
+        correcting_people=("gamepad",),
     )  # fmt: skip
     section = teaching.run(tmp_path, None, s)
     m = section.metrics
-    for key in ("window/graded-keys", "paper/graded-keys"):
+    for key in ("window/graded-keys", "paper/graded-keys", f"{teaching.CORRECTING}/gamepad"):
         (entry,) = m[key]
         assert entry["samples"] > 0
         for which in ("final", "best"):

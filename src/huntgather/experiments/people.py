@@ -43,6 +43,14 @@ Intent each frame (fwd* in [-0.5, 1], turn* in [-1, 1], left positive):
     capped by clip((free(0) - 0.05) / 0.4, 0, 1) (gap infinite when no ball drawn).
   * wander (nothing drawn that matters): forward with a gentle curve, turn* = w; w is redrawn
     every U(2, 5) s: side' * U(0.05, 0.3), side' = the preferred side with probability 0.8.
+
+Correcting (`Person.take_over`, added after the rest was frozen and frozen in its turn before
+any lesson used it): while the network drives, the person compares the wheels they would ask
+for (their intent through the window's `wheels(fwd*, turn*)`, 0 at a ball) with the wheels the
+network gives, shown in the panel. They take over when the two differ by more than 0.5 on
+either wheel, when the robot bumps, or when it rolls on (a wheel above 0.1) where they would
+rest at a ball; they hold on for at least 1 s and let go once the two agree within 0.25. The
+decision reaches the take-over key with the same 0.2 s reaction delay as every other.
 """
 
 from __future__ import annotations
@@ -59,6 +67,7 @@ from huntgather.experiments.robots_eye import (
     RobotsEyeView,
     free_dirs,
 )
+from huntgather.live.graded import wheels
 
 __all__ = [
     "DELAY_FRAMES",
@@ -77,6 +86,9 @@ DELAY_FRAMES = 12  # 0.2 s reaction delay
 SLIP_RATE = 0.25  # slips per second
 SLIP_LEN = (0.1, 0.4)  # seconds
 KEYS = ("up", "down", "left", "right", "space")
+#: Correcting: take over above this wheel difference, let go below TAKE_OFF after TAKE_HOLD s;
+#: a wheel above TAKE_ROLLING where they would rest at a ball is rolling on through it.
+TAKE_ON, TAKE_OFF, TAKE_HOLD, TAKE_ROLLING = 0.5, 0.25, 1.0, 0.1
 
 
 class Person:
@@ -96,6 +108,7 @@ class Person:
         self.wander, self.wander_left = 0.0, 0.0
         self.new_round()
         self.slip_left, self.slip_value = 0.0, None
+        self.holding, self.held_for, self.takes = False, 0.0, None
 
     def new_round(self) -> None:
         self.ball = -1
@@ -106,6 +119,7 @@ class Person:
         """Decide from the view at this frame; return the device output applied NOW (0.2 s
         after it was decided)."""
         fwd, turn, rest = self.intent(view)
+        self.wanted = (fwd, turn, rest)
         out = self.device(fwd, turn, rest, view)
         if self.slip_left > 0:
             self.slip_left -= FRAME
@@ -118,6 +132,35 @@ class Person:
         return self.queue.pop(0)
 
     _last_fwd = 0.0
+    #: Correcting: whether they hold the take-over key, for how long, and the delayed decisions.
+    holding, held_for = False, 0.0
+    takes: list | None = None
+
+    def take_over(self, view: dict, network_wheels) -> bool:
+        """Whether the take-over key is held NOW, while the network drives (after `frame`).
+
+        Args:
+            view: what the window shows this frame.
+            network_wheels: the wheels (left, right) the network gives now, each in [-1, 1].
+        """
+        fwd, turn, rest = self.wanted
+        want = np.zeros(2) if rest else wheels(fwd, turn)
+        net = np.asarray(network_wheels, dtype=float)
+        differ = float(np.max(np.abs(want - net)))
+        if self.holding:
+            self.held_for += FRAME
+            if self.held_for >= TAKE_HOLD and differ < TAKE_OFF:
+                self.holding = False
+        elif (
+            differ > TAKE_ON
+            or view["in_contact"]
+            or (rest and float(np.max(np.abs(net))) > TAKE_ROLLING)
+        ):
+            self.holding, self.held_for = True, 0.0
+        if self.takes is None:
+            self.takes = [False] * DELAY_FRAMES
+        self.takes.append(self.holding)
+        return bool(self.takes.pop(0))
 
     def intent(self, v: dict):
         bars = np.asarray(

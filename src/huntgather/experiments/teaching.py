@@ -10,7 +10,9 @@ own. Each taught controller (its final weights, and the best the live score kept
 against paper-fig2 on the same unseen worlds of three families (`families`), paired by world.
 "As good as paper-fig2" is at least 90 % of its gather rate and at most its collision rate plus
 0.05 a minute. The same lessons at the paper's settings (Widrow-Hoff at η 0.01 from small random
-weights, every step, no reaction delay) stand beside them.
+weights, every step, no reaction delay) stand beside them, and lessons that demonstrate for two
+minutes and then correct: the window in watch mode, the person taking over where the network
+goes wrong (`people.Person.take_over`), as the window's "how to teach" card suggests.
 
 The lessons run headless for speed; `tests/experiments/test_teaching_study.py` checks that a
 lesson through the real window loop, under a fixed-step clock, records the same samples.
@@ -52,6 +54,8 @@ PAPER = (
 FRAME_MS = 1000.0 / FPS
 #: The paper's settings for linear units (§3.2), for the comparison rows.
 PAPER_LESSON = {"rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0}
+#: The label of the lessons that demonstrate, then correct.
+CORRECTING = "window, then correcting"
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,11 @@ class Settings:
     score_arenas: int = 16
     #: Lessons at the paper's settings, per device.
     paper_lessons: int = 3
+    #: Lessons that demonstrate for correct_after simulated seconds, then correct (the window's
+    #: watch mode with take-over, `people.Person.take_over`), per person in correcting_people.
+    correct_lessons: int = 5
+    correct_after: float = 120.0
+    correcting_people: tuple[str, ...] = ("graded-keys", "gamepad")
     #: Processes the lessons are spread over (each lesson is a function of its seed alone).
     jobs: int = 2
 
@@ -108,8 +117,16 @@ def view_of(session: LiveSession) -> dict[str, Any]:
 class Seat:
     """A scripted person at the window: each frame, a look at the view and what they hold."""
 
-    def __init__(self, kind: str, seed: int, session: LiveSession, drive: DriveInput) -> None:
-        self.kind, self.session = kind, session
+    def __init__(
+        self,
+        kind: str,
+        seed: int,
+        session: LiveSession,
+        drive: DriveInput,
+        correct_after: float | None = None,
+    ) -> None:
+        self.kind, self.session, self.correct_after = kind, session, correct_after
+        self.takeover = False
         self.person: Person = PEOPLE[kind](seed)
         if kind == "graded-keys":
             self.person.scheme = SchemeState(drive)
@@ -123,7 +140,19 @@ class Seat:
         if self.session.round != self.round:
             self.round = self.session.round
             self.person.new_round()
-        out = self.person.frame(view_of(self.session))
+        session = self.session
+        if (
+            self.correct_after is not None
+            and session.mode == "teach"
+            and session.time >= self.correct_after - 1e-9
+        ):
+            session.set_mode("watch")  # the W key: from now on the network drives
+        view = view_of(session)
+        out = self.person.frame(view)
+        if session.mode == "watch":
+            net = session.network
+            wheels = np.clip(net.motor_values(session.network_outputs), -1.0, 1.0)
+            self.takeover = self.person.take_over(view, wheels)
         if self.kind == "gamepad":
             self.keys, self.axes = frozenset(), (float(out[0]), float(out[1]))
         else:
@@ -143,23 +172,35 @@ def drive_lesson(
     seed: int,
     seconds: float,
     on_frame: Callable[[LiveSession], None] | None = None,
+    correct_after: float | None = None,
 ) -> None:
     """Run a lesson headless, frame by frame, as `live.window.run_window` would under a clock
-    that ticks FRAME_MS each frame: look, hold, drive input, advance."""
+    that ticks FRAME_MS each frame: look, hold, drive input, advance.
+
+    With correct_after, the person demonstrates for that many simulated seconds, then turns
+    the window to watch mode and takes over where the network goes wrong (`Person.take_over`).
+    """
     keys = "plain" if kind == "plain-keys" else "graded"
     drive = DriveInput(default_bindings(), keys)
-    seat = Seat(kind, seed, session, drive)
+    seat = Seat(kind, seed, session, drive, correct_after)
     elapsed, dt = 0.0, FRAME_MS / 1000.0
     while elapsed < seconds - 1e-9:
         seat.look()
         command = drive.update(seat.keys, dt, seat.axes)
         # the window cuts its last frame to the time left, as here
-        elapsed += session.advance(min(dt, seconds - elapsed), command, False) * session.sim.dt
+        step = min(dt, seconds - elapsed)
+        elapsed += session.advance(step, command, seat.takeover) * session.sim.dt
         if on_frame is not None:
             on_frame(session)
 
 
-def _lesson(kind: str, seed: int, s: Settings, lesson: dict[str, Any] | None) -> dict[str, Any]:
+def _lesson(
+    kind: str,
+    seed: int,
+    s: Settings,
+    lesson: dict[str, Any] | None,
+    correct_after: float | None = None,
+) -> dict[str, Any]:
     robot = load_robot()
     score = LiveScore(
         robot, load_controller("paper-fig2"), arenas=s.score_arenas, every=s.score_every
@@ -174,7 +215,7 @@ def _lesson(kind: str, seed: int, s: Settings, lesson: dict[str, Any] | None) ->
             score.offer(sess.network, sess.samples)
             score.wait()
 
-    drive_lesson(session, kind, seed, s.seconds, scored)
+    drive_lesson(session, kind, seed, s.seconds, scored, correct_after)
     session.close()
     best = score.best_network or session.network
     minutes = session.time / 60.0
@@ -213,21 +254,27 @@ def run(
     results["paper-fig2"]["wheels_at_a_ball"] = wheels_at_a_ball(
         load_controller("paper-fig2"), robot
     ).tolist()
-    plans = [("window", None, s.lessons), ("paper", PAPER_LESSON, s.paper_lessons)]
+    # (label, lesson settings, lessons per person, people, seconds before correcting)
+    plans = [
+        ("window", None, s.lessons, s.people, None),
+        (CORRECTING, None, s.correct_lessons, s.correcting_people, s.correct_after),
+        ("paper", PAPER_LESSON, s.paper_lessons, s.people, None),
+    ]
     tasks = [
-        (label, lesson, kind, seed)
-        for label, lesson, count in plans
-        for kind in s.people
+        (label, lesson, kind, seed, after)
+        for label, lesson, count, people, after in plans
+        for kind in people
         for seed in range(1, count + 1)
     ]
     say(f"teaching: {len(tasks)} lessons of {s.seconds:g} s, {s.jobs} at a time")
     lessons = Parallel(n_jobs=s.jobs)(
-        delayed(_lesson)(kind, seed, s, lesson) for _label, lesson, kind, seed in tasks
+        delayed(_lesson)(kind, seed, s, lesson, after)
+        for _label, lesson, kind, seed, after in tasks
     )
     taught_by = {(t[0], t[2], t[3]): out for t, out in zip(tasks, lessons, strict=True)}
     rows = []
-    for label, _lesson_settings, count in plans:
-        for kind in s.people:
+    for label, _lesson_settings, count, people, _after in plans:
+        for kind in people:
             per = []
             for seed in range(1, count + 1):
                 taught = taught_by[(label, kind, seed)]
@@ -294,7 +341,11 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             f"taught network on {s.worlds} unseen worlds of each family (seeds {TEST_SEEDS}–"
             f"{TEST_SEEDS + s.worlds - 1}), 60 s each, paired with paper-fig2 on the same worlds "
             f"(paper-fig2 gathered / collisions a minute: {ref}). Rates per minute, the mean over "
-            "lessons with a 95 % t interval; 'good' counts the lessons as good as paper-fig2.",
+            "lessons with a 95 % t interval; 'good' counts the lessons as good as paper-fig2. "
+            f"'{CORRECTING}': the person demonstrates for {s.correct_after:g} s, then turns "
+            "the window to watch mode and holds the take-over key where the network's wheels "
+            "differ from theirs by more than 0.5, where it bumps, or where it rolls on through a "
+            "ball; the network learns from the demonstration and the take-overs.",
             "",
             table(headers, rows, "ll" + "r" * (len(headers) - 2)),
             "",
