@@ -15,7 +15,6 @@ from typing import Annotated, Any
 import typer
 
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _console, app
-from huntgather.config import read_yaml
 
 __all__ = ["KINDS", "check_file", "kind_of_file"]
 
@@ -38,6 +37,8 @@ def kind_of_file(path: Path) -> str:
     """
     if path.suffix == ".jsonl":
         return "recording"
+    from huntgather.config import read_yaml
+
     data, label = read_yaml(path, allow_empty=False)  # an empty file has no kind
     for kind, marks in _MARKS.items():
         if marks & set(data):

@@ -3,50 +3,99 @@
 Each ``load_*_config`` takes a path or an already-parsed mapping and returns a frozen
 pydantic model; anything wrong raises :class:`ConfigError` with a one-line message
 naming the file, the field and what was expected.
+
+The names load their modules on first use (PEP 562), so that a command's ``--help``, which
+needs only the limits table, does not pay for pydantic's models of every file.
 """
 
-from huntgather.config.base import ConfigModel, read_yaml, validate
-from huntgather.config.controller_file import (
-    DEFAULT_INPUTS,
-    SCHEMA_VERSION,
-    ControllerConfig,
-    controller_to_yaml,
-    dump_controller_config,
-    load_controller_config,
-)
-from huntgather.config.errors import (
-    DID_YOU_MEAN,
-    DUPLICATE_KEY,
-    MAPPING_SOURCE,
-    MISSING_FIELD,
-    NO_SUCH_FILE,
-    NOT_A_FILE,
-    NOT_A_MAPPING,
-    NOT_READABLE,
-    NOT_YAML,
-    UNKNOWN_KEY,
-    ConfigError,
-    FieldProblem,
-)
-from huntgather.config.robot_file import (
-    DEFAULT_SENSORS,
-    MotorConfig,
-    RobotConfig,
-    SensorConfig,
-    load_robot_config,
-)
-from huntgather.config.world_file import (
-    ArenaConfig,
-    DiscObstacle,
-    Obstacle,
-    PolygonObstacle,
-    RandomConfig,
-    SegmentObstacle,
-    StartConfig,
-    TargetConfig,
-    WorldConfig,
-    load_world_config,
-)
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from huntgather.config.base import ConfigModel, read_yaml, validate
+    from huntgather.config.controller_file import (
+        DEFAULT_INPUTS,
+        SCHEMA_VERSION,
+        ControllerConfig,
+        controller_to_yaml,
+        dump_controller_config,
+        load_controller_config,
+    )
+    from huntgather.config.errors import (
+        DID_YOU_MEAN,
+        DUPLICATE_KEY,
+        MAPPING_SOURCE,
+        MISSING_FIELD,
+        NO_SUCH_FILE,
+        NOT_A_FILE,
+        NOT_A_MAPPING,
+        NOT_READABLE,
+        NOT_YAML,
+        UNKNOWN_KEY,
+        ConfigError,
+        FieldProblem,
+    )
+    from huntgather.config.robot_file import (
+        DEFAULT_SENSORS,
+        MotorConfig,
+        RobotConfig,
+        SensorConfig,
+        load_robot_config,
+    )
+    from huntgather.config.world_file import (
+        ArenaConfig,
+        DiscObstacle,
+        Obstacle,
+        PolygonObstacle,
+        RandomConfig,
+        SegmentObstacle,
+        StartConfig,
+        TargetConfig,
+        WorldConfig,
+        load_world_config,
+    )
+
+#: Each exported name and the module that defines it, imported when the name is first read.
+_EXPORTS = {
+    "ConfigModel": "huntgather.config.base",
+    "read_yaml": "huntgather.config.base",
+    "validate": "huntgather.config.base",
+    "DEFAULT_INPUTS": "huntgather.config.controller_file",
+    "SCHEMA_VERSION": "huntgather.config.controller_file",
+    "ControllerConfig": "huntgather.config.controller_file",
+    "controller_to_yaml": "huntgather.config.controller_file",
+    "dump_controller_config": "huntgather.config.controller_file",
+    "load_controller_config": "huntgather.config.controller_file",
+    "DID_YOU_MEAN": "huntgather.config.errors",
+    "DUPLICATE_KEY": "huntgather.config.errors",
+    "MAPPING_SOURCE": "huntgather.config.errors",
+    "MISSING_FIELD": "huntgather.config.errors",
+    "NO_SUCH_FILE": "huntgather.config.errors",
+    "NOT_A_FILE": "huntgather.config.errors",
+    "NOT_A_MAPPING": "huntgather.config.errors",
+    "NOT_READABLE": "huntgather.config.errors",
+    "NOT_YAML": "huntgather.config.errors",
+    "UNKNOWN_KEY": "huntgather.config.errors",
+    "ConfigError": "huntgather.config.errors",
+    "FieldProblem": "huntgather.config.errors",
+    "DEFAULT_SENSORS": "huntgather.config.robot_file",
+    "MotorConfig": "huntgather.config.robot_file",
+    "RobotConfig": "huntgather.config.robot_file",
+    "SensorConfig": "huntgather.config.robot_file",
+    "load_robot_config": "huntgather.config.robot_file",
+    "ArenaConfig": "huntgather.config.world_file",
+    "DiscObstacle": "huntgather.config.world_file",
+    "Obstacle": "huntgather.config.world_file",
+    "PolygonObstacle": "huntgather.config.world_file",
+    "RandomConfig": "huntgather.config.world_file",
+    "SegmentObstacle": "huntgather.config.world_file",
+    "StartConfig": "huntgather.config.world_file",
+    "TargetConfig": "huntgather.config.world_file",
+    "WorldConfig": "huntgather.config.world_file",
+    "load_world_config": "huntgather.config.world_file",
+}
 
 __all__ = [
     "DEFAULT_INPUTS",
@@ -86,3 +135,18 @@ __all__ = [
     "read_yaml",
     "validate",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """An exported name, imported from its module on first use and kept (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'huntgather.config' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    """The module's own names and the exported ones, loaded or not."""
+    return sorted({*globals(), *__all__})

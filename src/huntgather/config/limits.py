@@ -17,8 +17,6 @@ import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated, Any
 
-from pydantic import Field
-
 if TYPE_CHECKING:
     import numpy as np
 
@@ -229,10 +227,14 @@ def bounded(name: str) -> Any:
     """A pydantic field type for a float in ``LIMITS[name]`` (strict: no bools or strings)."""
     limit = LIMITS[name]
     low = {"gt": limit.low} if limit.open_low else {"ge": limit.low}
+    from pydantic import Field  # deferred: --help reads the table without pydantic
+
     return Annotated[float, Field(strict=True, allow_inf_nan=False, le=limit.high, **low)]
 
 
 def bounded_int(name: str) -> Any:
     """A pydantic field type for an integer in ``LIMITS[name]`` (strict: ``2.5`` is refused)."""
     limit = LIMITS[name]
+    from pydantic import Field  # deferred: --help reads the table without pydantic
+
     return Annotated[int, Field(strict=True, ge=int(limit.low), le=int(limit.high))]
