@@ -49,6 +49,23 @@ def test_help_loads_nothing_heavy() -> None:
     assert _loaded(code) == set()
 
 
+def test_help_does_not_load_the_file_models() -> None:
+    """The top-level help needs the limits table only: not pydantic, PyYAML or the models."""
+    code = (
+        "import contextlib, io, json, sys\n"
+        "from huntgather.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(SystemExit):\n"
+        "    main(['--help'])\n"
+        "print(json.dumps(sorted(sys.modules)))"
+    )
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
+    modules = set(json.loads(out.stdout.strip().splitlines()[-1]))
+    assert not {"pydantic", "yaml", "huntgather.config.base"} & modules
+
+
 @pytest.mark.parametrize("command", ["teach", "eval", "sweep", "drive", "robot", "bench"])
 def test_a_command_help_loads_nothing_heavy(command: str) -> None:
     code = (
