@@ -17,14 +17,14 @@ import pytest
 
 from huntgather.cli import main
 from huntgather.live.controls import default_bindings
-from huntgather.live.palette import FOG_SHADE, NETWORK_PATH, PATH_COLOUR
+from huntgather.live.palette import FOG_SHADE, NETWORK_PATH, PATH_COLOUR, TARGET_COLOUR
 from huntgather.live.render import DEFAULT_VIEW, ROBOT_COLOUR, Renderer, rgb_array
 from huntgather.live.session import LiveSession
 from huntgather.live.window import STICK_FAULT, STICK_LOST, VIDEO_EVERY, run_window
 from huntgather.plots.video import VideoWriter
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller
-from huntgather.sim.robot import load_robot
+from huntgather.sim.robot import TARGET, load_robot
 from huntgather.sim.world import load_world
 from huntgather.teach.recording import load_recording
 
@@ -446,6 +446,36 @@ def _two_views():
         renderer.view = view
         views[view] = rgb_array(renderer.frame(session)).astype(int)
     return session, renderer, views
+
+
+def test_the_robots_eye_view_draws_a_ball_a_target_sector_touches_whole():
+    """A ball whose centre lies just outside the target sectors but whose rim is inside is
+    drawn whole over the fog (a person sees a ball, not a sliver); one wholly outside is not."""
+    robot = load_robot()
+    k = int(np.flatnonzero(robot.kind == TARGET)[0])
+    mx, my = (float(v) for v in robot.mount[k])
+    edge = float(np.max(np.abs(robot.direction[robot.kind == TARGET]))) + float(robot.half_beam[k])
+    bearing, dist, radius = edge + np.radians(2.0), 0.5, 0.04  # rim reaches 2.6 deg inside
+    start = {"x": 1.0, "y": 2.0, "heading_deg": 0}
+    ball = {"x": 1.0 + mx + dist * np.cos(bearing), "y": 2.0 + my + dist * np.sin(bearing)}
+    far = {"x": 1.0 + mx + dist * np.cos(bearing + 0.5), "y": 2.0 + dist * np.sin(bearing + 0.5)}
+    world = load_world(
+        {
+            "arena": {"width": 4.0, "height": 4.0},
+            "targets": [{**ball, "radius": radius}, {**far, "radius": radius}],
+            "start": start,
+        }
+    )
+    net = Network("linear", list(INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
+    session = LiveSession(world, robot, net, "widrow-hoff", 0.05)
+    renderer = Renderer(session.world, robot)
+    renderer.view = "robot"
+    np.testing.assert_array_equal(renderer.balls_in_view(session.sim, session.sim.pose[0]), [0])
+    image = rgb_array(renderer.frame(session))
+    for target, colour in ((ball, TARGET_COLOUR), (far, (FOG_SHADE,) * 3)):
+        px, py = renderer.world_to_px(target["x"], target["y"])
+        assert tuple(image[py, px]) == colour
+    session.close()
 
 
 def test_the_robots_eye_view_fogs_everything_outside_the_sensors_sectors():

@@ -47,7 +47,7 @@ from huntgather.live.palette import (
     WALL_COLOUR,
 )
 from huntgather.live.panel import PanelDrawing
-from huntgather.sim.robot import OBSTACLE, Robot
+from huntgather.sim.robot import OBSTACLE, TARGET, Robot
 from huntgather.sim.world import World
 
 VIEWS = ("map", "robot", "auto")
@@ -201,6 +201,46 @@ class Renderer(PanelDrawing):
             pygame.draw.circle(self.surface, TARGET_COLOUR, centre, r)
             pygame.draw.circle(self.surface, TARGET_EDGE, centre, r, 1)
 
+    def balls_in_view(self, sim, pose: NDArray[np.float64]) -> NDArray[np.int64]:
+        """The present targets that any target sensor's sector touches (within its range).
+
+        A ball is small: in the robot's-eye view one that a sector touches is drawn whole over
+        the fog, not cut to the sector, so a person sees a ball, not a sliver. Tested on its
+        centre and eight points of its rim.
+        """
+        robot = self.robot
+        tx, ty = sim.targets.positions(sim.time, sim.scene.width, sim.scene.height)
+        ids = np.flatnonzero(sim.present[0])
+        if not len(ids):
+            return ids
+        x, y, th = (float(v) for v in pose)
+        c, s = math.cos(th), math.sin(th)
+        rim = np.linspace(0.0, 2.0 * math.pi, 8, endpoint=False)
+        r = np.asarray(sim.targets.r, dtype=float)[0, ids, None]
+        px = np.asarray(tx, dtype=float)[0, ids, None] + np.concatenate(
+            [np.zeros((len(ids), 1)), r * np.cos(rim)], axis=1
+        )
+        py = np.asarray(ty, dtype=float)[0, ids, None] + np.concatenate(
+            [np.zeros((len(ids), 1)), r * np.sin(rim)], axis=1
+        )
+        seen = np.zeros(len(ids), bool)
+        for k in np.flatnonzero(robot.kind == TARGET):
+            mx, my = robot.mount[k]
+            dx, dy = px - (x + c * mx - s * my), py - (y + s * mx + c * my)
+            off = np.angle(np.exp(1j * (np.arctan2(dy, dx) - th - robot.direction[k])))
+            inside = (np.hypot(dx, dy) <= robot.range[k]) & (np.abs(off) <= robot.half_beam[k])
+            seen |= inside.any(axis=1)
+        return ids[seen]
+
+    def _draw_balls_in_view(self, sim, pose: NDArray[np.float64]) -> None:
+        """Over the fog: every ball a target sector touches, whole (`balls_in_view`)."""
+        tx, ty = sim.targets.positions(sim.time, sim.scene.width, sim.scene.height)
+        for j in self.balls_in_view(sim, pose):
+            centre = self.world_to_px(float(tx[0, j]), float(ty[0, j]))
+            r = max(3, self._len(sim.targets.r[0, j]))
+            pygame.draw.circle(self.surface, TARGET_COLOUR, centre, r)
+            pygame.draw.circle(self.surface, TARGET_EDGE, centre, r, 1)
+
     def _draw_path(self, path: NDArray[np.float64], drivers=None) -> None:
         """The path so far, thinned to MAX_PATH_POINTS; where the network drove (drivers True)
         in its own colour."""
@@ -334,6 +374,7 @@ class Renderer(PanelDrawing):
         self._draw_moving_discs(sim)
         if view == "robot":
             self._draw_fog(pose)
+            self._draw_balls_in_view(sim, pose)
         self._draw_robot(pose)
         surf.set_clip(None)
 
