@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -63,6 +64,7 @@ def light_local(monkeypatch) -> list:
     class Recorded(distributed.LocalCluster):
         def __init__(self, *args, **kwargs) -> None:
             super().__init__(*args, **kwargs)
+            self.asked = kwargs
             started.append(self)
 
     monkeypatch.setattr(distributed, "LocalCluster", Recorded)
@@ -172,9 +174,30 @@ def test_sweep_command_on_a_local_cluster(tmp_path: Path, light_local, capsys) -
     assert loky["cells"] == dask["cells"] and loky["summaries"] == dask["summaries"]
 
 
+def test_sweep_command_on_a_local_cluster_of_jobs_workers(
+    tmp_path: Path, light_local, capsys
+) -> None:
+    args = ["sweep", "--controllers", "paper-fig2", "--densities", "0", "--seeds", "2"]
+    args += ["--seconds", "0.5", "--scheduler", "local", "--jobs", "1"]
+    code, out, _ = _main([*args, "--json", str(tmp_path / "d.json")], capsys)
+    assert code == 0 and "(dask)" in out
+    (cluster,) = light_local
+    assert cluster.asked["n_workers"] == 1  # not LOCAL_CLUSTER's 2, nor one per core
+    assert json.loads((tmp_path / "d.json").read_text())["settings"]["jobs"] == 1
+
+
+def test_local_workers_are_jobs_else_the_cluster_settings_else_the_cores(monkeypatch) -> None:
+    assert sweep.local_workers(3) == 3
+    monkeypatch.setitem(sweep.LOCAL_CLUSTER, "n_workers", 2)
+    assert sweep.local_workers(None) == 2 and sweep.local_workers(1) == 1
+    monkeypatch.delitem(sweep.LOCAL_CLUSTER, "n_workers")
+    assert sweep.local_workers(None) == (os.cpu_count() or 1)
+
+
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
+        (["--jobs", "2", "--scheduler", "tcp://127.0.0.1:8786"], "--jobs"),
         (["--densities", "0,x"], "--densities"),
         (["--densities", "-3"], "--densities"),
         (["--ranges", "0.5,nan"], "--ranges"),

@@ -10,7 +10,6 @@ import typer
 from rich.table import Table
 
 from huntgather.cli.common import (
-    JobsOption,
     JsonOption,
     RobotOption,
     _fail,
@@ -57,21 +56,33 @@ def sweep_command(
     seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds each.")] = 60.0,
     targets: Annotated[int, typer.Option("--targets", help="Random targets per world.")] = 4,
     robot: RobotOption = None,
-    jobs: JobsOption = 1,
+    jobs: Annotated[
+        int | None,
+        typer.Option(
+            "--jobs",
+            help="Worker processes: joblib's (loky) here, default 1 (this one); with "
+            "--scheduler local, the Dask cluster's, default one per core.",
+        ),
+    ] = None,
     scheduler: Annotated[
         str | None,
         typer.Option(
             "--scheduler",
-            help="Dask: a scheduler's address (tcp://HOST:PORT), or local for a cluster of this "
-            "machine's cores, started and closed here.",
+            help="Dask: a scheduler's address (tcp://HOST:PORT; its workers are its own), or "
+            "local for a cluster of --jobs workers on this machine, started and closed here.",
         ),
     ] = None,
     json_path: JsonOption = None,
     force: ForceOption = False,
 ) -> None:
     """Run the grid in parallel (joblib here, or Dask with --scheduler); print a mean ± CI table."""
-    from huntgather.evaluate.sweep import run_sweep
+    from huntgather.evaluate.sweep import LOCAL_SCHEDULER, run_sweep
 
+    if jobs is not None and scheduler not in (None, LOCAL_SCHEDULER):
+        raise ValueError(
+            f"--jobs: the scheduler at {scheduler} has its own workers; --jobs is for local "
+            f"runs and --scheduler {LOCAL_SCHEDULER}"
+        )
     names = [n.strip() for n in controllers.split(",") if n.strip()]
     if not names or len(set(names)) != len(names):
         raise ValueError(f"--controllers: expected distinct names, got {controllers!r}")

@@ -94,9 +94,9 @@ def _joblib(tasks: Sequence[Task], jobs: int, done: Callable[[int], None]) -> li
 
 #: The --scheduler value that starts a Dask cluster of this machine's cores for one sweep.
 LOCAL_SCHEDULER = "local"
-#: How that cluster is laid out: a worker process per core (n_workers, unless set here), one
-#: thread each, on this machine only; its web server takes a free port (":0"), so two sweeps
-#: at once, or another cluster on 8787, do not clash.
+#: How that cluster is laid out: a worker process per core (n_workers, unless set here or
+#: run_sweep's jobs says how many), one thread each, on this machine only; its web server takes
+#: a free port (":0"), so two sweeps at once, or another cluster on 8787, do not clash.
 LOCAL_CLUSTER: dict[str, Any] = {
     "threads_per_worker": 1,
     "processes": True,
@@ -105,9 +105,20 @@ LOCAL_CLUSTER: dict[str, Any] = {
 }
 
 
-def _dask(tasks: Sequence[Task], scheduler: Any, done: Callable[[int], None]) -> list[list]:
+def local_workers(jobs: int | None = None) -> int:
+    """The worker processes of the "local" cluster: jobs if given, else LOCAL_CLUSTER's
+    n_workers if set there, else one per core."""
+    if jobs is not None:
+        return jobs
+    return int(LOCAL_CLUSTER.get("n_workers", os.cpu_count() or 1))
+
+
+def _dask(
+    tasks: Sequence[Task], scheduler: Any, done: Callable[[int], None], jobs: int | None = None
+) -> list[list]:
     """Run tasks on Dask: on a Client given, on the scheduler at an address, or on a local
-    cluster started (and closed) here for "local"; a Client given stays open."""
+    cluster of local_workers(jobs) processes started (and closed) here for "local"; a Client
+    given stays open."""
     from contextlib import ExitStack
 
     from distributed import Client, LocalCluster
@@ -116,8 +127,7 @@ def _dask(tasks: Sequence[Task], scheduler: Any, done: Callable[[int], None]) ->
         if isinstance(scheduler, Client):
             client = scheduler
         elif scheduler == LOCAL_SCHEDULER:
-            workers = LOCAL_CLUSTER.get("n_workers", os.cpu_count() or 1)
-            settings = LOCAL_CLUSTER | {"n_workers": workers}
+            settings = LOCAL_CLUSTER | {"n_workers": local_workers(jobs)}
             cluster = stack.enter_context(LocalCluster(**settings))
             client = stack.enter_context(Client(cluster))
         elif isinstance(scheduler, str):
@@ -204,7 +214,7 @@ def run_sweep(
     seeds: Sequence[int],
     seconds: float,
     targets: int = 4,
-    jobs: int = 1,
+    jobs: int | None = None,
     scheduler: str | Client | None = None,
     chunk: int = 64,
     level: float = 0.95,
@@ -220,7 +230,9 @@ def run_sweep(
         seeds: the seeds every (controller, density, range) runs.
         seconds: simulated seconds per run.
         targets: random targets per arena.
-        jobs: local processes (joblib, loky backend) when no scheduler is given; 1 runs here.
+        jobs: local processes (joblib, loky backend) when no scheduler is given (None or 1
+            runs here), or the worker processes of the "local" cluster (None: one per core,
+            see local_workers); a scheduler at an address or a Client has its own workers.
         scheduler: where to run the tasks on Dask: a scheduler's address (e.g.
             tcp://127.0.0.1:8786), "local" for a cluster of this machine's cores started and
             closed for this sweep (LOCAL_CLUSTER), or a distributed.Client (left open).
@@ -230,7 +242,9 @@ def run_sweep(
     """
     if not (controllers and densities and ranges and seeds):
         raise ValueError("a sweep needs at least one controller, density, range and seed")
-    if jobs < 1 or chunk < 1 or targets < 0 or any(d < 0 for d in densities):
+    if (jobs is not None and jobs < 1) or chunk < 1 or targets < 0:
+        raise ValueError("expected jobs, chunk >= 1 and densities, targets >= 0")
+    if any(d < 0 for d in densities):
         raise ValueError("expected jobs, chunk >= 1 and densities, targets >= 0")
     if not (math.isfinite(seconds) and seconds > 0):
         raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
@@ -251,10 +265,13 @@ def run_sweep(
         if progress is not None:
             progress(finished)
 
+    workers = jobs or 1
     if scheduler is not None:
-        results, backend = _dask(tasks, scheduler, done), "dask"
-    elif jobs > 1:
-        results, backend = _joblib(tasks, jobs, done), "loky"
+        if isinstance(scheduler, str) and scheduler == LOCAL_SCHEDULER:
+            workers = local_workers(jobs)
+        results, backend = _dask(tasks, scheduler, done, workers), "dask"
+    elif workers > 1:
+        results, backend = _joblib(tasks, workers, done), "loky"
     else:
         results, backend = _serial(tasks, done), "serial"
     rows = [row for part in results for row in part]
@@ -268,7 +285,7 @@ def run_sweep(
         "targets": targets,
         "robot": robot.config.model_dump(mode="json"),
         "backend": backend,
-        "jobs": jobs,
+        "jobs": workers,
         "chunk": chunk,
         "level": level,
     }
