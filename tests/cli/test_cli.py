@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import subprocess
 import sys
@@ -291,3 +292,42 @@ def test_the_command_lines_own_usage_errors_are_one_line(cli, argv, words):
 def test_help_and_version_still_exit_0(cli):
     assert cli(["--help"])[0] == 0
     assert cli(["run", "--help"])[0] == 0
+
+
+def test_run_video_writes_a_gif_of_every_frame_and_refuses_to_overwrite(tmp_path, cli) -> None:
+    from PIL import Image
+
+    from huntgather.plots.animation import frame_times
+
+    video = tmp_path / "run.gif"
+    args = ["run", "--world", "paper-arena", "--seconds", "2", "--out", str(tmp_path / "o")]
+    code, out, err = cli([*args, "--video", str(video)])
+    assert code == 0, err
+    expected = len(frame_times(2.0))  # every 1/15 s from 0 to 2 s
+    assert expected == 31 and f"wrote {video} ({expected} frames)" in out
+    with Image.open(video) as gif:
+        assert gif.n_frames == expected and gif.size == (432, 480)
+    written = video.read_bytes()
+    code, out, err = cli([*args, "--video", str(video), "--seed", "3"])
+    assert code == 2
+    (line,) = err.strip().splitlines()
+    assert line.startswith(f"error: --video {video}: already exists") and "--force" in line
+    assert video.read_bytes() == written
+    code, out, err = cli([*args, "--video", str(video), "--seed", "3", "--force"])
+    assert code == 0, err
+    assert video.read_bytes() != written
+
+
+@pytest.mark.parametrize(
+    ("name", "needle"), [("run.avi", "unknown video format"), ("run.mp4", "imageio-ffmpeg")]
+)
+def test_run_video_refuses_what_it_cannot_write_before_running(name, needle, tmp_path, cli) -> None:
+    if name.endswith(".mp4") and importlib.util.find_spec("imageio_ffmpeg") is not None:
+        pytest.skip("imageio-ffmpeg is installed here: MP4 is written, not refused")
+    out_dir = tmp_path / "o"
+    code, _, err = cli(["run", "--world", "paper-arena", "--out", str(out_dir), "--video",
+                        str(tmp_path / name)])  # fmt: skip
+    assert code == 2
+    (line,) = err.strip().splitlines()
+    assert line.startswith("error: --video ") and needle in line
+    assert not out_dir.exists()  # refused before the episode ran

@@ -44,6 +44,17 @@ def run_command(
             "--out", help="Output directory; its episode.json and episode.png are replaced."
         ),
     ] = Path("out/run"),
+    video: Annotated[
+        Path | None,
+        typer.Option(
+            "--video",
+            help="Also write the episode as an animation, FILE.gif or FILE.mp4 (15 frames a "
+            r"simulated second; a long run plays faster); MP4 needs huntgather\[video].",
+        ),
+    ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Replace an existing --video file.")
+    ] = False,
 ) -> None:
     """Run one episode; write DIR/episode.json and DIR/episode.png and print its metrics."""
     from huntgather.plots.trajectory import plot_episode, save
@@ -52,6 +63,7 @@ def run_command(
     from huntgather.sim.runner import run as run_episode
     from huntgather.sim.world import load_world
 
+    writer = _video_writer(video, force)
     w, r, net = load_world(world), load_robot(robot), load_controller(controller)
     check_memory(episode_bytes(seconds, r.n_sensors, net.n_units), f"--seconds {seconds:g}")
     compile_notice()
@@ -72,6 +84,27 @@ def run_command(
     console = _console()
     console.print(table)
     console.print(f"wrote {json_path} and {png_path}")
+    if writer is not None:
+        from huntgather.plots.animation import write_video
+
+        made = write_video(episode, r, writer, f"{net.name or controller} in {name}, seed {seed}")
+        pace = "" if abs(made.speed - 1) < 0.01 else f", played x{made.speed:.2g}"
+        console.print(f"wrote {made.path} ({made.frames} frames{pace})")
+
+
+def _video_writer(video: Path | None, force: bool):
+    """The writer for --video, checked before any work (format, encoder, an existing file)."""
+    if video is None:
+        return None
+    from huntgather.cli.option_limits import fresh_output
+    from huntgather.plots.animation import VIDEO_FPS
+    from huntgather.plots.video import VideoError, VideoWriter
+
+    fresh_output(video, "--video", force)
+    try:
+        return VideoWriter(video, fps=VIDEO_FPS, force=force)
+    except VideoError as exc:
+        raise ValueError(f"--video {exc}") from None
 
 
 @app.command("presets")
