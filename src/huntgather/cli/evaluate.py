@@ -22,12 +22,14 @@ from huntgather.cli.common import (
     compile_notice,
     load_pair,
     progress_bar,
+    wide_console,
 )
 from huntgather.cli.option_limits import ForceOption, evaluation_bytes, fresh_output
 from huntgather.config.limits import check_memory
 
 if TYPE_CHECKING:
-    from huntgather.evaluate.evaluation import Evaluation
+    from huntgather.evaluate.comparison import Comparison
+    from huntgather.evaluate.evaluation import Evaluation, MetricSummary
     from huntgather.sim.network import Network
     from huntgather.sim.robot import Robot
 
@@ -59,11 +61,49 @@ def summary_table(title: str, aggregates: dict, level: float, caption: str = "")
     return table
 
 
+def _interval(s: MetricSummary) -> str:
+    """A mean with its interval, "1.23 [0.9, 1.5]"; the mean alone without one."""
+    if not math.isfinite(s.mean):
+        return "—"
+    if not math.isfinite(s.ci_low):
+        return _num(s.mean, 3)
+    return f"{_num(s.mean, 3)} [{_num(s.ci_low, 3)}, {_num(s.ci_high, 3)}]"
+
+
+def comparison_table(comparison: Comparison, title: str, caption: str = "") -> Table:
+    """One row per controller: its worlds, each compared metric's mean and interval, and the
+    paired difference from the baseline (the first row) with its interval."""
+    from huntgather.evaluate.comparison import COMPARED
+
+    table = Table(title=title, caption=caption)
+    table.add_column("controller", no_wrap=True)
+    table.add_column("worlds", justify="right")
+    short = {"gathered_per_minute": "gathered/min", "collisions_per_minute": "collisions/min"}
+    for name in COMPARED:
+        table.add_column(short[name], justify="right", no_wrap=True)
+        table.add_column(f"Δ {short[name]}", justify="right", no_wrap=True)
+    table.add_column("collision-free", justify="right", no_wrap=True)
+    for label, evaluation in comparison.evaluations.items():
+        cells = [label, str(len(evaluation.rows) - evaluation.unplaced)]
+        for name in COMPARED:
+            cells.append(_interval(evaluation.aggregates[name]))
+            paired = comparison.paired.get(label)
+            cells.append("baseline" if paired is None else _interval(paired[name]))
+        cells.append(_interval(evaluation.aggregates["collision_free"]))
+        table.add_row(*cells)
+    return table
+
+
 @app.command("eval")
 def eval_command(
-    controller: Annotated[
-        str, typer.Option("--controller", help="Preset name or controller file (YAML).")
-    ] = "paper-fig2",
+    controllers: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--controller",
+            help="Preset name or controller file (YAML); give it again to compare several on "
+            "the same worlds, the first as the baseline. Default: paper-fig2.",
+        ),
+    ] = None,
     worlds: Annotated[int, typer.Option("--worlds", help="Random worlds to run.")] = 100,
     seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds each.")] = 60.0,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the first world.")] = 0,
@@ -73,12 +113,61 @@ def eval_command(
     json_path: JsonOption = None,
     plots: Annotated[
         Path | None,
-        typer.Option("--plots", help="Write distribution and density/range sweep figures here."),
+        typer.Option(
+            "--plots",
+            help="Write distribution and density/range sweep figures here (one controller).",
+        ),
+    ] = None,
+    plot: Annotated[
+        Path | None,
+        typer.Option("--plot", help="Write one figure of the controllers side by side, FILE.png."),
     ] = None,
     jobs: JobsOption = 1,
     force: ForceOption = False,
 ) -> None:
-    """Evaluate a controller on random 4 m x 4 m worlds (seeds K .. K+N−1): means, 95 % CIs."""
+    """Evaluate controllers on random 4 m x 4 m worlds (seeds K .. K+N−1): means, 95 % CIs."""
+    names = list(controllers or ["paper-fig2"])
+    twice = [n for i, n in enumerate(names) if n in names[:i]]
+    if twice:
+        raise ValueError(f"--controller: {twice[0]!r} is given twice")
+    if plots is not None and len(names) > 1:
+        raise ValueError(
+            "--plots: the sweep figures are of one controller; --plot FILE.png draws several "
+            "side by side"
+        )
+    if plot is not None and plot.suffix.lower() != ".png":
+        raise ValueError(f"--plot {plot}: expected a .png file")
+    check_memory(evaluation_bytes(worlds * len(names)), f"--worlds {worlds}")
+    fresh_output(json_path, "--json", force)
+    fresh_output(plot, "--plot", force)
+    pairs = [load_pair(name, robot) for name in names]
+    bot = pairs[0][1]
+    compile_notice()
+    if len(names) == 1:
+        _evaluate_one(
+            names[0], pairs[0][0], bot, worlds, seconds, seed, density, targets, json_path, plots,
+            plot, jobs,
+        )  # fmt: skip
+    else:
+        _compare(
+            names, [net for net, _ in pairs], bot, worlds, seconds, seed, density, targets,
+            json_path, plot, jobs,
+        )  # fmt: skip
+
+
+def _scope(worlds: int, seed: int, seconds: float, density: int, targets: int) -> str:
+    return (
+        f"{worlds} worlds ({density} obstacles, {targets} targets), "
+        f"seeds {seed}..{seed + worlds - 1}, {seconds:g} s"
+    )
+
+
+def _evaluate_one(
+    controller: str, net: Network, bot: Robot, worlds: int, seconds: float, seed: int,
+    density: int, targets: int, json_path: Path | None, plots: Path | None, plot: Path | None,
+    jobs: int,
+) -> None:  # fmt: skip
+    """One controller: the metric table, and its JSON, sweep figures and --plot figure."""
     from huntgather.evaluate.evaluation import (
         INTERVAL_METHOD,
         PROPORTION_METHOD,
@@ -87,10 +176,6 @@ def eval_command(
         write_json,
     )
 
-    check_memory(evaluation_bytes(worlds), f"--worlds {worlds}")
-    fresh_output(json_path, "--json", force)
-    net, bot = load_pair(controller, robot)
-    compile_notice()
     with progress_bar(f"eval {net.name or controller}", worlds) as done:
         result = evaluate_controller(
             net, bot, worlds, seconds, seed, density, targets, jobs, progress=done
@@ -102,17 +187,60 @@ def eval_command(
     )
     if result.unplaced:
         caption += f"; {result.unplaced} world(s) could not be laid out and are left out"
-    title = (
-        f"{net.name or controller}: {worlds} worlds ({density} obstacles, {targets} targets), "
-        f"seeds {seed}..{seed + worlds - 1}, {seconds:g} s"
-    )
+    title = f"{net.name or controller}: {_scope(worlds, seed, seconds, density, targets)}"
     console = _console()
     console.print(summary_table(title, result.aggregates, level, caption))
     data = result.to_dict()
     if plots is not None:
         data["sweeps"] = _plot(result, net, bot, plots, seed, seconds, density, targets, jobs)
+    if plot is not None:
+        from huntgather.evaluate.comparison import Comparison
+
+        label = net.name or controller
+        _write_plot(Comparison({label: result}, {}), plot, title)
     if json_path is not None:
         console.print(f"wrote {write_json(json_path, data)}")
+
+
+def _compare(
+    names: list[str], nets: list[Network], bot: Robot, worlds: int, seconds: float, seed: int,
+    density: int, targets: int, json_path: Path | None, plot: Path | None, jobs: int,
+) -> None:  # fmt: skip
+    """Several controllers on the same worlds: one table, paired by world; JSON and figure."""
+    from huntgather.evaluate.comparison import compare_controllers
+    from huntgather.evaluate.evaluation import INTERVAL_METHOD, PROPORTION_METHOD
+
+    labels = [net.name or name for net, name in zip(nets, names, strict=True)]
+    if len(set(labels)) < len(labels):  # two files of the same network name: their paths
+        labels = names
+    with progress_bar("eval", worlds * len(nets)) as done:
+        comparison = compare_controllers(
+            dict(zip(labels, nets, strict=True)), bot, worlds, seconds, seed, density, targets,
+            jobs, progress=done,
+        )  # fmt: skip
+    level = comparison.settings["level"]
+    caption = (
+        f"mean [{level:.0%} {INTERVAL_METHOD} interval]; Δ: the difference from "
+        f"{comparison.baseline} world by world (paired), with its interval; collision-free: "
+        f"the share of worlds, {PROPORTION_METHOD} interval"
+    )
+    unplaced = comparison.evaluations[comparison.baseline].unplaced
+    if unplaced:
+        caption += f"; {unplaced} world(s) could not be laid out and are left out"
+    title = f"{len(nets)} controllers: {_scope(worlds, seed, seconds, density, targets)}"
+    console = wide_console()
+    console.print(comparison_table(comparison, title, caption))
+    if plot is not None:
+        _write_plot(comparison, plot, title)
+    if json_path is not None:
+        console.print(f"wrote {comparison.save_json(json_path)}")
+
+
+def _write_plot(comparison: Comparison, path: Path, title: str) -> None:
+    from huntgather.plots.metrics import plot_comparison
+    from huntgather.plots.trajectory import save
+
+    _console().print(f"wrote {save(plot_comparison(comparison, title), path)}")
 
 
 def _plot(

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from huntgather.evaluate.comparison import COMPARED, Comparison
 from huntgather.evaluate.evaluation import Evaluation, metric_values
 from huntgather.evaluate.sweep import Sweep
 from huntgather.plots.trajectory import save
@@ -132,3 +133,53 @@ def write_evaluation_plots(
             fig = plot_against(sweep, parameter, xlabel, f"{name}: performance against {xlabel}")
             paths.append(save(fig, out / filename))
     return paths
+
+
+#: Most worlds a comparison figure draws one by one (all of them count in the means).
+PAIRED_WORLDS = 200
+
+
+def plot_comparison(comparison: Comparison, title: str | None = None) -> Figure:
+    """The controllers of a comparison side by side, one panel per compared metric.
+
+    Each controller is a column: its worlds as faint points, joined world by world to the
+    next column by faint lines (the comparison is paired), and its mean with the confidence
+    interval as an error bar. The baseline's column comes first.
+    """
+    labels = list(comparison.evaluations)
+    x = np.arange(len(labels), dtype=float)
+    fig = Figure(figsize=(1.6 + 1.5 * len(labels) * len(COMPARED), 4.2), layout="constrained")
+    axes = fig.subplots(1, len(COMPARED), squeeze=False)[0]
+    level = comparison.settings["level"]
+    for ax, name in zip(axes, COMPARED, strict=True):
+        per_world = []
+        for evaluation in comparison.evaluations.values():
+            values = {
+                row["seed"]: row["metrics"][name]
+                for row in evaluation.rows[:PAIRED_WORLDS]
+                if row["metrics"] is not None and row["metrics"][name] is not None
+            }
+            per_world.append(values)
+        seeds = sorted(set().union(*per_world))
+        for seed in seeds:
+            ys = [values.get(seed, np.nan) for values in per_world]
+            ax.plot(x, ys, color="0.6", lw=0.5, alpha=0.35, marker="o", ms=2.5, zorder=1)
+        for i, evaluation in enumerate(comparison.evaluations.values()):
+            s = evaluation.aggregates[name]
+            if not math.isfinite(s.mean):
+                continue
+            yerr = None
+            if math.isfinite(s.ci_low):
+                yerr = [[s.mean - s.ci_low], [s.ci_high - s.mean]]
+            ax.errorbar(
+                x[i], s.mean, yerr=yerr, marker="D", ms=6, capsize=5, lw=1.8, color=f"C{i}",
+                zorder=3,
+            )  # fmt: skip
+        ax.set_xticks(x, labels, rotation=20 if len(labels) > 3 else 0, fontsize=8)
+        ax.set_xlim(-0.5, len(labels) - 0.5)
+        ax.set_ylabel(CURVES[name])
+        ax.grid(alpha=0.3, axis="y")
+        ax.set_title(f"mean and {level:.0%} CI; grey: each world", fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig
