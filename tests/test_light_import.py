@@ -49,7 +49,24 @@ def test_help_loads_nothing_heavy() -> None:
     assert _loaded(code) == set()
 
 
-@pytest.mark.parametrize("command", ["teach", "eval", "sweep", "drive", "robot", "bench"])
+#: Every command: its --help must stay as light as the app's.
+COMMANDS = [
+    "run",
+    "check",
+    "teach",
+    "drive",
+    "replay",
+    "export",
+    "robot",
+    "eval",
+    "sweep",
+    "bench",
+    "reproduce",
+    "compile",
+]
+
+
+@pytest.mark.parametrize("command", COMMANDS)
 def test_a_command_help_loads_nothing_heavy(command: str) -> None:
     code = (
         "import contextlib, io\n"

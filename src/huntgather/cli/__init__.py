@@ -19,6 +19,7 @@ from huntgather.cli import (
     engine,
     episodes,
     evaluate,
+    helptext,
     live,
     robot_link,
     sweep,
@@ -27,13 +28,9 @@ from huntgather.cli import (
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
 from huntgather.cli.option_limits import with_limits
 
-#: The order ``huntgather --help`` lists the commands in: a first run, teaching, a real robot,
-#: datasets, evaluation at scale, and the engine (a command not named here comes last).
-ORDER = (
-    "run", "presets", "reproduce", "teach", "replay", "drive", "robot", "export", "eval",
-    "sweep", "bench", "compile",
-)  # fmt: skip
-app.registered_commands.sort(key=lambda c: ORDER.index(c.name) if c.name in ORDER else len(ORDER))
+#: ``huntgather --help`` lists the commands in panels (run and look, teach, a real robot,
+#: evaluate at scale, reproduce), each command with examples (helptext.PANELS, EXAMPLES).
+helptext.apply(app)
 
 
 def _print_version(value: bool) -> None:
@@ -66,6 +63,7 @@ __all__ = [
     "engine",
     "episodes",
     "evaluate",
+    "helptext",
     "live",
     "main",
     "robot_link",

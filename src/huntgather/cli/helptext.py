@@ -1,0 +1,145 @@
+"""What ``huntgather --help`` and each ``COMMAND --help`` show beyond the options: the panels
+the commands are grouped in, an example or two of every command, and the live window's keys.
+
+The examples are real command lines that work as written from any folder (bundled names such
+as ``--world paper-arena``, outputs under ``out/``); a test runs every one of them. Nothing here
+imports more than the standard library: ``--help`` stays light.
+"""
+
+from __future__ import annotations
+
+import ast
+import sys
+import types
+from pathlib import Path
+from typing import Any
+
+__all__ = ["EXAMPLES", "PANELS", "apply", "default_key_lines", "epilog", "examples_of"]
+
+#: The panels of ``huntgather --help``, in order, with their commands in order.
+PANELS: dict[str, tuple[str, ...]] = {
+    "Run and look": ("run", "presets", "check"),
+    "Teach": ("teach", "drive", "replay", "export"),
+    "Real robot": ("robot",),
+    "Evaluate at scale": ("eval", "sweep", "bench"),
+    "Reproduce": ("reproduce", "compile"),
+}
+#: A command named in no panel is listed last, in this one.
+OTHER_PANEL = "Other"
+
+#: A lesson the examples of replay, check and export learn from first (a recording to use).
+_LESSON = "huntgather teach --world paper-arena --teacher tapping --out out/tapping"
+
+#: One or two command lines for each command, shown under "Example:" in its --help; each fits
+#: an 80-column terminal (WIDTH characters), so that it is not wrapped.
+EXAMPLES: dict[str, tuple[str, ...]] = {
+    "run": (
+        "huntgather run --world paper-arena --seconds 60 --seed 1 --out out/run",
+        "huntgather run --world office-1 --seconds 20 --video out/office.gif",
+    ),
+    "presets": ("huntgather presets",),
+    "check": (_LESSON, "huntgather check out/tapping/controller.yaml out/tapping/*.jsonl"),
+    "teach": (_LESSON, "huntgather teach --world office-1 --rule perceptron --out out/perceptron"),
+    "drive": (
+        "huntgather drive --world paper-arena",
+        "huntgather drive --controller paper-fig4b --rule perceptron --mode watch",
+    ),
+    "replay": (_LESSON, "huntgather replay out/tapping/teaching-*.jsonl --passes 5"),
+    "export": (_LESSON, "huntgather export out/tapping/*.jsonl --dataset-id huntgather/tapping-v0"),
+    "robot": (
+        "huntgather robot --port /dev/ttyUSB0 --robot corgi --controller corgi-fig7",
+        "huntgather robot --udp robot:9000 --robot corgi --controller corgi-handwired",
+    ),
+    "eval": (
+        "huntgather eval --controller paper-fig4b --worlds 200 --json out/eval.json",
+        "huntgather eval --controller paper-fig2 --controller love --plot out/c.png",
+    ),
+    "sweep": (
+        "huntgather sweep --controllers paper-fig2,love --densities 0,6,12 --jobs 2",
+        "huntgather sweep --controllers paper-fig4b --scheduler local --jobs 2",
+    ),
+    "bench": ("huntgather bench --quick", "huntgather bench --json out/bench.json"),
+    "reproduce": (
+        "huntgather reproduce fig1 fig3 --out out/paper",
+        "huntgather reproduce all --out out/paper",
+    ),
+    "compile": ("huntgather compile",),
+}
+#: The name the window's key table runs under here (see default_key_lines).
+_KEYS_MODULE = "huntgather.cli._window_keys"
+#: The widest example line (80 columns less the help's margins).
+WIDTH = 76
+
+
+def epilog(lines: tuple[str, ...] | list[str], heading: str = "Example") -> str:
+    """The examples as an epilog: a heading, then a line each (rich markup escaped)."""
+    from rich.markup import escape
+
+    title = f"{heading}{'s' if len(lines) > 1 else ''}:"
+    return "\n".join([title, *(escape(line) for line in lines)])
+
+
+def examples_of(text: str | None) -> list[str]:
+    """The command lines of an epilog: its lines that start with ``huntgather``."""
+    lines = (line.strip() for line in (text or "").splitlines())
+    return [line.replace("\\[", "[") for line in lines if line.startswith("huntgather ")]
+
+
+def default_key_lines() -> list[str]:
+    """``help_lines(default_bindings())`` of :mod:`huntgather.live.controls`, without importing it.
+
+    Importing it would load the config models and, through ``huntgather.live`` and the teacher
+    commands, numpy, which ``--help`` must not. The module's own source is run here instead,
+    without its huntgather imports (only reading a bindings file needs them), so the keys
+    shown are the window's own defaults and their words; a test checks that they agree.
+    """
+    source = Path(__file__).resolve().parents[1] / "live" / "controls.py"
+    tree = ast.parse(source.read_text(encoding="utf-8"), str(source))
+    tree.body = [
+        node
+        for node in tree.body
+        if not (isinstance(node, ast.ImportFrom) and (node.module or "").startswith("huntgather"))
+    ]
+    module = types.ModuleType(_KEYS_MODULE)
+    sys.modules[_KEYS_MODULE] = module  # dataclasses look their module up
+    try:
+        exec(compile(tree, str(source), "exec"), module.__dict__)
+        return module.help_lines(module.default_bindings())
+    finally:
+        del sys.modules[_KEYS_MODULE]
+
+
+def keys_epilog(width: int = WIDTH) -> str:
+    """The live window's default keys, for ``drive --help``: whole entries ("↑/W forward")
+    packed into lines of at most width characters, "; " between them."""
+    from rich.markup import escape
+
+    try:
+        entries = default_key_lines()[1:]  # the first names the key scheme, which --keys shows
+    except Exception:  # the help of every command must not fail for one listing (a test fails)
+        return ""
+    lines: list[str] = []
+    for entry in entries:
+        if lines and len(lines[-1]) + 2 + len(entry) <= width:
+            lines[-1] += f"; {entry}"
+        else:
+            lines.append(entry)
+    heading = "Keys (the defaults; --bindings FILE changes them; H in the window shows them):"
+    return "\n".join([heading, *(escape(line) for line in lines)])
+
+
+def apply(app: Any) -> None:
+    """Put each registered command of app in its panel, in the panels' order, with its
+    examples (and, for drive, the keys) as its epilog."""
+    order = [name for names in PANELS.values() for name in names]
+    panel_of = {name: panel for panel, names in PANELS.items() for name in names}
+    app.registered_commands.sort(
+        key=lambda c: order.index(c.name) if c.name in order else len(order)
+    )
+    for info in app.registered_commands:
+        info.rich_help_panel = panel_of.get(info.name, OTHER_PANEL)
+        parts = [epilog(EXAMPLES[info.name])] if info.name in EXAMPLES else []
+        if info.name == "drive" and (keys := keys_epilog()):
+            parts.append(keys)
+        if parts:
+            info.epilog = "\n\n".join(parts)
