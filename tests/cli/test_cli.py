@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -331,3 +332,16 @@ def test_run_video_refuses_what_it_cannot_write_before_running(name, needle, tmp
     (line,) = err.strip().splitlines()
     assert line.startswith("error: --video ") and needle in line
     assert not out_dir.exists()  # refused before the episode ran
+
+
+def test_python_dash_m_huntgather_is_the_command() -> None:
+    src = Path(hg.__file__).resolve().parents[1]
+    proc = subprocess.run(
+        [sys.executable, "-m", "huntgather", "--version"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env={**os.environ, "PYTHONPATH": str(src)},
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == f"huntgather {hg.__version__}"

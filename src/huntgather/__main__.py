@@ -1,0 +1,5 @@
+"""``python -m huntgather``: the ``huntgather`` command."""
+
+from huntgather.cli import main
+
+main()
