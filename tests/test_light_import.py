@@ -66,7 +66,24 @@ def test_help_does_not_load_the_file_models() -> None:
     assert not {"pydantic", "yaml", "huntgather.config.base"} & modules
 
 
-@pytest.mark.parametrize("command", ["teach", "eval", "sweep", "drive", "robot", "bench"])
+#: Every command: its --help must stay as light as the app's.
+COMMANDS = [
+    "run",
+    "check",
+    "teach",
+    "drive",
+    "replay",
+    "export",
+    "robot",
+    "eval",
+    "sweep",
+    "bench",
+    "reproduce",
+    "compile",
+]
+
+
+@pytest.mark.parametrize("command", COMMANDS)
 def test_a_command_help_loads_nothing_heavy(command: str) -> None:
     code = (
         "import contextlib, io\n"
