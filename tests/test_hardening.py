@@ -272,6 +272,73 @@ def test_any_text_loads_or_is_one_config_error(tmp_path_factory, text: str) -> N
         assert "\n" not in str(err)
 
 
+# Bindings files: numbers through the limits table, key and action names known, each refusal
+# naming the file and the field.
+
+BINDINGS_CASES = [
+    ("joystick: {forward_axis: 1000000}", "joystick.forward_axis", "<= 63, got 1000000"),
+    ("joystick: {forward_axis: 64}", "joystick.forward_axis", "<= 63, got 64"),
+    ("joystick: {turn_axis: -1}", "joystick.turn_axis", "expected a whole number >= 0"),
+    ("joystick: {turn_axis: 2.5}", "joystick.turn_axis", "expected a whole number"),
+    ("joystick: {turn_axis: true}", "joystick.turn_axis", "got True"),
+    ("joystick: {turn_axis: '3'}", "joystick.turn_axis", "got '3'"),
+    ("joystick: {forward_axis: 1.0e+400}", "joystick.forward_axis", "expected a whole number"),
+    ("joystick: {dead_zone: .nan}", "joystick.dead_zone", "finite number >= 0 and <= 0.99"),
+    ("joystick: {dead_zone: .inf}", "joystick.dead_zone", "got inf"),
+    ("joystick: {dead_zone: -0.1}", "joystick.dead_zone", "got -0.1"),
+    ("joystick: {dead_zone: 1.0}", "joystick.dead_zone", "<= 0.99, got 1"),
+    ("joystick: {dead_zone: null}", "joystick.dead_zone", "got None"),
+    ("joystick: {buttons: {64: save}}", "joystick.buttons.64", "<= 63, got 64"),
+    ("joystick: {buttons: {-1: save}}", "joystick.buttons.-1", ">= 0 and <= 63, got -1"),
+    ("joystick: {buttons: {1000000: save}}", "joystick.buttons.1000000", "got 1000000"),
+    ("joystick: {buttons: {x: save}}", "joystick.buttons", "expected button numbers"),
+    ("joystick: {buttons: {4: sav}}", "joystick.buttons.4", "action 'sav' (did you mean 'save'?)"),
+    ("joystick: {buttons: [save]}", "joystick.buttons", "expected a mapping"),
+    ("joystick: 3", "joystick", "expected a mapping"),
+    ("joystick: {deadzone: 0.1}", "joystick", "did you mean 'dead_zone'?"),
+    ("drive: {spce: stop}", "drive.spce", "unknown key name 'spce' (did you mean 'space'?)"),
+    ("drive: {uparrow: forward}", "drive.uparrow", "unknown key name 'uparrow'"),
+    ("drive: {leftshift: stop}", "drive.leftshift", "(did you mean 'left shift'?)"),
+    ("drive: {10: forward}", "drive.10", "unknown key name '10'"),
+    ("drive: {f16: forward}", "drive.f16", "unknown key name 'f16'"),
+    ("drive: {ctrl+w: forward}", "drive.ctrl+w", "chords are for mode keys only"),
+    ("drive: {' ': stop}", "drive", "expected a key name, got an empty one"),
+    ("drive: {i: fwd}", "drive.i", "unknown command 'fwd'"),
+    ("drive: {i: 3}", "drive.i", "unknown command 3"),
+    ("drive: {i: quit}", "drive.i", "unknown command 'quit'"),
+    ("mode: {escpe: quit}", "mode.escpe", "(did you mean 'escape'?)"),
+    ("mode: {ctrl+spce: quit}", "mode.ctrl+spce", "key name 'spce' (did you mean 'space'?)"),
+    ("mode: {ctrl+: quit}", "mode.ctrl+", "unknown key name ''"),
+    ("mode: {m: toggle-mod}", "mode.m", "'toggle-mod' (did you mean 'toggle-mode'?)"),
+    ("mode: {m: forward}", "mode.m", "unknown action 'forward'"),
+    ("keys: grade", "keys", "(did you mean 'graded'?)"),
+    ("joystik: {}", "", "(did you mean 'joystick'?)"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("text, field, words", BINDINGS_CASES)
+def test_bindings_problems_name_the_file_and_field(tmp_path: Path, text, field, words) -> None:
+    from huntgather.live.controls import load_bindings
+
+    path = tmp_path / "keys.yaml"
+    path.write_text(text + "\n")
+    with pytest.raises(ConfigError) as caught:
+        load_bindings(path)
+    assert caught.value.field == field and words in caught.value.problem, str(caught.value)
+    assert str(caught.value).startswith(f"{path}: ") and "\n" not in str(caught.value)
+
+
+def test_bindings_load_without_pygame() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from huntgather.live.controls import load_bindings; "
+        "load_bindings({'mode': {'ctrl+s': 'save'}}); assert 'pygame' not in sys.modules"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, env=os.environ)
+
+
 def _recording(tmp_path: Path, header_changes=None, sample_text=None) -> Path:
     header = {
         "format": "huntgather-teaching",

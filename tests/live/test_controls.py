@@ -2,6 +2,7 @@
 drive (held keys and the stick as wheel targets) against a hand-written reference."""
 
 import math
+import textwrap
 
 import numpy as np
 import pytest
@@ -95,7 +96,11 @@ def test_the_keys_scheme_comes_from_the_file(tmp_path):
         ("drive: {i: forwrd}\n", "drive.i", "unknown command 'forwrd' (did you mean 'forward'?)"),
         ("mode: {m: pase}\n", "mode.m", "unknown action 'pase' (did you mean 'pause'?)"),
         ("joystick: {deadzone: 0.2}\n", "joystick", "did you mean 'dead_zone'?"),
-        ("joystick: {dead_zone: 1.5}\n", "joystick.dead_zone", "expected a number >= 0 and < 1"),
+        (
+            "joystick: {dead_zone: 1.5}\n",
+            "joystick.dead_zone",
+            "expected a finite number >= 0 and <= 0.99, got 1.5",
+        ),
         ("joystick: {buttons: {2: reste}}\n", "joystick.buttons.2", "did you mean 'reset'?"),
         ("joystick: {turn_axis: 1}\n", "joystick.turn_axis", "other than forward_axis"),
         ("drive: {z: forward}\nmode: {z: quit}\n", "mode.z", "also bound in drive"),
@@ -110,6 +115,32 @@ def test_bad_files_name_the_file_the_field_and_a_suggestion(tmp_path, text, fiel
     assert err.source == str(path) and err.field == field
     assert words in err.problem
     assert str(err).startswith(str(path))
+
+
+def test_key_names_are_pygame_s():
+    """KEY_NAMES (checked without pygame) is what pygame.key.name gives, lower-cased, for every
+    key longer than one character; and the window can look each one up."""
+    pygame = pytest.importorskip("pygame")
+    from huntgather.live.controls import KEY_NAMES
+
+    pygame.init()
+    try:
+        codes = [getattr(pygame, name) for name in dir(pygame) if name.startswith("K_")]
+        names = {pygame.key.name(code).lower() for code in codes}
+        assert {name for name in names if len(name) > 1} == KEY_NAMES
+        for name in KEY_NAMES:
+            pygame.key.key_code(name)
+    finally:
+        pygame.quit()
+
+
+def test_every_default_key_is_a_known_name(tmp_path):
+    text = "".join(f"'{k}': {v}\n" for k, v in MODE_KEYS.items())
+    assert load_bindings(write(tmp_path, "mode:\n" + textwrap.indent(text, "  "))).mode == MODE_KEYS
+    keys = "drive: {'[8]': forward, 'ö': left, F5: right}\nmode: {ctrl+s: save, 'Ctrl+[0]': quit}\n"
+    b = load_bindings(write(tmp_path, keys))
+    assert b.drive["[8]"] == "forward" and b.drive["ö"] == "left" and b.drive["f5"] == "right"
+    assert b.mode["ctrl+s"] == "save" and b.mode["ctrl+[0]"] == "quit"
 
 
 def test_a_missing_file_is_a_config_error(tmp_path):

@@ -121,6 +121,7 @@ LIMITS: dict[str, Limit] = {
     "baud": _count(50, 10_000_000, "serial baud rates"),
     "repeats": _count(1, 10_000, "benchmark repeats"),
     "axis": _count(0, 63, "joystick axis and button indices"),
+    "dead_zone": _real(0.0, 0.99, "", "joystick dead zone (a fraction of full deflection)"),
 }
 
 #: The largest file a loader reads (bytes): configuration files and recordings alike.

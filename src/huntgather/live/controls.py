@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from huntgather.config import ConfigError, read_yaml
+from huntgather.config.limits import LimitError, check
 from huntgather.teach.commands import COMMANDS
 
 __all__ = [
@@ -33,6 +34,7 @@ __all__ = [
     "DRIVE_KEYS",
     "HELD_ACTIONS",
     "JOYSTICK_BUTTONS",
+    "KEY_NAMES",
     "KEY_SCHEMES",
     "MODE_KEYS",
     "Bindings",
@@ -119,6 +121,20 @@ COMMAND_LABELS: dict[str, str] = {
 
 #: The keyboard's driving schemes: graded wheel targets (default) or the five plain commands.
 KEY_SCHEMES: tuple[str, ...] = ("graded", "plain")
+#: pygame's names (``pygame.key.name``) of the keys longer than one character, lower-cased; a
+#: single printable character names its own key ("a", "1", "/", "ö"). A test checks this list
+#: against pygame's, which is not imported here (a bindings file is checked without it).
+KEY_NAMES: frozenset[str] = frozenset(
+    [f"[{c}]" for c in "*+-./0123456789"]
+    + [f"f{n}" for n in range(1, 16)]
+    + ["ac back", "alt gr", "backspace", "break", "caps lock", "clear", "currencysubunit"]
+    + ["delete", "down", "end", "enter", "equals", "escape", "euro", "help", "home", "insert"]
+    + ["left", "left alt", "left ctrl", "left meta", "left shift", "menu", "numlock"]
+    + ["page down", "page up", "power", "print screen", "return", "right", "right alt"]
+    + ["right ctrl", "right meta", "right shift", "scroll lock", "space", "sys req", "tab", "up"]
+)
+#: A mode key may be a chord: this prefix and a key name (Ctrl held with the key).
+CHORD = "ctrl+"
 _TOP_KEYS = ("keys", "drive", "mode", "joystick")
 _JOYSTICK_KEYS = ("dead_zone", "forward_axis", "turn_axis", "buttons")
 _SYMBOLS = {
@@ -185,12 +201,26 @@ def _known(name: Any, known: Iterable[str], what: str) -> str:
     return f"unknown {what} {name!r}{_hint(name, known)}; known: {', '.join(known)}"
 
 
+def _is_key(name: str) -> bool:
+    """Whether pygame.key.name gives this name for some key (see KEY_NAMES)."""
+    return name in KEY_NAMES or (len(name) == 1 and name.isprintable() and not name.isspace())
+
+
 def _key_name(key: Any, label: str, table: str) -> str:
     if isinstance(key, bool) or not isinstance(key, str | int):
         raise ConfigError(label, table, f"expected key names as text (quote them), got key {key!r}")
     name = str(key).strip().lower()
     if not name:
         raise ConfigError(label, table, "expected a key name, got an empty one")
+    bare = name.removeprefix(CHORD) if table == "mode" else name
+    if not _is_key(bare):
+        chord = table == "drive" and name.startswith(CHORD)
+        problem = f"unknown key name {bare!r}" + (
+            f" ({CHORD}... chords are for mode keys only)" if chord else _hint(bare, KEY_NAMES)
+        )
+        raise ConfigError(
+            label, f"{table}.{name}", f"{problem}; keys are pygame's names: up, w, space, f1, ..."
+        )
     return name
 
 
@@ -215,18 +245,12 @@ def _merge(defaults: dict, user: dict) -> dict:
     return {k: v for k, v in merged.items() if v is not None}
 
 
-def _number(value: Any, label: str, where: str, low: float, high: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not low <= value < high:
-        raise ConfigError(
-            label, where, f"expected a number >= {low:g} and < {high:g}, got {value!r}"
-        )
-    return float(value)
-
-
-def _axis(value: Any, label: str, where: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise ConfigError(label, where, f"expected an axis number >= 0, got {value!r}")
-    return value
+def _limited(name: str, value: Any, label: str, where: str) -> Any:
+    """value checked against LIMITS[name] (config.limits), a ConfigError naming the field."""
+    try:
+        return check(name, value)
+    except LimitError as exc:
+        raise ConfigError(label, where, str(exc)) from None
 
 
 def _joystick(data: Any, label: str) -> JoystickBindings:
@@ -239,9 +263,11 @@ def _joystick(data: Any, label: str) -> JoystickBindings:
         if key not in _JOYSTICK_KEYS:
             problem = f"unknown key {key!r}{_hint(key, _JOYSTICK_KEYS)}"
             raise ConfigError(label, "joystick", problem)
-    dead = _number(data.get("dead_zone", base.dead_zone), label, "joystick.dead_zone", 0.0, 1.0)
-    fwd = _axis(data.get("forward_axis", base.forward_axis), label, "joystick.forward_axis")
-    turn = _axis(data.get("turn_axis", base.turn_axis), label, "joystick.turn_axis")
+    dead = _limited("dead_zone", data.get("dead_zone", base.dead_zone), label, "joystick.dead_zone")
+    fwd = _limited(
+        "axis", data.get("forward_axis", base.forward_axis), label, "joystick.forward_axis"
+    )
+    turn = _limited("axis", data.get("turn_axis", base.turn_axis), label, "joystick.turn_axis")
     if fwd == turn:
         raise ConfigError(
             label, "joystick.turn_axis", f"expected an axis other than forward_axis ({fwd})"
@@ -253,10 +279,11 @@ def _joystick(data: Any, label: str) -> JoystickBindings:
         )
     buttons: dict[int, str | None] = {}
     for key, value in raw.items():
-        if isinstance(key, bool) or not isinstance(key, int) or key < 0:
+        if isinstance(key, bool) or not isinstance(key, int):
             raise ConfigError(
-                label, "joystick.buttons", f"expected button numbers >= 0, got {key!r}"
+                label, "joystick.buttons", f"expected button numbers (whole numbers), got {key!r}"
             )
+        _limited("axis", key, label, f"joystick.buttons.{key}")
         if value is not None and value not in ACTIONS:
             raise ConfigError(label, f"joystick.buttons.{key}", _known(value, ACTIONS, "action"))
         buttons[key] = value

@@ -142,7 +142,7 @@ def _action(event: pygame.event.Event, bindings) -> str | None:
     if event.type == pygame.QUIT:
         return "quit"
     if event.type == pygame.KEYDOWN:
-        name = pygame.key.name(event.key)
+        name = pygame.key.name(event.key).lower()  # as bindings spell it
         if getattr(event, "mod", 0) & pygame.KMOD_CTRL and f"ctrl+{name}" in bindings.mode:
             return bindings.mode[f"ctrl+{name}"]
         return bindings.mode.get(name)
