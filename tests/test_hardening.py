@@ -213,6 +213,77 @@ def test_numbers_that_hang_or_mean_nothing_name_their_field(loader, data, field)
     assert caught.value.field == field
 
 
+# Random placement that cannot fit: the world file, the field and what did not fit.
+
+PLACEMENT_CASES = [
+    # Never fits, whatever the seed: refused when the file is read.
+    (
+        "random: {targets: 2, target_radius: 1.9}",
+        "random.targets",
+        "a random target of radius 1.9 m with clearance 0.3 m does not fit in the 4 m x 4 m",
+    ),
+    (
+        "random: {obstacles: 1, obstacle_radius: [1.8, 1.9]}",
+        "random.obstacles",
+        "a random obstacle of radius 1.8 m",
+    ),
+    (
+        "arena: {width: 0.5, height: 9}\nstart: {x: 0.25, y: 1}\nrandom: {targets: 1}",
+        "random.targets",
+        "in the 0.5 m x 9 m arena",
+    ),
+    ("random: {obstacles: 2, clearance: 2}", "random.obstacles", "with clearance 2 m does not fit"),
+    # Depends on the draws: refused when the seed's layout is made.
+    (
+        "arena: {width: 2, height: 2}\nrandom: {obstacles: 400}",
+        "random.obstacles",
+        "could not place a disc of radius",
+    ),
+    (
+        "arena: {width: 2, height: 2}\nrandom: {obstacles: 2, targets: 400}",
+        "random.targets",
+        "of 400: could not place a disc of radius 0.04 m without overlaps after 2000 tries",
+    ),
+    (
+        "arena: {width: 2, height: 2}\nrandom: {obstacles: 3, obstacle_radius: [0.2, 1.5]}",
+        "random.obstacles",
+        "obstacle 1 of 3: a disc of radius 1.028 m with clearance 0.3 m does not fit in the 2 m",
+    ),
+    (
+        "arena: {width: 2, height: 2}\nrandom: {obstacles: 300, polygons: true}",
+        "random.obstacles",
+        "could not place",
+    ),
+]
+
+
+@pytest.mark.parametrize("text, field, words", PLACEMENT_CASES)
+def test_placement_that_cannot_fit_names_the_file_field_and_object(
+    tmp_path: Path, cli, text: str, field: str, words: str
+) -> None:
+    path = tmp_path / "crowded.yaml"
+    path.write_text(text + "\n")
+    code, _, err = cli(["run", "--world", str(path), "--seconds", "0.01", "--out", str(tmp_path)])
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1, err
+    assert lines[0].startswith(f"error: {path}: {field}: ") and words in lines[0], err
+
+
+def test_placement_errors_name_the_world_in_the_python_api(tmp_path: Path) -> None:
+    from huntgather.sim.world import PlacementError, load_world
+
+    path = tmp_path / "w.yaml"
+    path.write_text("arena: {width: 2, height: 2}\nrandom: {obstacles: 400}\n")
+    world = load_world(path)
+    for rng in (np.random.default_rng(0), np.random.Generator(np.random.MT19937(0))):
+        with pytest.raises(PlacementError, match=rf"^{re.escape(str(path))}: random.obstacles: "):
+            world.populate(rng)
+    with pytest.raises(PlacementError, match=r"^<mapping>: random.obstacles: obstacle \d+ of 400"):
+        load_world({"arena": {"width": 2, "height": 2}, "random": {"obstacles": 400}}).populate(
+            np.random.default_rng(0)
+        )
+
+
 # Loaders: regular files only, size and depth limits, keys.
 
 

@@ -25,11 +25,7 @@ from huntgather.sim.world import (
 
 def python_populate(world: World, rng: np.random.Generator) -> World:
     """World.populate with the Python placer only."""
-    spec = world.config.random
-    placer = _Placer(world.config, rng)
-    obstacles = [placer.obstacle(spec) for _ in range(spec.obstacles)]
-    targets = [placer.target(spec) for _ in range(spec.targets)]
-    return world._with(obstacles, targets)
+    return world._with(*_Placer(world.config, rng, world.source).place_all(world.config.random))
 
 
 def outcome(populate, world: World, seed: int) -> tuple[object, float]:
@@ -60,7 +56,12 @@ WORLDS = {
     "too small": load_world(
         {
             "arena": {"width": 1.0, "height": 1.0},
-            "random": {"obstacles": 3, "targets": 1, "obstacle_radius": [0.3, 0.6]},
+            "random": {
+                "obstacles": 3,
+                "targets": 1,
+                "obstacle_radius": [0.3, 0.6],
+                "clearance": 0.1,
+            },
         }
     ),
 }

@@ -230,6 +230,23 @@ class WorldConfig(ConfigModel):
             _check_object(arena, ("targets", i), target)
         return self
 
+    @model_validator(mode="after")
+    def _check_random_fits(self) -> WorldConfig:
+        """Random objects that could never be placed, whatever the seed, are refused here."""
+        spec, side = self.random, min(self.arena.width, self.arena.height)
+        if spec is None:
+            return self
+        smallest = {"obstacles": spec.obstacle_radius[0], "targets": spec.target_radius}
+        for key, radius in smallest.items():
+            if getattr(spec, key) and 2 * (radius + spec.clearance) >= side:
+                raise FieldProblem(
+                    ("random", key),
+                    f"a random {key[:-1]} of radius {radius:g} m with clearance "
+                    f"{spec.clearance:g} m does not fit in the {self.arena.width:g} m x "
+                    f"{self.arena.height:g} m arena",
+                )
+        return self
+
 
 def _pt(point: tuple[float, float]) -> str:
     """Format a point for messages."""

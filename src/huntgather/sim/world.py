@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import os
 from collections.abc import Mapping
@@ -21,6 +22,8 @@ from huntgather.config import (
     WorldConfig,
     load_world_config,
 )
+from huntgather.config.errors import MAPPING_SOURCE
+from huntgather.files import by_name
 from huntgather.kernels import pcg, placer
 from huntgather.sim.geometry import point_segment_distance
 
@@ -31,7 +34,31 @@ _WORD = (1 << 64) - 1
 
 
 class PlacementError(ValueError):
-    """Raised when random objects cannot be placed without overlaps."""
+    """Random objects that cannot be placed: one line naming the world file and the field.
+
+    Attributes:
+        problem: What did not fit, e.g. ``"obstacle 38 of 400: could not place a disc ..."``.
+        source: The world file as given (``"<mapping>"`` for a world made from a mapping).
+        field: The world file's field that asked for it (``"random.obstacles"``), or ``""``.
+    """
+
+    def __init__(self, problem: str, source: str = MAPPING_SOURCE, field: str = "") -> None:
+        super().__init__(problem, source, field)
+        self.problem, self.source, self.field = problem, source, field
+
+    def __str__(self) -> str:
+        return ": ".join(part for part in (self.source, self.field, self.problem) if part)
+
+    def at(self, source: str, field: str, what: str) -> PlacementError:
+        """This problem, said of `what` (e.g. "obstacle 3 of 5") in a world file's field."""
+        return PlacementError(f"{what}: {self.problem}", source, field)
+
+
+def _which(spec: RandomConfig, obj: int) -> tuple[str, str]:
+    """The field and the words for random object obj (obstacles first, then targets)."""
+    if obj < spec.obstacles:
+        return "random.obstacles", f"obstacle {obj + 1} of {spec.obstacles}"
+    return "random.targets", f"target {obj - spec.obstacles + 1} of {spec.targets}"
 
 
 @dataclass(frozen=True)
@@ -40,9 +67,14 @@ class World:
 
     A world whose config asks for random objects is *abstract*; `populate` places them from a
     generator and returns a concrete world. Everything else reads `config`.
+
+    Attributes:
+        config: The validated world file.
+        source: The file it came from, as given (for messages; not compared).
     """
 
     config: WorldConfig
+    source: str = dataclasses.field(default=MAPPING_SOURCE, compare=False)
 
     @property
     def width(self) -> float:
@@ -77,11 +109,8 @@ class World:
         spec = self.config.random
         assert spec is not None
         if not spec.polygons and _is_pcg64(rng):
-            return self.with_discs(random_discs(self.config, rng))
-        sampler = _Placer(self.config, rng)
-        obstacles = [sampler.obstacle(spec) for _ in range(spec.obstacles)]
-        targets = [sampler.target(spec) for _ in range(spec.targets)]
-        return self._with(obstacles, targets)
+            return self.with_discs(random_discs(self.config, rng, self.source))
+        return self._with(*_Placer(self.config, rng, self.source).place_all(spec))
 
     def with_discs(self, placed: NDArray[np.float64]) -> World:
         """This world with its random disc obstacles, then targets, at placed (n, 3): x, y, r."""
@@ -101,7 +130,7 @@ class World:
                 "random": None,
             }
         )
-        return World(cfg)
+        return World(cfg, self.source)
 
     def random_target_position(
         self, rng: np.random.Generator, radius: float, avoid: list[tuple[float, float, float]]
@@ -109,29 +138,36 @@ class World:
         """A free place for a re-placed target, clear of obstacles and the given discs."""
         placer = _Placer(self.config, rng)
         placer.taken.extend(avoid)
-        x, y = placer.free_disc(radius, self.config.random or RandomConfig())
+        try:
+            x, y = placer.free_disc(radius, self.config.random or RandomConfig())
+        except PlacementError as exc:
+            raise exc.at(self.source, "on_gather", "re-placing a gathered target") from None
         return x, y
 
 
 def load_world(source: str | os.PathLike[str] | Mapping[str, Any] | World) -> World:
-    """Load and validate a world file (or mapping)."""
+    """Load and validate a world file (or mapping); the World keeps where it came from."""
     if isinstance(source, World):
         return source
-    return World(load_world_config(source))
+    if isinstance(source, Mapping):
+        return World(load_world_config(source))
+    return World(load_world_config(source), os.fspath(by_name("worlds", source)))
 
 
 def _is_pcg64(rng: object) -> bool:
     return isinstance(rng, np.random.Generator) and isinstance(rng.bit_generator, np.random.PCG64)
 
 
-def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float64]:
+def random_discs(
+    cfg: WorldConfig, rng: np.random.Generator, source: str = MAPPING_SOURCE
+) -> NDArray[np.float64]:
     """Centres and radii (n, 3) of a world's random disc obstacles, then its random targets.
 
     The compiled placer (kernels.placer) draws from a copy of rng's PCG64 state; rng is then
     left just past the draws the layout used, as the Python placer would leave it.
 
     Raises:
-        PlacementError: as the Python placer would, with the same message.
+        PlacementError: as the Python placer would, with the same message (naming source).
     """
     spec = cfg.random
     assert spec is not None
@@ -144,9 +180,9 @@ def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float
     rng.bit_generator.state = state
     radius = float(out[0, obj, 2]) if obj >= 0 else 0.0
     if outcome == placer.TOO_BIG:
-        raise PlacementError(f"a disc of radius {radius} m does not fit in the arena")
+        raise _too_big(cfg, radius, spec.clearance).at(source, *_which(spec, obj))
     if outcome == placer.NO_ROOM:
-        raise PlacementError(_no_room(radius))
+        raise PlacementError(_no_room(radius)).at(source, *_which(spec, obj))
     return out[0]
 
 
@@ -189,8 +225,15 @@ def _place(cfg: WorldConfig, gens: NDArray, out: NDArray) -> NDArray:
 
 def _no_room(radius: float) -> str:
     return (
-        f"could not place a disc of radius {radius} m without overlaps after "
+        f"could not place a disc of radius {radius:.4g} m without overlaps after "
         f"{MAX_PLACEMENT_TRIES} tries; ask for fewer or smaller random objects"
+    )
+
+
+def _too_big(cfg: WorldConfig, radius: float, clearance: float) -> PlacementError:
+    return PlacementError(
+        f"a disc of radius {radius:.4g} m with clearance {clearance:g} m does not fit in the "
+        f"{cfg.arena.width:g} m x {cfg.arena.height:g} m arena"
     )
 
 
@@ -217,10 +260,23 @@ def _fixed(cfg: WorldConfig) -> tuple[list[tuple[float, ...]], list[tuple[float,
 class _Placer:
     """Rejection sampling of discs that overlap nothing already in the world."""
 
-    def __init__(self, cfg: WorldConfig, rng: np.random.Generator) -> None:
+    def __init__(
+        self, cfg: WorldConfig, rng: np.random.Generator, source: str = MAPPING_SOURCE
+    ) -> None:
         self.cfg = cfg
         self.rng = rng
+        self.source = source
         self.taken, self.segments = _fixed(cfg)
+
+    def place_all(self, spec: RandomConfig) -> tuple[list, list[TargetConfig]]:
+        """The random obstacles, then targets; a PlacementError names the one that failed."""
+        placed: list = []
+        for obj in range(spec.obstacles + spec.targets):
+            try:
+                placed.append(self.obstacle(spec) if obj < spec.obstacles else self.target(spec))
+            except PlacementError as exc:
+                raise exc.at(self.source, *_which(spec, obj)) from None
+        return placed[: spec.obstacles], placed[spec.obstacles :]
 
     def free_disc(self, radius: float, spec: RandomConfig) -> tuple[float, float]:
         """A centre for a disc of this radius, clear of everything placed so far."""
@@ -228,7 +284,7 @@ class _Placer:
         w, h = self.cfg.arena.width, self.cfg.arena.height
         margin = radius + gap
         if 2 * margin >= min(w, h):
-            raise PlacementError(f"a disc of radius {radius} m does not fit in the arena")
+            raise _too_big(self.cfg, radius, gap)
         for _ in range(MAX_PLACEMENT_TRIES):
             x = float(self.rng.uniform(margin, w - margin))
             y = float(self.rng.uniform(margin, h - margin))

@@ -85,7 +85,7 @@ class TeachingSession:
 def with_start(world: World, pose: tuple[float, float, float]) -> World:
     """The same world with another start pose (x, y, heading in radians)."""
     start = StartConfig(x=pose[0], y=pose[1], heading_deg=float(np.degrees(pose[2])))
-    return World(world.config.model_copy(update={"start": start}))
+    return World(world.config.model_copy(update={"start": start}), world.source)
 
 
 class Lesson(Learning):
@@ -112,7 +112,7 @@ class Lesson(Learning):
         self.rng = np.random.default_rng(seed)
         # Gathered targets come back elsewhere, so the teacher always has something to show.
         cfg = world.populate(self.rng).config.model_copy(update={"on_gather": "replace"})
-        self.world, self.seed = World(cfg), seed
+        self.world, self.seed = World(cfg, world.source), seed
         super().__init__(
             robot,
             network,

@@ -176,7 +176,9 @@ def scripted_lesson(
         progress=progress,
     )  # fmt: skip
     # The trained network drives itself in the same world (same random objects) from the start.
-    alone = World(session.world.config.model_copy(update={"on_gather": w.config.on_gather}))
+    alone = World(
+        session.world.config.model_copy(update={"on_gather": w.config.on_gather}), w.source
+    )
     episode = run(alone, r, session.network, try_seconds, seed)
 
     files = {"controller": out / "controller.yaml"}
