@@ -284,6 +284,115 @@ def test_placement_errors_name_the_world_in_the_python_api(tmp_path: Path) -> No
         )
 
 
+# A controller whose inputs the robot lacks: both files and the inputs field.
+
+MISMATCH_COMMANDS = [
+    ["run", "--world", "paper-arena", "--seconds", "0.1", "--out", "{out}"],
+    ["eval", "--worlds", "1", "--seconds", "0.1"],
+    ["teach", "--world", "paper-arena", "--samples", "1", "--out", "{out}"],
+    ["robot", "--udp", "127.0.0.1:9", "--seconds", "0.1"],
+    ["drive", "--no-record"],
+]
+
+
+@pytest.mark.parametrize("default_robot", [False, True])
+@pytest.mark.parametrize("argv", MISMATCH_COMMANDS, ids=lambda argv: argv[0])
+def test_sensor_mismatch_names_both_files_and_the_inputs_field(
+    tmp_path: Path, cli, argv: list[str], default_robot: bool
+) -> None:
+    controller = tmp_path / "c.yaml"
+    controller.write_text(
+        "units: linear\ninputs: [sonar, target_left]\nweights: [[0, 0], [0, 0]]\n"
+    )
+    robot = tmp_path / "r.yaml"
+    robot.write_text(
+        "sensors: [{name: target_left, kind: target}, {name: lidar, kind: obstacle}]\n"
+    )
+    argv = [a.format(out=tmp_path / "out") for a in argv] + ["--controller", str(controller)]
+    sensors = "(its sensors: obstacle_left, obstacle_right, target_left, target_right)"
+    if not default_robot:
+        argv += ["--robot", str(robot)]
+        sensors = "(its sensors: target_left, lidar)"
+    code, _, err = cli(argv)
+    which = "the default robot" if default_robot else f"the robot {robot}"
+    assert code == 2 and err.strip().splitlines() == [
+        f"error: {controller}: inputs: 'sonar' is not a sensor of {which} {sensors}"
+    ], err
+
+
+def test_sensor_mismatch_in_the_python_api() -> None:
+    from huntgather.sim.robot import load_robot
+    from huntgather.sim.runner import run
+    from huntgather.sim.world import load_world
+
+    net = _net(inputs=["sonar", "target_left"])
+    with pytest.raises(
+        ValueError, match=r"^controller: inputs: 'sonar' is not a sensor of the default robot \(its"
+    ):
+        run(load_world("paper-arena"), load_robot(), net, 0.1)
+
+
+# Seeds: one check (config.limits.check_seed), one message, for every way in.
+
+SEED_WORDS = "expected a whole number >= 0 and <= 9223372036854775807, got"
+BAD_SEEDS = [-1, 2.5, 2**63, True, "3", math.nan, None]
+
+
+def _seed_entries():
+    from huntgather.envs.hunt_gather import HuntGatherEnv
+    from huntgather.envs.vector import HuntGatherVectorEnv
+    from huntgather.evaluate.evaluation import evaluate_controller, run_seeds
+    from huntgather.evaluate.sweep import run_sweep
+    from huntgather.sim.presets import load_controller
+    from huntgather.sim.robot import load_robot
+    from huntgather.sim.runner import run, run_batch, sense
+    from huntgather.sim.world import load_world
+
+    world, robot, net = load_world("paper-arena"), load_robot(), load_controller("paper-fig2")
+    return {
+        "run": ("seed", lambda s: run(world, robot, net, 0.1, seed=s)),
+        "run_batch": ("seeds[0]", lambda s: run_batch([world], robot, net, 0.1, [s])),
+        "sense": ("seed", lambda s: sense(world, robot, (1.0, 1.0, 0.0), seed=s)),
+        "env.reset": ("seed", lambda s: HuntGatherEnv().reset(seed=s)),
+        "vector.reset": ("seed[0]", lambda s: HuntGatherVectorEnv(2).reset(seed=[s, 1])),
+        "evaluate_controller": ("seed", lambda s: evaluate_controller(net, robot, 1, 0.1, seed=s)),
+        "run_seeds": ("seeds[0]", lambda s: run_seeds(world, robot, net, 0.1, [s])),
+        "run_sweep": (
+            "seeds[0]",
+            lambda s: run_sweep({"n": net}, robot, [0], [None], [s], 0.1),
+        ),
+    }
+
+
+SEED_ENTRIES = [
+    "run", "run_batch", "sense", "env.reset", "vector.reset", "evaluate_controller", "run_seeds",
+    "run_sweep",
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("seed", BAD_SEEDS, ids=repr)
+@pytest.mark.parametrize("entry", SEED_ENTRIES)
+def test_a_bad_seed_is_one_message_at_every_entry(entry: str, seed) -> None:
+    if seed is None and entry in ("env.reset", "vector.reset"):
+        return  # None: a fresh seed from the OS, as Gymnasium's contract says
+    where, call = _seed_entries()[entry]
+    with pytest.raises(LimitError) as caught:
+        call(seed)
+    assert str(caught.value).startswith(f"{where}: {SEED_WORDS}"), str(caught.value)
+
+
+@pytest.mark.parametrize("seed", ["-1", "9223372036854775808"])
+@pytest.mark.parametrize("command", ["run", "eval", "sweep", "teach", "drive"])
+def test_a_bad_seed_option_is_the_same_message(cli, command: str, seed: str) -> None:
+    code, _, err = cli([command, *NEEDS.get((command,), []), "--seed", seed])
+    assert code == 2 and err.strip() == f"error: --seed: {SEED_WORDS} {seed}", err
+
+
+def test_the_last_seed_of_an_evaluation_is_checked_too(cli) -> None:
+    code, _, err = cli(["eval", "--seed", str(2**63 - 1), "--worlds", "2", "--seconds", "0.1"])
+    assert code == 2 and "the last world's seed): " + SEED_WORDS in err, err
+
+
 # Loaders: regular files only, size and depth limits, keys.
 
 

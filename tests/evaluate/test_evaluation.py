@@ -246,7 +246,10 @@ def test_eval_command_table_json_and_plots(tmp_path: Path, capsys) -> None:
         (["--seconds", "-2"], "--seconds"),
         (["--density", "-1"], "--density"),
         (["--jobs", "0"], "--jobs"),
-        (["--controller", "corgi-fig7"], "not a sensor of this robot"),
+        (
+            ["--controller", "corgi-fig7"],
+            "corgi-fig7: inputs: 'ball_left' is not a sensor of the default robot",
+        ),
     ],
 )
 def test_eval_bad_input_is_one_line_and_exit_2(args: list[str], needle: str, capsys) -> None:

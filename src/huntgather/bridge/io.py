@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from huntgather.bridge.protocol import SEQ_MODULUS, SensorFrame
 from huntgather.sim.network import Network
-from huntgather.sim.robot import Robot
+from huntgather.sim.robot import Robot, check_inputs
 from huntgather.sim.scene import Scene
 from huntgather.sim.simulator import Simulator
 from huntgather.sim.world import World
@@ -131,12 +131,7 @@ def _input_index(network: Network, names: Sequence[str] | None, n: int) -> NDArr
                 "and the sensor names are unknown"
             )
         return np.arange(n)
-    unknown = [i for i in network.inputs if i not in names]
-    if unknown:
-        raise ValueError(
-            f"controller input {unknown[0]!r} is not a sensor of this robot "
-            f"(its sensors: {', '.join(names)})"
-        )
+    check_inputs(network.inputs, names, f"controller {network.name}" if network.name else "")
     return np.array([list(names).index(i) for i in network.inputs])
 
 

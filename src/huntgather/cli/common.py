@@ -230,6 +230,7 @@ def load_pair(controller: str, robot_file: Path | None) -> tuple[Network, Robot]
 
     robot = load_robot(robot_file)
     net = load_controller(controller)
+    robot.check_inputs(net.inputs, controller)
     ControllerBank([net], robot)
     return net, robot
 

@@ -53,6 +53,7 @@ def run_command(
     from huntgather.sim.world import load_world
 
     w, r, net = load_world(world), load_robot(robot), load_controller(controller)
+    r.check_inputs(net.inputs, controller)
     check_memory(episode_bytes(seconds, r.n_sensors, net.n_units), f"--seconds {seconds:g}")
     compile_notice()
     episode = run_episode(w, r, net, seconds, seed)

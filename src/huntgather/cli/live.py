@@ -126,7 +126,7 @@ def drive_command(
     from huntgather.live.session import LiveSession
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
     from huntgather.sim.presets import load_controller
-    from huntgather.sim.robot import load_robot
+    from huntgather.sim.robot import BLANK, load_robot
     from huntgather.sim.world import load_world
     from huntgather.teach.online import INITS
     from huntgather.teach.rules import RULES
@@ -144,9 +144,7 @@ def drive_command(
     w = load_world(DRIVE_ROOM if world is None else world)
     r = load_robot(robot)
     net = blank_network(RULES[rule][0]) if controller is None else load_controller(controller)
-    missing = [n for n in net.inputs if n not in r.names]
-    if missing:
-        raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")
+    r.check_inputs(net.inputs, BLANK if controller is None else str(controller))
     net.name = net.name or f"taught-{rule}"
 
     from huntgather.live.render import Renderer

@@ -86,9 +86,7 @@ def robot_command(
 
     secret = None if key is None else load_key(key)
     r, net = load_robot(robot), load_controller(controller)
-    unknown = [n for n in net.inputs if n not in r.names]
-    if unknown:
-        raise ValueError(f"controller input {unknown[0]!r} is not a sensor of this robot")
+    r.check_inputs(net.inputs, controller)
     if teach:
         _teach_robot(
             r,

@@ -35,6 +35,7 @@ __all__ = [
     "check_array",
     "check_int",
     "check_memory",
+    "check_seed",
 ]
 
 
@@ -178,6 +179,20 @@ def check(name: str, value: Any, where: str = "") -> float:
 def check_int(name: str, value: Any, where: str = "") -> int:
     """Like :func:`check` for an integer limit; ``2.5`` is refused rather than truncated."""
     return int(check(name, value, where))
+
+
+def check_seed(value: Any, where: str = "seed") -> int:
+    """A random seed: a whole number in ``LIMITS["seed"]`` (0 to 2**63 - 1), returned as an int.
+
+    The one check of seeds: the CLI's ``--seed`` (through its option's range), ``run``,
+    ``run_batch``, the Gymnasium environments' ``reset``, ``evaluate_controller`` and
+    ``run_sweep`` all use it, so a negative, fractional or huge seed is the same line everywhere
+    (``seed: expected a whole number >= 0 and <= 9223372036854775807, got -1``).
+
+    Raises:
+        LimitError: The seed is not such a number (``2.5`` is refused, not truncated).
+    """
+    return check_int("seed", value, where)
 
 
 def check_array(name: str, values: Any, where: str = "") -> np.ndarray:

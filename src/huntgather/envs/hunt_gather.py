@@ -30,7 +30,7 @@ from gymnasium import spaces
 from gymnasium.envs.registration import EnvSpec
 from numpy.typing import NDArray
 
-from huntgather.config.limits import check_array, check_int
+from huntgather.config.limits import check, check_array, check_int, check_seed
 from huntgather.sim.network import Network
 from huntgather.sim.robot import DT, Robot, load_robot
 from huntgather.sim.scene import Scene
@@ -93,8 +93,7 @@ class HuntGatherEnv(gym.Env):
                 f"render_mode must be 'human', 'rgb_array' or None, got {render_mode!r}"
             )
         check_int("frame_skip", frame_skip, "frame_skip")  # 2.5 is refused, not truncated
-        if frame_skip < 1 or not math.isfinite(max_seconds) or max_seconds <= 0:
-            raise ValueError("frame_skip must be >= 1 and max_seconds a positive number")
+        check("seconds", max_seconds, "max_seconds")
         if not (math.isfinite(collision_penalty) and math.isfinite(shaping)):
             raise ValueError("collision_penalty and shaping must be finite numbers")
         self.world: World = load_world(RANDOM_WORLD if world is None else world)
@@ -140,7 +139,7 @@ class HuntGatherEnv(gym.Env):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         """Place the world's random objects from the episode's generator and start again."""
-        super().reset(seed=seed)
+        super().reset(seed=None if seed is None else check_seed(seed))
         concrete = self.world.populate(self.np_random)
         self.sim = Simulator(Scene.from_worlds([concrete]), self.robot, [self.np_random])
         self.path = [self.sim.pose[0].copy()]

@@ -24,6 +24,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
 
+from huntgather.config.limits import check_seed
 from huntgather.envs.hunt_gather import (
     NOT_RESET,
     HuntGatherEnv,
@@ -138,6 +139,8 @@ class HuntGatherVectorEnv(VectorEnv):
             raise ValueError(
                 f"one seed per environment is needed: {len(seeds)} for {self.num_envs}"
             )
+        where = "seed" if isinstance(seed, int) else "seed[{}]"
+        seeds = [s if s is None else check_seed(s, where.format(i)) for i, s in enumerate(seeds)]
         mask = np.ones(self.num_envs, dtype=bool)
         if options and options.get("reset_mask") is not None:
             mask = np.asarray(options["reset_mask"])

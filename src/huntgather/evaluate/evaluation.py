@@ -21,6 +21,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
+from huntgather.config.limits import check, check_int, check_seed
 from huntgather.evaluate.intervals import confidence_interval, t_quantile, wilson_interval
 from huntgather.sim.episode import Episode
 from huntgather.sim.network import Network
@@ -182,7 +183,7 @@ def run_seeds(
     A crowded arena cannot always be laid out (rejection sampling gives up); such a seed is kept
     as a row without metrics rather than ending the whole evaluation.
     """
-    seeds = [int(s) for s in seeds]
+    seeds = [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
     spec = world.config.random
     if spec is not None and not spec.polygons and fusable([world], robot):
         return _run_layouts(world, robot, controller, seconds, seeds)
@@ -313,10 +314,15 @@ def evaluate_controller(
         level: confidence level of the intervals.
         progress: called with the number of worlds finished after every chunk.
     """
-    if worlds < 1 or jobs < 1 or chunk < 1 or obstacles < 0 or targets < 0:
-        raise ValueError("expected worlds, jobs, chunk >= 1 and obstacles, targets >= 0")
-    if not (math.isfinite(seconds) and seconds > 0):
-        raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
+    check_int("worlds", worlds, "worlds")
+    check_int("jobs", jobs, "jobs")
+    check("seconds", seconds, "seconds")
+    check_int("random_objects", obstacles, "obstacles")
+    check_int("random_objects", targets, "targets")
+    check_seed(seed)
+    check_seed(seed + worlds - 1, "seed + worlds - 1 (the last world's seed)")
+    if chunk < 1:
+        raise ValueError(f"chunk: expected a whole number >= 1, got {chunk}")
     world = random_world(obstacles, targets)
     seeds = list(range(seed, seed + worlds))
     size = min(chunk, max(64, math.ceil(worlds / (4 * jobs))))

@@ -9,13 +9,13 @@ or on a Dask cluster. Seeds of one (controller, density, range) go together thro
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from huntgather.config.limits import check, check_int, check_seed
 from huntgather.evaluate.evaluation import (
     MetricSummary,
     chunks,
@@ -42,8 +42,7 @@ def with_sensor_range(robot: Robot, sensor_range: float | None) -> Robot:
     """robot with every sensor's range set to sensor_range (metres); None keeps it as it is."""
     if sensor_range is None:
         return robot
-    if not (math.isfinite(sensor_range) and sensor_range > 0):
-        raise ValueError(f"a sensor range must be a finite number > 0, got {sensor_range!r}")
+    check("sensor_range", sensor_range, "sensor range")
     sensors = [s.model_copy(update={"range": float(sensor_range)}) for s in robot.config.sensors]
     return Robot(robot.config.model_copy(update={"sensors": sensors}))
 
@@ -230,10 +229,14 @@ def run_sweep(
     """
     if not (controllers and densities and ranges and seeds):
         raise ValueError("a sweep needs at least one controller, density, range and seed")
-    if jobs < 1 or chunk < 1 or targets < 0 or any(d < 0 for d in densities):
-        raise ValueError("expected jobs, chunk >= 1 and densities, targets >= 0")
-    if not (math.isfinite(seconds) and seconds > 0):
-        raise ValueError(f"seconds must be a finite number > 0, got {seconds!r}")
+    check_int("jobs", jobs, "jobs")
+    check_int("random_objects", targets, "targets")
+    check("seconds", seconds, "seconds")
+    for i, d in enumerate(densities):
+        check_int("random_objects", d, f"densities[{i}]")
+    seeds = [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
+    if chunk < 1:
+        raise ValueError(f"chunk: expected a whole number >= 1, got {chunk}")
     for r in ranges:
         with_sensor_range(robot, r)
     tasks = [
@@ -241,7 +244,7 @@ def run_sweep(
         for label, net in controllers.items()
         for d in densities
         for r in ranges
-        for part in chunks([int(s) for s in seeds], chunk)
+        for part in chunks(seeds, chunk)
     ]
     finished = 0
 

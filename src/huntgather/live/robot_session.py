@@ -206,9 +206,7 @@ class RobotSession(ModeSwitch):
     def load_controller(self, source: str | os.PathLike[str] | Network) -> None:
         """Replace the network by a preset or controller file and start again from it."""
         network = _load_network(source)
-        unknown = [n for n in network.inputs if n not in self.robot.names]
-        if unknown:
-            raise ValueError(f"controller input {unknown[0]!r} is not a sensor of this robot")
+        self.robot.check_inputs(network.inputs, "" if isinstance(source, Network) else str(source))
         self._restart(network)
 
     def close(self) -> None:

@@ -49,12 +49,7 @@ class ControllerBank:
                 first.motors.shape,
             ):
                 raise ValueError("every network in a batch must have the same shape and units")
-        unknown = [n for n in first.inputs if n not in robot.names]
-        if unknown:
-            raise ValueError(
-                f"controller input {unknown[0]!r} is not a sensor of this robot "
-                f"(its sensors: {', '.join(robot.names)})"
-            )
+        robot.check_inputs(first.inputs, f"controller {first.name}" if first.name else "")
         self.index = np.array([robot.names.index(n) for n in first.inputs], dtype=np.uint64)
         nets = [first] if same else list(networks)
         b = len(networks)

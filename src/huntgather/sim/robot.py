@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import RobotConfig, SensorConfig, load_robot_config
+from huntgather.files import by_name
 from huntgather.kernels import constants as k
 from huntgather.kernels import kinematics
 from huntgather.kernels.constants import (
@@ -29,14 +30,40 @@ F64 = NDArray[np.float64]
 
 #: The simulator's step, seconds (paper §2: "each step of the simulator lasting only 10 ms").
 DT = 0.010
-__all__ = ["DT", "OBSTACLE", "PRESENCE", "PROXIMITY", "TARGET", "Robot", "integrate", "load_robot"]
+__all__ = [
+    "BLANK",
+    "DT",
+    "OBSTACLE",
+    "PRESENCE",
+    "PROXIMITY",
+    "TARGET",
+    "Robot",
+    "check_inputs",
+    "integrate",
+    "load_robot",
+]
 
 
 @dataclass(frozen=True)
 class Robot:
-    """A robot's configuration, with its sensors as arrays for the vectorised sensor code."""
+    """A robot's configuration, with its sensors as arrays for the vectorised sensor code.
+
+    Attributes:
+        config: The validated robot file.
+        source: The file it came from, as given ("" for the default robot or a mapping); for
+            messages, not compared.
+    """
 
     config: RobotConfig
+    source: str = field(default="", compare=False)
+
+    def check_inputs(self, inputs: Sequence[str], controller: str = "") -> None:
+        """Refuse a controller whose inputs this robot has no sensor for (see check_inputs)."""
+        if self.source:
+            robot = f"the robot {self.source}"
+        else:
+            robot = "the default robot" if self.config == RobotConfig() else "the robot"
+        check_inputs(inputs, self.names, controller, robot)
 
     @cached_property
     def names(self) -> list[str]:
@@ -152,7 +179,36 @@ def load_robot(source: str | os.PathLike[str] | Mapping[str, Any] | Robot | None
     """Load and validate a robot file; no argument gives the paper's default robot."""
     if isinstance(source, Robot):
         return source
-    return Robot(load_robot_config(source))
+    if source is None or isinstance(source, Mapping):
+        return Robot(load_robot_config(source))
+    return Robot(load_robot_config(source), os.fspath(by_name("robots", source)))
+
+
+#: How a sensor mismatch names the blank network a command teaches when given no controller.
+BLANK = "the blank network (no --controller)"
+
+
+def check_inputs(
+    inputs: Sequence[str], sensors: Sequence[str], controller: str = "", robot: str = "the robot"
+) -> None:
+    """Refuse a controller with an input the robot has no sensor for, in one line naming both.
+
+    Args:
+        inputs: The controller's inputs (its file's ``inputs`` field).
+        sensors: The robot's sensor names.
+        controller: The controller's file or preset name, as given ("" if unknown).
+        robot: The robot, in words ("the robot robots/corgi.yaml", "the default robot").
+
+    Raises:
+        ValueError: e.g. ``c.yaml: inputs: 'sonar' is not a sensor of the default robot (its
+            sensors: obstacle_left, ...)``.
+    """
+    missing = [name for name in inputs if name not in sensors]
+    if missing:
+        raise ValueError(
+            f"{controller or 'controller'}: inputs: {missing[0]!r} is not a sensor of {robot} "
+            f"(its sensors: {', '.join(sensors)})"
+        )
 
 
 def integrate(pose: F64, left: F64, right: F64, wheel_base: float, dt: float) -> F64:

@@ -17,7 +17,7 @@ from collections.abc import MutableSequence, Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.config.limits import check, check_array, check_int
+from huntgather.config.limits import check, check_array, check_seed
 from huntgather.kernels import constants as k
 from huntgather.sim.episode import Episode, metrics_dict
 from huntgather.sim.fused import ControllerBank, episode_from, fused_episodes, metric_args
@@ -60,6 +60,7 @@ def run_batch(
     """
     if len(worlds) != len(seeds):
         raise ValueError("one seed per world is needed")
+    seeds = [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
     nets = [controllers] * len(worlds) if isinstance(controllers, Network) else list(controllers)
     if len(nets) != len(worlds):
         raise ValueError(f"one controller per world is needed: {len(nets)} for {len(worlds)}")
@@ -174,7 +175,7 @@ def _stepwise(
 def run(world: World, robot: Robot, controller: Network, seconds: float, seed: int = 0) -> Episode:
     """One autonomous run of a network driving a robot in a world (SPEC public surface)."""
     check("seconds", seconds, "seconds")
-    check_int("seed", seed, "seed")
+    check_seed(seed)
     return run_batch([world], robot, controller, seconds, [seed])[0]
 
 
@@ -186,7 +187,7 @@ def sense(world: World, robot: Robot, pose: Sequence[float], seed: int = 0) -> F
     where = np.asarray(pose, dtype=float).reshape(3)
     check_array("coordinate", where[:2], "pose")
     check("angle", math.degrees(where[2]), "pose[2] (heading, in degrees)")
-    concrete = world.populate(np.random.default_rng(check_int("seed", seed, "seed")))
+    concrete = world.populate(np.random.default_rng(check_seed(seed)))
     scene = Scene.from_worlds([concrete])
     where = frame(where.reshape(1, 3))
     return sense_scene(scene, robot, where, 0.0, scene.targets, scene.targets.on, True)[0]

@@ -133,7 +133,7 @@ def scripted_lesson(
     from huntgather.plots.demonstration import plot_teaching
     from huntgather.plots.trajectory import save
     from huntgather.sim.presets import load_controller
-    from huntgather.sim.robot import Robot, load_robot
+    from huntgather.sim.robot import BLANK, Robot, load_robot
     from huntgather.sim.runner import run
     from huntgather.sim.world import World, load_world
     from huntgather.teach.lesson import teach
@@ -151,7 +151,7 @@ def scripted_lesson(
     if learn_hz is None and teacher == "tapping" and r.config.learning_rate_hz is None:
         learn_hz = LESSON_HZ
     if learn_hz is not None:
-        r = Robot(r.config.model_copy(update={"learning_rate_hz": learn_hz}))
+        r = Robot(r.config.model_copy(update={"learning_rate_hz": learn_hz}), r.source)
     if controller is not None:
         net = load_controller(controller)
         init = init or "network"
@@ -161,9 +161,7 @@ def scripted_lesson(
         units = RULES[rule][0]
         net = taught_blank(units) if teacher == "tapping" else blank_network(units)
         init = init or default_init
-    missing = [n for n in net.inputs if n not in r.names]
-    if missing:
-        raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")
+    r.check_inputs(net.inputs, BLANK if controller is None else str(controller))
     net.name = f"taught-{rule}"
     net.description = f"taught by {teacher}, {rule}, eta {eta:g}, seed {seed}"
     guide = _teacher(teacher, r, w, route)
