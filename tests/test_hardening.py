@@ -393,6 +393,157 @@ def test_the_last_seed_of_an_evaluation_is_checked_too(cli) -> None:
     assert code == 2 and "the last world's seed): " + SEED_WORDS in err, err
 
 
+# Checks the limits table owns: the bridge, the live sessions, lessons, evaluations and the
+# env refuse with the table's own words, not a comparison of their own.
+
+
+def _owned_cases():
+    from huntgather.bridge import SerialLink, SimulatedIO, UdpLink, drive_loop, teach_loop
+    from huntgather.bridge.links import parse_udp_address
+    from huntgather.envs.hunt_gather import HuntGatherEnv
+    from huntgather.evaluate.evaluation import evaluate_controller
+    from huntgather.evaluate.sweep import run_sweep, with_sensor_range
+    from huntgather.sim.presets import load_controller
+    from huntgather.sim.robot import load_robot
+    from huntgather.sim.world import load_world
+    from huntgather.teach.lesson import teach
+
+    world, robot, net = load_world("paper-arena"), load_robot(), load_controller("paper-fig2")
+
+    def sim():
+        return SimulatedIO(world, robot, 0)
+
+    def teach_with(**kw):
+        return teach_loop(sim(), robot, net, "widrow-hoff", 0.01, lambda x, t: None, **kw)
+
+    return {
+        "drive_loop seconds": ("seconds", math.inf, "seconds", lambda v: drive_loop(sim(), net, v)),
+        "drive_loop rate": (
+            "rate",
+            1e-300,
+            "rate_hz",
+            lambda v: drive_loop(sim(), net, 1.0, rate_hz=v),
+        ),
+        "teach_loop seconds": ("seconds", math.nan, "seconds", lambda v: teach_with(seconds=v)),
+        "teach_loop rate": ("rate", 0.0, "rate_hz", lambda v: teach_with(seconds=1.0, rate_hz=v)),
+        "teach_loop seed": ("seed", -1, "seed", lambda v: teach_with(seconds=1.0, seed=v)),
+        "udp address port 0": ("port", 0, "--udp HOST:PORT", lambda v: parse_udp_address(f"h:{v}")),
+        "udp address port": (
+            "port",
+            70000,
+            "--udp HOST:PORT",
+            lambda v: parse_udp_address(f"h:{v}"),
+        ),
+        "UdpLink port": ("port", 70000, "port", lambda v: UdpLink("127.0.0.1", v)),
+        "UdpLink local port": (
+            "local_port",
+            70000,
+            "local_port",
+            lambda v: UdpLink("127.0.0.1", 9, local_port=v),
+        ),
+        "UdpLink timeout": (
+            "link_period",
+            0.0,
+            "watchdog timeout",
+            lambda v: UdpLink("127.0.0.1", 9, timeout=v),
+        ),
+        "UdpLink heartbeat": (
+            "link_period",
+            1e-9,
+            "heartbeat",
+            lambda v: UdpLink("127.0.0.1", 9, heartbeat=v),
+        ),
+        "SerialLink baud": ("baud", 10**9, "baud", lambda v: SerialLink("/dev/null", baud=v)),
+        "SerialLink timeout": (
+            "link_period",
+            math.inf,
+            "watchdog timeout",
+            lambda v: SerialLink("/dev/null", timeout=v),
+        ),
+        "teach rounds": (
+            "seconds",
+            -1.0,
+            "rounds",
+            lambda v: teach(world, robot, net, "widrow-hoff", 0.01, 1, rounds=v),
+        ),
+        "evaluate worlds": (
+            "worlds",
+            0,
+            "worlds",
+            lambda v: evaluate_controller(net, robot, v, 1.0),
+        ),
+        "evaluate jobs": (
+            "jobs",
+            0,
+            "jobs",
+            lambda v: evaluate_controller(net, robot, 1, 1.0, jobs=v),
+        ),
+        "evaluate seconds": (
+            "seconds",
+            math.inf,
+            "seconds",
+            lambda v: evaluate_controller(net, robot, 1, v),
+        ),
+        "evaluate obstacles": (
+            "random_objects",
+            -1,
+            "obstacles",
+            lambda v: evaluate_controller(net, robot, 1, 1.0, obstacles=v),
+        ),
+        "sweep density": (
+            "random_objects",
+            10**5,
+            "densities[0]",
+            lambda v: run_sweep({"n": net}, robot, [v], [None], [0], 1.0),
+        ),
+        "sweep seconds": (
+            "seconds",
+            0.0,
+            "seconds",
+            lambda v: run_sweep({"n": net}, robot, [0], [None], [0], v),
+        ),
+        "sensor range": (
+            "sensor_range",
+            1e300,
+            "sensor range",
+            lambda v: with_sensor_range(robot, v),
+        ),
+        "env max_seconds": (
+            "seconds",
+            math.inf,
+            "max_seconds",
+            lambda v: HuntGatherEnv(max_seconds=v),
+        ),
+    }
+
+
+OWNED_CASES = [
+    "drive_loop seconds", "drive_loop rate", "teach_loop seconds", "teach_loop rate",
+    "teach_loop seed", "udp address port 0", "udp address port", "UdpLink port",
+    "UdpLink local port", "UdpLink timeout", "UdpLink heartbeat", "SerialLink baud",
+    "SerialLink timeout", "teach rounds", "evaluate worlds", "evaluate jobs", "evaluate seconds",
+    "evaluate obstacles", "sweep density", "sweep seconds", "sensor range", "env max_seconds",
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("case", OWNED_CASES)
+def test_checks_the_limits_table_owns_say_its_words(case: str) -> None:
+    name, value, where, call = _owned_cases()[case]
+    with pytest.raises(LimitError) as wanted:
+        check(name, value, where)
+    with pytest.raises(LimitError) as caught:
+        call(value)
+    assert str(caught.value) == str(wanted.value)
+
+
+def test_bench_threads_are_checked_as_jobs(cli) -> None:
+    code, _, err = cli(["bench", "--threads", "1,0"])
+    assert (
+        code == 2
+        and err.strip() == "error: --threads: expected a whole number >= 1 and <= 1024, got 0"
+    )
+
+
 # Loaders: regular files only, size and depth limits, keys.
 
 

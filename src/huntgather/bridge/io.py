@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.bridge.protocol import SEQ_MODULUS, SensorFrame
+from huntgather.config.limits import check
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot, check_inputs
 from huntgather.sim.scene import Scene
@@ -159,10 +160,8 @@ def drive_loop(
         rate_hz: control ticks per second.
         names: sensor names of a frame's readings; default io.names.
     """
-    if not seconds > 0:
-        raise ValueError(f"seconds must be > 0, got {seconds:g}")
-    if not rate_hz > 0:
-        raise ValueError(f"rate_hz must be > 0, got {rate_hz:g}")
+    check("seconds", seconds, "seconds")
+    check("rate", rate_hz, "rate_hz")
     names = names if names is not None else getattr(io, "names", None)
     period = 1.0 / rate_hz
     start = io.clock()

@@ -27,6 +27,7 @@ from huntgather.bridge.protocol import (
     encode_stop,
     split_lines,
 )
+from huntgather.config.limits import check, check_int
 
 log = logging.getLogger("huntgather.bridge")
 
@@ -67,6 +68,13 @@ class Watchdog:
         return None
 
 
+def _check_periods(timeout: float, heartbeat: float | None) -> None:
+    """The watchdog's timeout and the heartbeat's period, by the limits table's link_period."""
+    check("link_period", timeout, "watchdog timeout")
+    if heartbeat is not None:
+        check("link_period", heartbeat, "heartbeat")
+
+
 class LineLink:
     """The shared machinery of a line-protocol link; subclasses move the bytes.
 
@@ -86,8 +94,7 @@ class LineLink:
         heartbeat: float | None = None,
         key: bytes | None = None,
     ) -> None:
-        if not timeout > 0:
-            raise ValueError(f"watchdog timeout must be > 0, got {timeout:g}")
+        _check_periods(timeout, heartbeat)
         self.names = None if names is None else list(names)
         self.key = key
         self.tracker = FrameTracker(n_readings=None if names is None else len(self.names), key=key)
@@ -267,6 +274,8 @@ class SerialLink(LineLink):
             raise ValueError(
                 "the serial link needs pyserial: pip install 'huntgather[robot]'"
             ) from None
+        check_int("baud", baud, "baud")
+        _check_periods(timeout, heartbeat)
         try:
             self.port = serial.serial_for_url(port, baudrate=baud, timeout=POLL, write_timeout=1.0)
         except (serial.SerialException, ValueError) as exc:
@@ -305,9 +314,9 @@ def parse_udp_address(text: str) -> tuple[str, int]:
     """HOST:PORT into (host, port); ValueError if malformed."""
     host, sep, port = text.rpartition(":")
     host = host.strip("[]")
-    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+    if not sep or not host or not port.isdigit():
         raise ValueError(f"--udp: expected HOST:PORT with a port in 1..65535, got {text!r}")
-    return host, int(port)
+    return host, check_int("port", int(port), "--udp HOST:PORT")
 
 
 class UdpLink(LineLink):
@@ -324,6 +333,9 @@ class UdpLink(LineLink):
         heartbeat: float | None = 0.2,
         key: bytes | None = None,
     ) -> None:
+        check_int("port", port, "port")
+        check_int("local_port", local_port, "local_port")
+        _check_periods(timeout, heartbeat)
         try:
             info = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)
         except OSError as exc:

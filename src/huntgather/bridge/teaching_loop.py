@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from huntgather.bridge.io import RobotIO
+from huntgather.config.limits import check, check_seed
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import targets_for
@@ -93,8 +94,9 @@ def teach_loop(
     Returns:
         The learning (its `network`, samples and weights history) and counters.
     """
-    if not seconds > 0 or not rate_hz > 0:
-        raise ValueError("seconds and rate_hz must be > 0")
+    check("seconds", seconds, "seconds")
+    check("rate", rate_hz, "rate_hz")
+    check_seed(seed)
     has_pose = hasattr(io, "pose")
     learning = Learning(
         robot,

@@ -9,7 +9,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from huntgather.cli.common import JsonOption, app, check_count, parse_list, wide_console
+from huntgather.cli.common import JsonOption, app, parse_list, wide_console
+from huntgather.config.limits import check_int
 
 
 def _rate(value: float) -> str:
@@ -163,9 +164,7 @@ def bench_command(
     counts = None
     if threads is not None:
         listed = parse_list("--threads", threads, int, "1,2")
-        counts = [check_count("--threads", n, 1) for n in listed]
-    if repeats is not None:
-        check_count("--repeats", repeats, 1)
+        counts = [check_int("jobs", n, "--threads") for n in listed]
     with Console(stderr=True).status("benchmarking") as status:
         result = run_benchmarks(
             quick,

@@ -208,20 +208,6 @@ def _weights_table(net: Network, title: str = "trained weights") -> Table:
     return table
 
 
-def check_count(option: str, value: int, least: int) -> int:
-    """value if it is a whole number >= least, else a ValueError naming the option."""
-    if value < least:
-        raise ValueError(f"{option}: expected a whole number >= {least}, got {value}")
-    return value
-
-
-def check_positive(option: str, value: float) -> float:
-    """value if it is a finite number > 0, else a ValueError naming the option."""
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{option}: expected a finite number > 0, got {value:g}")
-    return value
-
-
 def load_pair(controller: str, robot_file: Path | None) -> tuple[Network, Robot]:
     """The controller and robot, checked to fit each other before anything runs."""
     from huntgather.sim.presets import load_controller

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated
 
@@ -135,8 +134,6 @@ def drive_command(
     rule, mode, eta, record, bound = teaching_options(rule, mode, eta, record, no_record, bindings)
     keys = _choice("--keys", keys, KEY_SCHEMES) if keys is not None else bound.keys
     view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
-    if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
-        raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
     if init is not None:
         init = _choice("--init", init, INITS)
     if init == "network" and controller is None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -78,10 +77,6 @@ def robot_command(
 
     if (port is None) == (udp is None):
         raise ValueError("give exactly one of --port DEV and --udp HOST:PORT")
-    if not seconds > 0:
-        raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
-    if not (math.isfinite(rate_hz) and rate_hz > 0):
-        raise ValueError(f"--rate-hz: expected a number > 0, got {rate_hz:g}")
     from huntgather.bridge.protocol import load_key
 
     secret = None if key is None else load_key(key)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Annotated
@@ -109,14 +108,7 @@ def teach_command(
         init = _choice("--init", init, INITS)
     if eta is not None:
         _check_eta(eta)
-    if samples < 1:
-        raise ValueError(f"--samples must be at least 1, got {samples}")
-    if not (math.isfinite(try_seconds) and try_seconds > 0):
-        raise ValueError(f"--try-seconds must be a finite number > 0, got {try_seconds:g}")
-    if learn_hz is not None and not (math.isfinite(learn_hz) and learn_hz > 0):
-        raise ValueError(f"--learn-hz must be a finite number > 0, got {learn_hz:g}")
-    if rounds is not None and not (math.isfinite(rounds) and rounds > 0):
-        raise ValueError(f"--rounds must be a finite number of seconds > 0, got {rounds:g}")
+    # --samples, --try-seconds, --learn-hz and --rounds are checked by their options' ranges.
     if route is not None and teacher != "route":
         raise ValueError("--route is only for --teacher route")
     waypoints = _parse_route(route) if route is not None else None

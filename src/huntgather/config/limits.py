@@ -120,6 +120,7 @@ LIMITS: dict[str, Limit] = {
     "port": _count(1, 65_535, "UDP ports of the robot board"),
     "local_port": _count(0, 65_535, "local UDP port (0: any free one)"),
     "baud": _count(50, 10_000_000, "serial baud rates"),
+    "link_period": _real(0.01, 60.0, "s", "robot link watchdog timeout and heartbeat period"),
     "repeats": _count(1, 10_000, "benchmark repeats"),
     "axis": _count(0, 63, "joystick axis and button indices"),
     "dead_zone": _real(0.0, 0.99, "", "joystick dead zone (a fraction of full deflection)"),

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from huntgather.bridge.io import RobotIO
 from huntgather.bridge.protocol import SensorFrame
 from huntgather.bridge.teaching_loop import teach_tick
+from huntgather.config.limits import check
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import Robot
@@ -58,8 +59,7 @@ class RobotSession(ModeSwitch):
         mode: str = "teach",
         seed: int = 0,
     ) -> None:
-        if not (math.isfinite(rate_hz) and rate_hz > 0):
-            raise ValueError(f"rate_hz must be a finite number > 0, got {rate_hz}")
+        check("rate", rate_hz, "rate_hz")
         record_to = self._begin(mode, record)
         self.io, self.robot, self.rule, self.eta, self.seed = io, robot, rule, eta, seed
         self.rate_hz, self.dt = float(rate_hz), 1.0 / float(rate_hz)

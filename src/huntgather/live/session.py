@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import dump_controller_config
+from huntgather.config.limits import check
 from huntgather.live.score import LiveScore, reference_for
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
@@ -213,8 +214,8 @@ class LiveSession(ModeSwitch):
         self.delay, self.learn_hz = delay, learn_hz
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
         self.learning: Lesson = self._new_learning(network, record_to, init)
-        if rounds is not None and not (math.isfinite(rounds) and rounds > 0):
-            raise ValueError(f"rounds must be a finite number of seconds > 0, got {rounds}")
+        if rounds is not None:
+            check("seconds", rounds, "rounds")
         self.rounds = rounds
         if score is True and not fusable([], robot):
             # Noisy sensors need the stepwise engine: one score would take some 25 s of Python

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.config import StartConfig
+from huntgather.config.limits import check
 from huntgather.sim.network import Network
 from huntgather.sim.robot import DT, Robot
 from huntgather.sim.scene import Scene
@@ -272,8 +273,8 @@ def teach(
     """
     if samples < 0:
         raise ValueError(f"samples must be >= 0, got {samples}")
-    if rounds is not None and not rounds > 0:
-        raise ValueError(f"rounds must be > 0 seconds, got {rounds}")
+    if rounds is not None:
+        check("seconds", rounds, "rounds")
     lesson = Lesson(
         world,
         robot,
