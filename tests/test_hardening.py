@@ -3,6 +3,13 @@
 docs/limits.md is the oracle for the ranges: its table is parsed here and every bound is checked
 from both sides against ``config.limits.check`` and, through the CLI, against every numeric
 option.
+
+The fuzz suite's size: the distinct bad inputs these tests (and test_hardening_check's) refuse,
+by class, are counted from their case lists into ``BAD_INPUT_COUNTS`` when this module is
+imported, and the count is appended to this docstring; ``test_the_fuzz_suite_s_size_and_breadth``
+requires at least 249 of them across world, robot, controller and bindings files, recordings and
+command-line options (the issue's count), besides the Python API's and the derandomized
+hypothesis examples.
 """
 
 from __future__ import annotations
@@ -130,8 +137,14 @@ def test_every_shipped_file_is_accepted() -> None:
 CONTROLLER = {"units": "linear", "weights": [[0.0] * 4, [0.0] * 4]}
 
 
-@pytest.mark.parametrize("bad", [1e308, -1e7, math.nan, math.inf])
-@pytest.mark.parametrize("field", ["weights", "bias", "motors"])
+CONTROLLER_BADS, CONTROLLER_FIELDS = (
+    [1e308, -1e7, math.nan, math.inf],
+    ["weights", "bias", "motors"],
+)
+
+
+@pytest.mark.parametrize("bad", CONTROLLER_BADS)
+@pytest.mark.parametrize("field", CONTROLLER_FIELDS)
 def test_controller_numbers_out_of_range_are_refused(field: str, bad: float) -> None:
     data = dict(CONTROLLER, bias=[0.0, 0.0], motors=[[1.0, 0.0], [0.0, 1.0]])
     data[field] = [[bad, *row[1:]] for row in data[field]] if field != "bias" else [bad, 0.0]
@@ -146,17 +159,17 @@ def _net(**changes):
     return Network(**args)
 
 
-@pytest.mark.parametrize(
-    "changes, words",
-    [
-        (dict(units="bogus"), "units: expected 'linear' or 'threshold'"),
-        (dict(weights=np.array([[np.nan, 0.0], [0.0, 0.0]])), "weights[0][0]: expected"),
-        (dict(bias=np.array([0.0, 1e308])), "bias[1]: expected"),
-        (dict(motors=np.array([[np.inf, 0.0], [0.0, 1.0]])), "motors[0][0]: expected"),
-        (dict(motors=np.ones((3, 2))), "motors must be 2 x 2"),
-        (dict(motors=np.ones((2, 3))), "motors must be 2 x 2"),
-    ],
-)
+NETWORK_CASES = [
+    (dict(units="bogus"), "units: expected 'linear' or 'threshold'"),
+    (dict(weights=np.array([[np.nan, 0.0], [0.0, 0.0]])), "weights[0][0]: expected"),
+    (dict(bias=np.array([0.0, 1e308])), "bias[1]: expected"),
+    (dict(motors=np.array([[np.inf, 0.0], [0.0, 1.0]])), "motors[0][0]: expected"),
+    (dict(motors=np.ones((3, 2))), "motors must be 2 x 2"),
+    (dict(motors=np.ones((2, 3))), "motors must be 2 x 2"),
+]
+
+
+@pytest.mark.parametrize("changes, words", NETWORK_CASES)
 def test_network_refuses_bad_units_numbers_and_shapes(changes: dict, words: str) -> None:
     with pytest.raises(ValueError) as caught:
         _net(**changes)
@@ -192,9 +205,7 @@ def test_sense_and_run_refuse_non_finite_input() -> None:
 # Hangs and silent nonsense in files: each names its field.
 
 
-@pytest.mark.parametrize(
-    "loader, data, field",
-    [
+NUMBER_CASES = [
         (load_world_config, {"arena": {"width": 1e308}}, "arena.width"),
         (load_world_config, {"random": {"targets": 10**8}}, "random.targets"),
         (load_world_config, {"start": {"heading_deg": 1e300}}, "start.heading_deg"),
@@ -205,8 +216,10 @@ def test_sense_and_run_refuse_non_finite_input() -> None:
          "sensors[0].range"),
         (load_robot_config, {"sensors": [{"name": f"s{i}", "kind": "target"} for i in range(2000)]},
          "sensors"),
-    ],
-)  # fmt: skip
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("loader, data, field", NUMBER_CASES)
 def test_numbers_that_hang_or_mean_nothing_name_their_field(loader, data, field) -> None:
     with pytest.raises(ConfigError) as caught:
         loader(data)
@@ -544,6 +557,105 @@ def test_bench_threads_are_checked_as_jobs(cli) -> None:
     )
 
 
+# World, robot and controller files: each bad field named.
+
+WORLD_CASES = [
+    ("arena: {width: 0}", "arena.width"),
+    ("arena: {width: -1}", "arena.width"),
+    ("arena: {width: 1001}", "arena.width"),
+    ("arena: {height: .nan}", "arena.height"),
+    ("arena: {height: '4'}", "arena.height"),
+    ("arena: {height: true}", "arena.height"),
+    ("arena: 4", "arena"),
+    ("obstacles: [{shape: disc, x: 1, y: 1, radius: 0}]", "obstacles[0].radius"),
+    ("obstacles: [{shape: disc, x: 1, y: 1, radius: 101}]", "obstacles[0].radius"),
+    ("obstacles: [{shape: disc, x: 1.0e+4, y: 1, radius: 0.1}]", "obstacles[0].x"),
+    ("obstacles: [{shape: disc, x: 9, y: 1, radius: 0.1}]", "obstacles[0]"),
+    ("obstacles: [{shape: disc, x: 1, y: 1, radius: 0.1, velocity: [101, 0]}]",
+     "obstacles[0].velocity[0]"),
+    ("obstacles: [{shape: disc, x: 1, y: 1, radius: 0.1, waypoints: [[2, 2]], speed: 0}]",
+     "obstacles[0].speed"),
+    ("obstacles: [{shape: disc, x: 1, y: 1, radius: 0.1, waypoints: [[9, 2]]}]",
+     "obstacles[0].waypoints[0]"),
+    ("obstacles: [{shape: segment, from: [1, 1], to: [1, 1]}]", "obstacles[0]"),
+    ("obstacles: [{shape: segment, from: [1, 1], to: [1, 90]}]", "obstacles[0].to"),
+    ("obstacles: [{shape: polygon, points: [[0, 0], [1, 0]]}]", "obstacles[0].points"),
+    ("obstacles: [{shape: polygon, points: [[1, 1], [2, 1], [3, 1]]}]", "obstacles[0].points"),
+    ("obstacles: [{shape: blob}]", "obstacles[0].shape"),
+    ("targets: [{x: 1, y: 1, radius: -0.1}]", "targets[0].radius"),
+    ("targets: [{x: 1, y: 5}]", "targets[0]"),
+    ("start: {x: 0, y: 1}", "start"),
+    ("start: {heading_deg: .inf}", "start.heading_deg"),
+    ("random: {obstacles: -1}", "random.obstacles"),
+    ("random: {obstacles: 10001}", "random.obstacles"),
+    ("random: {targets: 2.5}", "random.targets"),
+    ("random: {clearance: -1}", "random.clearance"),
+    ("random: {obstacle_radius: [0.3, 0.1]}", "random.obstacle_radius"),
+    ("random: {target_radius: 0}", "random.target_radius"),
+    ("gather: sometimes", "gather"),
+    ("walls: 1", "walls"),
+    ("arena: {widht: 4}", "arena"),
+]  # fmt: skip
+
+ROBOT_CASES = [
+    ("body_radius: 0", "body_radius"),
+    ("body_radius: 11", "body_radius"),
+    ("wheel_base: 0", "wheel_base"),
+    ("wheel_base: 11", "wheel_base"),
+    ("max_wheel_speed: 0", "max_wheel_speed"),
+    ("max_wheel_speed: .nan", "max_wheel_speed"),
+    ("max_wheel_speed: 11", "max_wheel_speed"),
+    ("body_offset: 1.0e+4", "body_offset"),
+    ("motor: {model: first_order, tau: 0}", "motor.tau"),
+    ("motor: {model: warp}", "motor.model"),
+    ("controller_rate_hz: 0.001", "controller_rate_hz"),
+    ("controller_rate_hz: 1.0e+4", "controller_rate_hz"),
+    ("learning_rate_hz: .inf", "learning_rate_hz"),
+    ("sensors: [{name: a, kind: target, range: 0}]", "sensors[0].range"),
+    ("sensors: [{name: a, kind: target, range: 101}]", "sensors[0].range"),
+    ("sensors: [{name: a, kind: target, direction_deg: 1.0e+5}]", "sensors[0].direction_deg"),
+    ("sensors: [{name: a, kind: target, mount: [1.0e+4, 0]}]", "sensors[0].mount[0]"),
+    ("sensors: [{name: a, kind: target, rate_hz: 1.0e-300}]", "sensors[0].rate_hz"),
+    ("sensors: [{name: a, kind: sonar}]", "sensors[0].kind"),
+    ("sensors: []", "sensors"),
+    ("sensors: [{name: a, kind: target}, {name: a, kind: obstacle}]", "sensors[1].name"),
+    ("sensor: []", ""),
+]  # fmt: skip
+
+CONTROLLER_FILE_CASES = [
+    ("units: bogus\nweights: [[0, 0, 0, 0], [0, 0, 0, 0]]", "units"),
+    ("units: linear\nweights: [[0, 0, 0], [0, 0, 0, 0]]", "weights[0]"),
+    ("units: linear\nweights: []", "weights"),
+    ("units: linear\nweights: [[0, 0, 0, 0], [0, 0, 0, 0]]\nbias: [0]", "bias"),
+    ("units: linear\nweights: [[0, 0, 0, 0], [0, 0, 0, 0]]\nmask: [[1, 1], [1, 1]]", "mask[0]"),
+    ("units: linear\nweights: [[0, 0, 0, 0], [0, 0, 0, 0]]\nmotors: [[1, 0, 0], [0, 1, 0]]",
+     "motors[0]"),
+    ("units: linear\ninputs: [a, b]\nweights: [[0, 0, 0, 0], [0, 0, 0, 0]]", "weights[0]"),
+    ("units: linear\nweights: [[0, 0, 0, 0], [0, 0, 0, 0]]\nrecurrent: true", "weights[0]"),
+    ("units: linear\nweights: [[true, 0, 0, 0], [0, 0, 0, 0]]", "weights[0][0]"),
+    ("units: linear\nweights: [[1.0e+7, 0, 0, 0], [0, 0, 0, 0]]", "weights[0][0]"),
+    ("units: linear\nweights: [[0, 0, 0, 0], [0, 0, 0, 0]]\nweigths: []", ""),
+]  # fmt: skip
+
+FILE_CASES = [
+    *((load_world_config, text, field) for text, field in WORLD_CASES),
+    *((load_robot_config, text, field) for text, field in ROBOT_CASES),
+    *((load_controller_config, text, field) for text, field in CONTROLLER_FILE_CASES),
+]
+
+
+@pytest.mark.parametrize("loader, text, field", FILE_CASES)
+def test_a_bad_field_is_one_line_naming_the_file_and_field(
+    tmp_path: Path, loader, text: str, field: str
+) -> None:
+    path = tmp_path / "file.yaml"
+    path.write_text(text + "\n")
+    with pytest.raises(ConfigError) as caught:
+        loader(path)
+    assert caught.value.source == str(path) and "\n" not in str(caught.value)
+    assert caught.value.field == field, str(caught.value)
+
+
 # Loaders: regular files only, size and depth limits, keys.
 
 
@@ -564,16 +676,16 @@ def test_size_limit(tmp_path: Path) -> None:
         read_regular(path, limit=49)
 
 
-@pytest.mark.parametrize(
-    "text, words",
-    [
-        ("a: " + "[" * 100_000 + "]" * 100_000, f"nested deeper than {MAX_DEPTH} levels"),
-        ("? [1, 2]\n: 3\n", "expected a text key, got a list"),
-        ("? {a: 1}\n: 3\n", "expected a text key, got a mapping"),
-        ("", "the file is empty"),
-        ("a: 1\na: 2\n", "duplicate key 'a'"),
-    ],
-)
+YAML_CASES = [
+    ("a: " + "[" * 100_000 + "]" * 100_000, f"nested deeper than {MAX_DEPTH} levels"),
+    ("? [1, 2]\n: 3\n", "expected a text key, got a list"),
+    ("? {a: 1}\n: 3\n", "expected a text key, got a mapping"),
+    ("", "the file is empty"),
+    ("a: 1\na: 2\n", "duplicate key 'a'"),
+]
+
+
+@pytest.mark.parametrize("text, words", YAML_CASES)
 def test_yaml_loader_refuses_with_one_line(tmp_path: Path, text: str, words: str) -> None:
     path = tmp_path / "world.yaml"
     path.write_text(text)
@@ -697,19 +809,33 @@ def test_recording_template_loads(tmp_path: Path) -> None:
     assert len(load_recording(_recording(tmp_path))) == 0
 
 
-@pytest.mark.parametrize(
-    "header, sample, words",
-    [
-        ({"initial_bias": [10**400, 0]}, None, "'initial_bias' must be a list of 2 finite numbers"),
-        ({"initial_bias": [1e7, 0]}, None, "'initial_bias' entries must be"),
-        ({"notes": {"motors": [[1, 0]]}}, None, "'notes.motors' must be 2 x 2"),
-        ({"notes": {"motors": [[1, "x"], [0, 1]]}}, None, "'notes.motors'"),
-        ({"notes": "x"}, None, "'notes' must be null or an object"),
-        (None, '{"i": 0, "i": 1}', "line 2: duplicate key 'i'"),
-        (None, "[" * 5000 + "]" * 5000, "line 2: nested deeper than"),
-        (None, "[" * 100_000 + "]" * 100_000, "line 2: nested deeper than"),
-    ],
-)
+RECORDING_CASES = [
+    ({"initial_bias": [10**400, 0]}, None, "'initial_bias' must be a list of 2 finite numbers"),
+    ({"initial_bias": [1e7, 0]}, None, "'initial_bias' entries must be"),
+    ({"notes": {"motors": [[1, 0]]}}, None, "'notes.motors' must be 2 x 2"),
+    ({"notes": {"motors": [[1, "x"], [0, 1]]}}, None, "'notes.motors'"),
+    ({"notes": "x"}, None, "'notes' must be null or an object"),
+    (None, '{"i": 0, "i": 1}', "line 2: duplicate key 'i'"),
+    (None, "[" * 5000 + "]" * 5000, "line 2: nested deeper than"),
+    (None, "[" * 100_000 + "]" * 100_000, "line 2: nested deeper than"),
+    ({"format": "huntgather-teachin"}, None, "format"),
+    ({"schema_version": 99}, None, "schema_version"),
+    ({"rule": "hebb"}, None, "rule"),
+    ({"eta": -1}, None, "eta"),
+    ({"eta": "0.1"}, None, "eta"),
+    ({"units": "bogus"}, None, "units"),
+    ({"inputs": []}, None, "inputs"),
+    ({"initial_weights": [[0.0]]}, None, "initial_weights"),
+    ({"initial_weights": [[math.nan], [0.0]]}, None, "line 1 is not a JSON header"),
+    ({"initial_bias": [0.0]}, None, "must be 1 x 1"),
+    (None, "not json", "line 2"),
+    (None, "[1, 2]", "line 2"),
+    (None, '{"t": NaN}', "line 2"),
+    (None, '{"t": 1e999}', "line 2"),
+]
+
+
+@pytest.mark.parametrize("header, sample, words", RECORDING_CASES)
 def test_recording_problems_are_one_line(tmp_path: Path, header, sample, words) -> None:
     with pytest.raises(RecordingError) as caught:
         load_recording(_recording(tmp_path, header, sample))
@@ -755,18 +881,27 @@ def test_every_numeric_option_has_a_range() -> None:
     assert all(getattr(p.callback, "limit", None) for _, p in numeric_options(command))
 
 
-@pytest.mark.parametrize("command, option", sorted(set(_cases())))
-def test_option_beyond_its_range_is_one_line(command: str, option: str, cli) -> None:
+def _sides(option: str) -> list[str]:
+    """The bad values an option is tried with: beyond each bound, and NaN and inf for a real."""
     limit = LIMITS[OPTION_LIMITS[option]]
-    beyond = int(limit.high) + 1 if limit.integer else math.nextafter(limit.high, math.inf)
-    argv = [*command.split(), *NEEDS.get(tuple(command.split()), []), option, repr(beyond)]
+    if limit.integer:
+        return [repr(int(limit.high) + 1), repr(int(limit.low) - 1)]
+    low = limit.low if limit.open_low else math.nextafter(limit.low, -math.inf)
+    return [repr(math.nextafter(limit.high, math.inf)), repr(low), "nan", "inf"]
+
+
+OPTION_CASES = sorted(
+    (command, option, value) for command, option in set(_cases()) for value in _sides(option)
+)
+
+
+@pytest.mark.parametrize("command, option, value", OPTION_CASES)
+def test_option_beyond_its_range_is_one_line(command: str, option: str, value: str, cli) -> None:
+    argv = [*command.split(), *NEEDS.get(tuple(command.split()), []), option, value]
     code, _, err = cli(argv)
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1, err
     assert lines[0].startswith(f"error: {option}: expected"), err
-    if not limit.integer:
-        code, _, err = cli([*argv[:-1], "nan"])
-        assert code == 2 and f"error: {option}: expected" in err
 
 
 def test_json_output_is_not_overwritten_and_is_checked_first(tmp_path: Path, cli) -> None:
@@ -784,3 +919,43 @@ def test_replay_out_does_not_replace_a_controller(tmp_path: Path, cli) -> None:
     code, _, err = cli(["replay", str(_recording(tmp_path)), "--out", str(tmp_path)])
     assert code == 2 and "controller.yaml: already exists" in err
     assert (tmp_path / "controller.yaml").read_text() == "taught: true\n"
+
+
+# The fuzz suite's size, counted from the case lists above (docstring at the top).
+
+
+def _counts() -> dict[str, int]:
+    from test_hardening_check import BAD_FILES
+
+    def by(loader) -> int:
+        return sum(1 for case in NUMBER_CASES if case[0] is loader)
+
+    return {
+        "world files": len(WORLD_CASES) + by(load_world_config) + len(PLACEMENT_CASES)
+        + len(YAML_CASES) + 1,  # the FIFO
+        "robot files": len(ROBOT_CASES) + by(load_robot_config),
+        "controller files": len(CONTROLLER_FILE_CASES)
+        + len(CONTROLLER_BADS) * len(CONTROLLER_FIELDS) + len(MISMATCH_COMMANDS) * 2,
+        "bindings files": len(BINDINGS_CASES),
+        "recordings": len(RECORDING_CASES) + 1,  # the FIFO
+        "any file (huntgather check)": len(BAD_FILES),
+        "CLI options": len(OPTION_CASES) + 5 * 2 + 1 + 1,  # --seed, the last seed, --threads
+        "Python API": len(NETWORK_CASES) + len(OWNED_CASES)
+        + len(SEED_ENTRIES) * len(BAD_SEEDS) - 2 + 4 + 2,  # sense and run, the env
+    }  # fmt: skip
+
+
+BAD_INPUT_COUNTS = _counts()
+#: Bad inputs in files and options, the issue's classes (the Python API's are extra).
+FILE_AND_OPTION_CASES = sum(n for k, n in BAD_INPUT_COUNTS.items() if k != "Python API")
+__doc__ += (
+    f"\nCounted now: {FILE_AND_OPTION_CASES} bad inputs in files and options ("
+    + ", ".join(f"{k} {n}" for k, n in BAD_INPUT_COUNTS.items() if k != "Python API")
+    + f"), and {BAD_INPUT_COUNTS['Python API']} through the Python API.\n"
+)
+
+
+def test_the_fuzz_suite_s_size_and_breadth() -> None:
+    assert FILE_AND_OPTION_CASES >= 249, BAD_INPUT_COUNTS
+    assert all(n >= 10 for n in BAD_INPUT_COUNTS.values()), BAD_INPUT_COUNTS
+    assert f"{FILE_AND_OPTION_CASES} bad inputs" in __doc__

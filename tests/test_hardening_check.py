@@ -53,18 +53,21 @@ def test_kinds_are_told_by_the_file(tmp_path: Path, name: str, text: str, kind: 
     assert check_file(path) == kind
 
 
-@pytest.mark.parametrize(
-    "name, text, words",
-    [
-        ("c.yaml", "units: linear\nweights: [[.nan, 0, 0, 0], [0, 0, 0, 0]]\n", "weights[0][0]"),
-        ("w.yaml", "arena: {width: 1.0e+308}\n", "arena.width"),
-        ("r.yaml", "max_wheel_speed: 1.0e+300\n", "max_wheel_speed"),
-        ("b.yaml", "drive: {r: forwrd}\n", "forwrd"),
-        ("r.jsonl", json.dumps(HEADER) + '\n{"i": 0, "i": 0}\n', "duplicate key 'i'"),
-        ("x.yaml", "colour: red\n", "cannot tell the kind"),
-        ("e.yaml", "", "the file is empty"),
-    ],
-)
+BAD_FILES = [
+    ("c.yaml", "units: linear\nweights: [[.nan, 0, 0, 0], [0, 0, 0, 0]]\n", "weights[0][0]"),
+    ("w.yaml", "arena: {width: 1.0e+308}\n", "arena.width"),
+    ("r.yaml", "max_wheel_speed: 1.0e+300\n", "max_wheel_speed"),
+    ("b.yaml", "drive: {r: forwrd}\n", "forwrd"),
+    ("r.jsonl", json.dumps(HEADER) + '\n{"i": 0, "i": 0}\n', "duplicate key 'i'"),
+    ("x.yaml", "colour: red\n", "cannot tell the kind"),
+    ("e.yaml", "", "the file is empty"),
+    ("k.yaml", "joystick: {forward_axis: 1000000}\n", "joystick.forward_axis"),
+    ("m.yaml", "mode: {ctrl+spce: quit}\n", "did you mean 'space'?"),
+    ("p.yaml", "random: {targets: 1, target_radius: 2}\n", "random.targets"),
+]
+
+
+@pytest.mark.parametrize("name, text, words", BAD_FILES)
 def test_a_bad_file_is_one_line_naming_it(tmp_path: Path, cli, name, text, words) -> None:
     good = tmp_path / "good.yaml"
     good.write_text("arena: {width: 3, height: 3}\n")

@@ -94,7 +94,7 @@ def reproduce_command(
     ] = None,
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out"),
     jobs: Annotated[
-        int, typer.Option("--jobs", min=1, help="Experiments run at once, each in a process.")
+        int, typer.Option("--jobs", help="Experiments run at once, each in a process.")
     ] = min(2, os.cpu_count() or 1),
 ) -> None:
     """Reproduce the paper's figures and write DIR/report.md and DIR/results.json."""

@@ -111,8 +111,16 @@ def header_problem(header: dict[str, Any]) -> str | None:
     inputs = header["inputs"]
     if not isinstance(inputs, list) or not all(isinstance(n, str) for n in inputs):
         return "'inputs' must be a list of sensor names"
+    if not 1 <= len(inputs) <= LIMITS["sensors"].high:
+        return f"'inputs' must name 1 to {int(LIMITS['sensors'].high)} sensors, got {len(inputs)}"
+    from huntgather.teach.rules import RULES  # the rules' registry (imported late: numpy)
+
+    if header["rule"] not in RULES:
+        return f"'rule' must be one of {', '.join(RULES)}, got {header['rule']!r}"
     if not _is_number(header["eta"]):
         return "'eta' must be a finite number"
+    if header["rule"] != "least-squares" and not LIMITS["eta"].holds(float(header["eta"])):
+        return f"'eta' must be {LIMITS['eta'].describe()}, got {header['eta']!r}"
     bias = header["initial_bias"]
     if not isinstance(bias, list) or not bias:
         return "'initial_bias' must be a non-empty list of numbers"
