@@ -171,6 +171,7 @@ def test_tracker_accepts_increasing_frames_and_counts_rejections():
         UNKNOWN_TYPE: 1,
         OUT_OF_ORDER: 1,
         DUPLICATE: 1,
+        "version": 0,
     }
     assert tracker.total_rejected == 7
 

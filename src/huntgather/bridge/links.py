@@ -19,13 +19,16 @@ from dataclasses import dataclass
 
 from huntgather.bridge.io import wall_sleep_until
 from huntgather.bridge.protocol import (
+    PROTOCOL_VERSION,
     SEQ_MODULUS,
     FrameTracker,
     SensorFrame,
     encode_heartbeat,
+    encode_hello,
     encode_motors,
     encode_stop,
     split_lines,
+    version_mismatch,
 )
 from huntgather.config.limits import check, check_int
 
@@ -101,7 +104,7 @@ class LineLink:
         self.watchdog = Watchdog(timeout, self.clock())
         self.heartbeat = heartbeat
         self.events: list[str] = []
-        self.sent = {"M": 0, "STOP": 0, "H": 0, "held_back": 0}
+        self.sent = {"M": 0, "STOP": 0, "H": 0, "V": 0, "held_back": 0}
         #: Datagrams dropped unread: from another sender than the board, or over MAX_DATAGRAM.
         self.dropped = {"foreign": 0, "oversize": 0}
         self.read_errors = 0
@@ -117,7 +120,27 @@ class LineLink:
 
     def _start(self) -> None:
         self.watchdog.last_feed = self.clock()
+        self._send_counted(encode_hello(self.key), "V")  # the board answers with its own
         self._thread.start()
+
+    @property
+    def version_error(self) -> str | None:
+        """The one line for a board that said another protocol version (None if it did not)."""
+        board = self.tracker.board_version
+        return None if board in (None, PROTOCOL_VERSION) else version_mismatch(board)
+
+    def wait_hello(self, timeout: float = 0.5) -> int | None:
+        """Wait up to timeout seconds for the board's hello; the version it said, or None.
+
+        Raises:
+            ValueError: the board speaks another version (``version_error``).
+        """
+        end = self.clock() + timeout
+        while self.tracker.board_version is None and self.clock() < end:
+            time.sleep(POLL)
+        if self.version_error:
+            raise ValueError(self.version_error)
+        return self.tracker.board_version
 
     # ------------------------------------------------------------ transport
     def _send(self, data: bytes) -> None:  # pragma: no cover - abstract
@@ -150,7 +173,13 @@ class LineLink:
 
     def _take(self, line: bytes, now: float) -> None:
         with self._lock:
+            known = self.tracker.board_version
             frame = self.tracker.offer_line(line)
+            said = self.tracker.board_version
+        if said != known and self.version_error:
+            self._send_counted(encode_stop(self.key), "STOP")
+            self._event(f"protocol: {self.version_error}; its frames are refused")
+        with self._lock:
             if frame is None:
                 return
             self._frame = frame

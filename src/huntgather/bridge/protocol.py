@@ -6,6 +6,7 @@ One message per line, ``\\n`` terminated (a trailing ``\\r`` is tolerated)::
     host -> robot   M,<seq>,<left>,<right>*<CS>         motor command, values in [-1, 1]
     host -> robot   STOP*<CS>                           stop the motors now (watchdog)
     either way      H,<seq>*<CS>                        heartbeat (optional)
+    either way      V,<version>*<CS>                    hello: the protocol version spoken
 
 ``<CS>`` is two uppercase hex digits: the XOR of every byte from the start of the line up to,
 not including, the ``*`` (NMEA style). Numbers are written with 3 decimals. Sequence numbers
@@ -26,6 +27,9 @@ from dataclasses import dataclass, field
 
 from huntgather.config.reading import UnreadableFile, read_regular
 
+#: The version of this protocol: the host says it first (``V,2``) and refuses the frames of a
+#: board that says another (1 was the protocol before the hello, signed lines and repeated STOP).
+PROTOCOL_VERSION = 2
 #: Sequence numbers wrap here.
 SEQ_MODULUS = 1 << 16
 #: A line longer than this (bytes, without the newline) is malformed.
@@ -39,7 +43,11 @@ OUT_OF_RANGE = "out_of_range"
 UNKNOWN_TYPE = "unknown_type"
 OUT_OF_ORDER = "out_of_order"
 DUPLICATE = "duplicate"
-REASONS = (BAD_CHECKSUM, TRUNCATED, MALFORMED, OUT_OF_RANGE, UNKNOWN_TYPE, OUT_OF_ORDER, DUPLICATE)
+VERSION = "version"
+REASONS = (
+    BAD_CHECKSUM, TRUNCATED, MALFORMED, OUT_OF_RANGE, UNKNOWN_TYPE, OUT_OF_ORDER, DUPLICATE,
+    VERSION,
+)  # fmt: skip
 
 _NUMBER = re.compile(r"-?[0-9]+(\.[0-9]+)?\Z")
 _UNSIGNED = re.compile(r"[0-9]+\Z")
@@ -93,7 +101,22 @@ class Heartbeat:
     seq: int
 
 
-Message = SensorFrame | MotorCommand | Stop | Heartbeat
+@dataclass(frozen=True)
+class Hello:
+    """The protocol version a side speaks (the host sends it first; the board answers)."""
+
+    version: int
+
+
+Message = SensorFrame | MotorCommand | Stop | Heartbeat | Hello
+
+
+def version_mismatch(board: int) -> str:
+    """The one line for a board that speaks another version of the protocol."""
+    return (
+        f"the robot board speaks protocol version {board}, this host version "
+        f"{PROTOCOL_VERSION}: update the board's firmware or huntgather (docs/protocol.md)"
+    )
 
 
 def checksum(payload: bytes | str) -> int:
@@ -180,6 +203,11 @@ def encode_stop(key: bytes | None = None) -> bytes:
 def encode_heartbeat(seq: int, key: bytes | None = None) -> bytes:
     """A heartbeat line ``H,<seq>*<CS>``."""
     return _line(f"H,{_seq(seq)}", key)
+
+
+def encode_hello(key: bytes | None = None, version: int = PROTOCOL_VERSION) -> bytes:
+    """The hello line ``V,<version>*<CS>``."""
+    return _line(f"V,{int(version)}", key)
 
 
 def _int(text: str, what: str) -> int:
@@ -270,6 +298,10 @@ def _message(payload: str) -> Message:
         if len(fields) != 2:
             raise ProtocolError(MALFORMED, "a heartbeat is H,<seq>")
         return Heartbeat(_seq_field(fields[1]))
+    if kind == "V":
+        if len(fields) != 2 or len(fields[1]) > 5:
+            raise ProtocolError(MALFORMED, "a hello is V,<version>")
+        return Hello(_int(fields[1], "protocol version"))
     raise ProtocolError(UNKNOWN_TYPE, f"unknown message type {kind[:16]!r}")
 
 
@@ -289,6 +321,8 @@ class FrameTracker:
         accepted: how many frames were accepted.
         ignored: valid lines that are not sensor frames (a heartbeat from the robot).
         rejected: counts by reason (the constants in REASONS).
+        board_version: the protocol version the board said (None before its hello); while it
+            is not PROTOCOL_VERSION every frame is rejected (VERSION).
     """
 
     n_readings: int | None = None
@@ -297,6 +331,7 @@ class FrameTracker:
     accepted: int = 0
     ignored: int = 0
     rejected: dict[str, int] = field(default_factory=lambda: dict.fromkeys(REASONS, 0))
+    board_version: int | None = None
 
     def offer_line(self, line: bytes | str) -> SensorFrame | None:
         """Parse a line; the frame if it is accepted, else None (and the rejection counted)."""
@@ -305,6 +340,9 @@ class FrameTracker:
         except ProtocolError as exc:
             self.rejected[exc.reason] += 1
             return None
+        if isinstance(msg, Hello):
+            self.board_version = msg.version
+            return None
         if not isinstance(msg, SensorFrame):
             self.ignored += 1
             return None
@@ -312,6 +350,9 @@ class FrameTracker:
 
     def offer(self, frame: SensorFrame) -> bool:
         """Accept or reject a parsed frame."""
+        if self.board_version not in (None, PROTOCOL_VERSION):
+            self.rejected[VERSION] += 1
+            return False
         if self.n_readings is not None and len(frame.readings) != self.n_readings:
             self.rejected[MALFORMED] += 1
             return False

@@ -102,9 +102,12 @@ def robot_command(
         return
     link, where = _open_link(r.names, port, udp, baud, local_port, secret)
     try:
+        link.wait_hello()  # a board of another protocol version is refused here, in one line
         counters = drive_loop(link, net, seconds, rate_hz=rate_hz)
     finally:
         link.close()
+    if link.version_error:
+        raise ValueError(link.version_error)
     stats = link.stats()
     console = _console()
     console.print(
