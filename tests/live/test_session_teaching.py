@@ -91,7 +91,7 @@ def test_rounds_every_few_seconds_move_the_robot_and_are_counted(tmp_path):
 
 @pytest.mark.parametrize("rounds", [0.0, -1.0, float("nan"), float("inf")])
 def test_bad_rounds_are_refused(rounds):
-    with pytest.raises(ValueError, match="rounds must be a finite number of seconds > 0"):
+    with pytest.raises(ValueError, match=r"^rounds: expected a finite number >= 0.01"):
         session(rounds=rounds)
 
 

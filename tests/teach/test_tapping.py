@@ -157,7 +157,7 @@ def test_teaching_in_rounds_puts_the_robot_down_afresh_every_round():
     jumps = np.flatnonzero(np.hypot(*np.diff(s.path[:, :2], axis=0).T) > 0.05) + 1
     assert len(s.path) == 1001
     np.testing.assert_array_equal(jumps, np.arange(201, 1000, 200))  # before steps 201, 401, ...
-    with pytest.raises(ValueError, match="rounds must be > 0"):
+    with pytest.raises(ValueError, match=r"^rounds: expected a finite number >= 0.01"):
         lesson(10, rounds=0.0)
 
 
