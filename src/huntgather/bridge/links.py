@@ -19,14 +19,18 @@ from dataclasses import dataclass
 
 from huntgather.bridge.io import wall_sleep_until
 from huntgather.bridge.protocol import (
+    PROTOCOL_VERSION,
     SEQ_MODULUS,
     FrameTracker,
     SensorFrame,
     encode_heartbeat,
+    encode_hello,
     encode_motors,
     encode_stop,
     split_lines,
+    version_mismatch,
 )
+from huntgather.config.limits import check, check_int
 
 log = logging.getLogger("huntgather.bridge")
 
@@ -67,6 +71,13 @@ class Watchdog:
         return None
 
 
+def _check_periods(timeout: float, heartbeat: float | None) -> None:
+    """The watchdog's timeout and the heartbeat's period, by the limits table's link_period."""
+    check("link_period", timeout, "watchdog timeout")
+    if heartbeat is not None:
+        check("link_period", heartbeat, "heartbeat")
+
+
 class LineLink:
     """The shared machinery of a line-protocol link; subclasses move the bytes.
 
@@ -86,15 +97,14 @@ class LineLink:
         heartbeat: float | None = None,
         key: bytes | None = None,
     ) -> None:
-        if not timeout > 0:
-            raise ValueError(f"watchdog timeout must be > 0, got {timeout:g}")
+        _check_periods(timeout, heartbeat)
         self.names = None if names is None else list(names)
         self.key = key
         self.tracker = FrameTracker(n_readings=None if names is None else len(self.names), key=key)
         self.watchdog = Watchdog(timeout, self.clock())
         self.heartbeat = heartbeat
         self.events: list[str] = []
-        self.sent = {"M": 0, "STOP": 0, "H": 0, "held_back": 0}
+        self.sent = {"M": 0, "STOP": 0, "H": 0, "V": 0, "held_back": 0}
         #: Datagrams dropped unread: from another sender than the board, or over MAX_DATAGRAM.
         self.dropped = {"foreign": 0, "oversize": 0}
         self.read_errors = 0
@@ -110,7 +120,27 @@ class LineLink:
 
     def _start(self) -> None:
         self.watchdog.last_feed = self.clock()
+        self._send_counted(encode_hello(self.key), "V")  # the board answers with its own
         self._thread.start()
+
+    @property
+    def version_error(self) -> str | None:
+        """The one line for a board that said another protocol version (None if it did not)."""
+        board = self.tracker.board_version
+        return None if board in (None, PROTOCOL_VERSION) else version_mismatch(board)
+
+    def wait_hello(self, timeout: float = 0.5) -> int | None:
+        """Wait up to timeout seconds for the board's hello; the version it said, or None.
+
+        Raises:
+            ValueError: the board speaks another version (``version_error``).
+        """
+        end = self.clock() + timeout
+        while self.tracker.board_version is None and self.clock() < end:
+            time.sleep(POLL)
+        if self.version_error:
+            raise ValueError(self.version_error)
+        return self.tracker.board_version
 
     # ------------------------------------------------------------ transport
     def _send(self, data: bytes) -> None:  # pragma: no cover - abstract
@@ -143,7 +173,13 @@ class LineLink:
 
     def _take(self, line: bytes, now: float) -> None:
         with self._lock:
+            known = self.tracker.board_version
             frame = self.tracker.offer_line(line)
+            said = self.tracker.board_version
+        if said != known and self.version_error:
+            self._send_counted(encode_stop(self.key), "STOP")
+            self._event(f"protocol: {self.version_error}; its frames are refused")
+        with self._lock:
             if frame is None:
                 return
             self._frame = frame
@@ -267,6 +303,8 @@ class SerialLink(LineLink):
             raise ValueError(
                 "the serial link needs pyserial: pip install 'huntgather[robot]'"
             ) from None
+        check_int("baud", baud, "baud")
+        _check_periods(timeout, heartbeat)
         try:
             self.port = serial.serial_for_url(port, baudrate=baud, timeout=POLL, write_timeout=1.0)
         except (serial.SerialException, ValueError) as exc:
@@ -305,9 +343,9 @@ def parse_udp_address(text: str) -> tuple[str, int]:
     """HOST:PORT into (host, port); ValueError if malformed."""
     host, sep, port = text.rpartition(":")
     host = host.strip("[]")
-    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
+    if not sep or not host or not port.isdigit():
         raise ValueError(f"--udp: expected HOST:PORT with a port in 1..65535, got {text!r}")
-    return host, int(port)
+    return host, check_int("port", int(port), "--udp HOST:PORT")
 
 
 class UdpLink(LineLink):
@@ -324,6 +362,9 @@ class UdpLink(LineLink):
         heartbeat: float | None = 0.2,
         key: bytes | None = None,
     ) -> None:
+        check_int("port", port, "port")
+        check_int("local_port", local_port, "local_port")
+        _check_periods(timeout, heartbeat)
         try:
             info = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)
         except OSError as exc:

@@ -65,6 +65,7 @@ def run_command(
 
     writer = _video_writer(video, force)
     w, r, net = load_world(world), load_robot(robot), load_controller(controller)
+    r.check_inputs(net.inputs, controller)
     check_memory(episode_bytes(seconds, r.n_sensors, net.n_units), f"--seconds {seconds:g}")
     compile_notice()
     episode = run_episode(w, r, net, seconds, seed)
@@ -126,7 +127,7 @@ def reproduce_command(
     ] = None,
     out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("out"),
     jobs: Annotated[
-        int, typer.Option("--jobs", min=1, help="Experiments run at once, each in a process.")
+        int, typer.Option("--jobs", help="Experiments run at once, each in a process.")
     ] = min(2, os.cpu_count() or 1),
 ) -> None:
     """Reproduce the paper's figures and write DIR/report.md and DIR/results.json."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated
 
@@ -126,7 +125,7 @@ def drive_command(
     from huntgather.live.session import LiveSession
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
     from huntgather.sim.presets import load_controller
-    from huntgather.sim.robot import load_robot
+    from huntgather.sim.robot import BLANK, load_robot
     from huntgather.sim.world import load_world
     from huntgather.teach.online import INITS
     from huntgather.teach.rules import RULES
@@ -135,8 +134,6 @@ def drive_command(
     rule, mode, eta, record, bound = teaching_options(rule, mode, eta, record, no_record, bindings)
     keys = _choice("--keys", keys, KEY_SCHEMES) if keys is not None else bound.keys
     view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
-    if max_seconds is not None and not (math.isfinite(max_seconds) and max_seconds > 0):
-        raise ValueError(f"--max-seconds must be a finite number > 0, got {max_seconds:g}")
     if init is not None:
         init = _choice("--init", init, INITS)
     if init == "network" and controller is None:
@@ -144,9 +141,7 @@ def drive_command(
     w = load_world(DRIVE_ROOM if world is None else world)
     r = load_robot(robot)
     net = blank_network(RULES[rule][0]) if controller is None else load_controller(controller)
-    missing = [n for n in net.inputs if n not in r.names]
-    if missing:
-        raise ValueError(f"the robot has no sensor {missing[0]!r} (it has {', '.join(r.names)})")
+    r.check_inputs(net.inputs, BLANK if controller is None else str(controller))
     net.name = net.name or f"taught-{rule}"
 
     from huntgather.live.render import Renderer

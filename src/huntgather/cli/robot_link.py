@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -78,17 +77,11 @@ def robot_command(
 
     if (port is None) == (udp is None):
         raise ValueError("give exactly one of --port DEV and --udp HOST:PORT")
-    if not seconds > 0:
-        raise ValueError(f"--seconds: expected a number > 0, got {seconds:g}")
-    if not (math.isfinite(rate_hz) and rate_hz > 0):
-        raise ValueError(f"--rate-hz: expected a number > 0, got {rate_hz:g}")
     from huntgather.bridge.protocol import load_key
 
     secret = None if key is None else load_key(key)
     r, net = load_robot(robot), load_controller(controller)
-    unknown = [n for n in net.inputs if n not in r.names]
-    if unknown:
-        raise ValueError(f"controller input {unknown[0]!r} is not a sensor of this robot")
+    r.check_inputs(net.inputs, controller)
     if teach:
         _teach_robot(
             r,
@@ -109,9 +102,12 @@ def robot_command(
         return
     link, where = _open_link(r.names, port, udp, baud, local_port, secret)
     try:
+        link.wait_hello()  # a board of another protocol version is refused here, in one line
         counters = drive_loop(link, net, seconds, rate_hz=rate_hz)
     finally:
         link.close()
+    if link.version_error:
+        raise ValueError(link.version_error)
     stats = link.stats()
     console = _console()
     console.print(

@@ -33,6 +33,7 @@ __all__ = [
     "check_array",
     "check_int",
     "check_memory",
+    "check_seed",
 ]
 
 
@@ -117,8 +118,10 @@ LIMITS: dict[str, Limit] = {
     "port": _count(1, 65_535, "UDP ports of the robot board"),
     "local_port": _count(0, 65_535, "local UDP port (0: any free one)"),
     "baud": _count(50, 10_000_000, "serial baud rates"),
+    "link_period": _real(0.01, 60.0, "s", "robot link watchdog timeout and heartbeat period"),
     "repeats": _count(1, 10_000, "benchmark repeats"),
     "axis": _count(0, 63, "joystick axis and button indices"),
+    "dead_zone": _real(0.0, 0.99, "", "joystick dead zone (a fraction of full deflection)"),
 }
 
 #: The largest file a loader reads (bytes): configuration files and recordings alike.
@@ -175,6 +178,20 @@ def check(name: str, value: Any, where: str = "") -> float:
 def check_int(name: str, value: Any, where: str = "") -> int:
     """Like :func:`check` for an integer limit; ``2.5`` is refused rather than truncated."""
     return int(check(name, value, where))
+
+
+def check_seed(value: Any, where: str = "seed") -> int:
+    """A random seed: a whole number in ``LIMITS["seed"]`` (0 to 2**63 - 1), returned as an int.
+
+    The one check of seeds: the CLI's ``--seed`` (through its option's range), ``run``,
+    ``run_batch``, the Gymnasium environments' ``reset``, ``evaluate_controller`` and
+    ``run_sweep`` all use it, so a negative, fractional or huge seed is the same line everywhere
+    (``seed: expected a whole number >= 0 and <= 9223372036854775807, got -1``).
+
+    Raises:
+        LimitError: The seed is not such a number (``2.5`` is refused, not truncated).
+    """
+    return check_int("seed", value, where)
 
 
 def check_array(name: str, values: Any, where: str = "") -> np.ndarray:
