@@ -3,15 +3,12 @@ the commands are grouped in, an example or two of every command, and the live wi
 
 The examples are real command lines that work as written from any folder (bundled names such
 as ``--world paper-arena``, outputs under ``out/``); a test runs every one of them. Nothing here
-imports more than the standard library: ``--help`` stays light.
+loads anything heavy at import (the window's key table is read on demand): ``--help`` stays
+light.
 """
 
 from __future__ import annotations
 
-import ast
-import sys
-import types
-from pathlib import Path
 from typing import Any
 
 __all__ = ["EXAMPLES", "PANELS", "apply", "default_key_lines", "epilog", "examples_of"]
@@ -65,8 +62,6 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
     ),
     "compile": ("huntgather compile",),
 }
-#: The name the window's key table runs under here (see default_key_lines).
-_KEYS_MODULE = "huntgather.cli._window_keys"
 #: The widest example line (80 columns less the help's margins).
 WIDTH = 76
 
@@ -86,27 +81,11 @@ def examples_of(text: str | None) -> list[str]:
 
 
 def default_key_lines() -> list[str]:
-    """``help_lines(default_bindings())`` of :mod:`huntgather.live.controls`, without importing it.
+    """``help_lines(default_bindings())`` of :mod:`huntgather.live.controls`: the window's own
+    default keys and their words (the key table loads neither pydantic nor numpy)."""
+    from huntgather.live.controls import default_bindings, help_lines
 
-    Importing it would load the config models and, through ``huntgather.live`` and the teacher
-    commands, numpy, which ``--help`` must not. The module's own source is run here instead,
-    without its huntgather imports (only reading a bindings file needs them), so the keys
-    shown are the window's own defaults and their words; a test checks that they agree.
-    """
-    source = Path(__file__).resolve().parents[1] / "live" / "controls.py"
-    tree = ast.parse(source.read_text(encoding="utf-8"), str(source))
-    tree.body = [
-        node
-        for node in tree.body
-        if not (isinstance(node, ast.ImportFrom) and (node.module or "").startswith("huntgather"))
-    ]
-    module = types.ModuleType(_KEYS_MODULE)
-    sys.modules[_KEYS_MODULE] = module  # dataclasses look their module up
-    try:
-        exec(compile(tree, str(source), "exec"), module.__dict__)
-        return module.help_lines(module.default_bindings())
-    finally:
-        del sys.modules[_KEYS_MODULE]
+    return help_lines(default_bindings())
 
 
 def keys_epilog(width: int = WIDTH) -> str:

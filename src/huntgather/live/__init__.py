@@ -4,21 +4,50 @@
 targets) and ``session`` (the state the window shows) are pure and importable without pygame;
 the drawing and the event loop live in ``huntgather.live.render`` and ``huntgather.live.window``,
 which import pygame themselves.
+
+The names load their modules on first use (PEP 562): the key table alone (``drive --help``
+lists it) needs no numpy.
 """
 
-from huntgather.live.controls import (
-    ACTIONS,
-    DRIVE_KEYS,
-    MODE_KEYS,
-    Bindings,
-    JoystickBindings,
-    command_from_keys,
-    default_bindings,
-    help_lines,
-    load_bindings,
-)
-from huntgather.live.graded import DriveInput, GradedKeys, wheels, wheels_from_axes
-from huntgather.live.session import SPEEDS, LiveSession, default_recording_path
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from huntgather.live.controls import (
+        ACTIONS,
+        DRIVE_KEYS,
+        MODE_KEYS,
+        Bindings,
+        JoystickBindings,
+        command_from_keys,
+        default_bindings,
+        help_lines,
+        load_bindings,
+    )
+    from huntgather.live.graded import DriveInput, GradedKeys, wheels, wheels_from_axes
+    from huntgather.live.session import SPEEDS, LiveSession, default_recording_path
+
+#: Each exported name and the module that defines it, imported when the name is first read.
+_EXPORTS = {
+    "ACTIONS": "huntgather.live.controls",
+    "DRIVE_KEYS": "huntgather.live.controls",
+    "MODE_KEYS": "huntgather.live.controls",
+    "Bindings": "huntgather.live.controls",
+    "JoystickBindings": "huntgather.live.controls",
+    "command_from_keys": "huntgather.live.controls",
+    "default_bindings": "huntgather.live.controls",
+    "help_lines": "huntgather.live.controls",
+    "load_bindings": "huntgather.live.controls",
+    "DriveInput": "huntgather.live.graded",
+    "GradedKeys": "huntgather.live.graded",
+    "wheels": "huntgather.live.graded",
+    "wheels_from_axes": "huntgather.live.graded",
+    "SPEEDS": "huntgather.live.session",
+    "LiveSession": "huntgather.live.session",
+    "default_recording_path": "huntgather.live.session",
+}
 
 __all__ = [
     "ACTIONS",
@@ -38,3 +67,18 @@ __all__ = [
     "wheels",
     "wheels_from_axes",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """An exported name, imported from its module on first use and kept (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'huntgather.live' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    """The module's own names and the exported ones, loaded or not."""
+    return sorted({*globals(), *__all__})

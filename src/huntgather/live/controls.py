@@ -23,9 +23,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from huntgather.config import ConfigError, read_yaml
+from huntgather.config.errors import ConfigError
 from huntgather.config.limits import LimitError, check
-from huntgather.teach.commands import COMMANDS
 
 __all__ = [
     "ACTIONS",
@@ -299,6 +298,10 @@ def load_bindings(path: str | os.PathLike[str] | Mapping[str, Any]) -> Bindings:
     Raises:
         ConfigError: the file is unreadable, or a key, command or action is unknown.
     """
+    # deferred: the table itself (`drive --help` lists it) needs neither pydantic nor numpy
+    from huntgather.config.base import read_yaml
+    from huntgather.teach.commands import COMMANDS
+
     data, label = read_yaml(path)
     for key in data:
         if key not in _TOP_KEYS:
