@@ -114,8 +114,10 @@ class _RegisteringLoader:
 
 
 class _AfterGymnasium:
-    """Finds gymnasium the usual way the first time it is imported, with a registering loader;
-    then leaves the import system."""
+    """An import finder that wraps gymnasium's loader the first time gymnasium is imported.
+
+    It finds gymnasium the usual way, hands it a registering loader, then leaves the import system.
+    """
 
     def find_spec(self, name: str, path: Any = None, target: Any = None) -> ModuleSpec | None:
         if name != "gymnasium":

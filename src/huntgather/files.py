@@ -40,7 +40,10 @@ def shipped_dir(kind: str) -> Path:
 
 
 def shipped(kind: str, name: str) -> Path:
-    """One shipped file by name, with or without ".yaml" (e.g. shipped("worlds", "paper-arena"))."""
+    """One shipped file by name, with or without ".yaml".
+
+    For example ``shipped("worlds", "paper-arena")``.
+    """
     folder = shipped_dir(kind)
     stem = name[:-5] if name.endswith(".yaml") else name
     path = folder / f"{stem}.yaml"

@@ -311,8 +311,11 @@ def parse_udp_address(text: str) -> tuple[str, int]:
 
 
 class UdpLink(LineLink):
-    """A board on UDP: frames arrive as datagrams of one or more lines; commands go to
-    (host, port). A heartbeat goes out every 0.2 s so that the board learns where to send."""
+    """A board on UDP: frames arrive as datagrams of one or more lines.
+
+    Commands go to (host, port). A heartbeat goes out every 0.2 s so that the board learns where to
+    send.
+    """
 
     def __init__(
         self,

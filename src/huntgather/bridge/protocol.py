@@ -1,6 +1,6 @@
-"""The ASCII line protocol between the host and a small robot board (see docs/protocol.md).
+r"""The ASCII line protocol between the host and a small robot board (see docs/protocol.md).
 
-One message per line, ``\\n`` terminated (a trailing ``\\r`` is tolerated)::
+One message per line, ``\n`` terminated (a trailing ``\r`` is tolerated)::
 
     robot -> host   S,<seq>,<t_ms>,<r1>,<r2>,...*<CS>   sensor frame, readings in [0, 1]
     host -> robot   M,<seq>,<left>,<right>*<CS>         motor command, values in [-1, 1]

@@ -82,7 +82,8 @@ def teach_loop(
         io: the robot (or `SimulatedIO`); its frames' readings are in `robot`'s sensor order.
         robot: the robot's description (sensor names, the command table).
         network: the network to teach (and, with init="network", its starting weights).
-        rule, eta: the learning rule and rate, as in `huntgather.teach.lesson.teach`.
+        rule: the learning rule, as in `huntgather.teach.lesson.teach`.
+        eta: the learning rate, as there.
         commands: the command source, asked once per tick.
         seconds: how long to teach.
         rate_hz: learning ticks per second (the paper's robot: about 8).

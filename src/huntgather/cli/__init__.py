@@ -1,8 +1,10 @@
-"""The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
-teach a network by driving it (scripted, or live in a window), replay a teaching recording,
-drive or teach a real robot, export a recording as a dataset, evaluate, sweep and benchmark
-at scale, and compile the engine ahead. Each group of commands lives in its own module, which
-imports the library it calls inside each command, so that ``huntgather --help`` stays light.
+"""The ``huntgather`` command, one module per group of commands.
+
+It runs one episode, lists presets, reproduces the paper's figures, teaches a network by driving
+it (scripted, or live in a window), replays a teaching recording, drives or teaches a real robot,
+exports a recording as a dataset, evaluates, sweeps and benchmarks at scale, and compiles the
+engine ahead. Each group of commands lives in its own module, which imports the library it calls
+inside each command, so that ``huntgather --help`` stays light.
 """
 
 from __future__ import annotations

@@ -93,9 +93,11 @@ COMPILING = (
 
 
 def compile_notice(fused: bool = True, stepwise: bool = False, force: bool = False) -> bool:
-    """Tell a person at a terminal (or anyone, with force) that the engine compiles now, so the
-    first run's wait is not a silent one: the loops a command uses (see
-    kernels.compiled_on_disk) are not in the cache. Returns whether it told."""
+    """Tell a person at a terminal (or anyone, with force) that the engine compiles now.
+
+    It tells when the loops a command uses (see kernels.compiled_on_disk) are not in the cache, so
+    that the first run's wait is not a silent one. Returns whether it told.
+    """
     if not (force or sys.stderr.isatty()):
         return False
     from huntgather.kernels import compiled_on_disk
@@ -110,7 +112,7 @@ DRIVE_MODES = ("teach", "watch")
 
 
 def _choice(option: str, value: str, known: Sequence[str]) -> str:
-    """value if it is one of known, else a ValueError with a did-you-mean."""
+    """The value if it is one of known, else a ValueError with a did-you-mean."""
     if value in known:
         return value
     close = difflib.get_close_matches(value, list(known), n=1)
@@ -141,9 +143,12 @@ def teaching_options(
     rule: str, mode: str, eta: float | None, record: Path | None, no_record: bool,
     bindings: Path | None,
 ) -> TeachingOptions:  # fmt: skip
-    """Check the live window's options: the rule and mode by name, eta (default: the rule's),
-    the recording (default: a new timestamped file here; an existing one is refused) and the
-    bindings (loaded over the defaults)."""
+    """Check the live window's options and gather them.
+
+    The rule and mode are checked by name, eta defaults to the rule's, the recording to a new
+    timestamped file here (an existing one is refused), and the bindings are loaded over the
+    defaults.
+    """
     from huntgather.live.controls import default_bindings, load_bindings
     from huntgather.live.session import default_recording_path
     from huntgather.teach.rules import RULE_DEFAULTS, RULES
@@ -164,7 +169,7 @@ def teaching_options(
 
 
 def _parse_route(text: str) -> list[tuple[float, float]]:
-    """ "x1,y1;x2,y2;..." as waypoints."""
+    """The waypoints of a route written "x1,y1;x2,y2;..."."""
     points = []
     for part in text.split(";"):
         if not part.strip():
@@ -209,14 +214,14 @@ def _weights_table(net: Network, title: str = "trained weights") -> Table:
 
 
 def check_count(option: str, value: int, least: int) -> int:
-    """value if it is a whole number >= least, else a ValueError naming the option."""
+    """The value if it is a whole number >= least, else a ValueError naming the option."""
     if value < least:
         raise ValueError(f"{option}: expected a whole number >= {least}, got {value}")
     return value
 
 
 def check_positive(option: str, value: float) -> float:
-    """value if it is a finite number > 0, else a ValueError naming the option."""
+    """The value if it is a finite number > 0, else a ValueError naming the option."""
     if not (math.isfinite(value) and value > 0):
         raise ValueError(f"{option}: expected a finite number > 0, got {value:g}")
     return value
@@ -238,8 +243,9 @@ def load_pair(controller: str, robot_file: Path | None) -> tuple[Network, Robot]
 def progress_bar(
     description: str, total: int, show: bool | None = None
 ) -> Iterator[Callable[[int], None]]:
-    """A rich progress bar on stderr: at a terminal only (gone when done), unless show says
-    (show=True off a terminal: the finished bar, once, at the end).
+    """A rich progress bar on stderr, at a terminal only (gone when done), unless show says.
+
+    show=True off a terminal gives the finished bar, once, at the end.
 
     Yields a function taking the number done so far.
     """
@@ -279,8 +285,10 @@ def wide_console() -> Console:
 
 
 def parse_list(option: str, text: str, kind: type, example: str = "0,6,12") -> list:
-    """A comma-separated list of kind (int or float), each finite; a ValueError naming option
-    (and showing example)."""
+    """A comma-separated list of kind (int or float), each finite.
+
+    A bad list is a ValueError naming option (and showing example).
+    """
     items = [part.strip() for part in text.split(",") if part.strip()]
     if not items:
         raise ValueError(f"{option}: expected a comma-separated list, got {text!r}")

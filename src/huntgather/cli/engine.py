@@ -11,8 +11,10 @@ from huntgather.cli.common import _console, app
 
 @app.command("compile")
 def compile_command() -> None:
-    """Compile every part of the engine for this machine now (or find it in the cache), so
-    that no later command waits for it. `make setup` runs this once after installing."""
+    """Compile every part of the engine for this machine now (or find it in the cache).
+
+    Then no later command waits for it. `make setup` runs this once after installing.
+    """
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
     from huntgather.evaluate.warmup import warm_up

@@ -193,8 +193,10 @@ def drive_command(
 
 
 def _save_on_quit(session) -> list[str]:
-    """Save the taught controller (and the best the live score kept) beside the recording,
-    under names no other file has; returns what to print."""
+    """Save the taught controller (and the best the live score kept) beside the recording.
+
+    The files get names no other file has; returns what to print.
+    """
     from datetime import UTC, datetime
 
     where = Path(session.recording).parent if session.recording else Path.cwd()

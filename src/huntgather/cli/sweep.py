@@ -26,8 +26,11 @@ from huntgather.config.limits import check, check_memory
 
 
 def _cell(s: dict, name: str) -> str:
-    """A metric's mean ± the half-width of its t interval (the upper one: the lower end may be
-    cut at 0), or, for a proportion, its mean and Wilson interval."""
+    """A metric's mean ± the half-width of its t interval, or a proportion's Wilson interval.
+
+    The half-width is the upper one: the lower end may be cut at 0. A proportion shows its mean and
+    Wilson interval.
+    """
     from huntgather.evaluate.evaluation import PROPORTIONS
 
     m = s["metrics"][name]

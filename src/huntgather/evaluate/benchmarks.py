@@ -149,7 +149,7 @@ def machine() -> dict[str, Any]:
 
 
 def layouts(count: int) -> list[World]:
-    """count concrete arenas of 12 obstacles and 4 targets, from the first seeds that fit."""
+    """Concrete arenas of 12 obstacles and 4 targets, count of them: the first seeds that fit."""
     world, out, seed = random_world(OBSTACLES, TARGETS), [], 0
     while len(out) < count:
         with contextlib.suppress(PlacementError):
@@ -165,8 +165,11 @@ def place(seeds: range) -> int:
 
 
 def _best(repeats: int, fn: Callable[[], T]) -> tuple[float, T]:
-    """The shortest of repeats timed runs of fn, and its result: other work on the machine
-    only ever slows a run down, so the fastest is the closest to what the code costs."""
+    """The shortest of repeats timed runs of fn, and its result.
+
+    Other work on the machine only ever slows a run down, so the fastest is the closest to what the
+    code costs.
+    """
     runs = [_timed(fn) for _ in range(max(1, repeats))]
     return min(runs, key=lambda r: r[0])
 
@@ -176,8 +179,10 @@ def _rate(work: int, seconds: float) -> float:
 
 
 def distinct_layouts(count: int) -> tuple[World, NDArray[np.float64], list[int]]:
-    """count different arenas of 12 obstacles and 4 targets, laid out as an evaluation lays
-    them out: the random world, the layouts (count, 16, 3) and their seeds (the first that fit).
+    """Different arenas, `count` of them, laid out as an evaluation lays them out.
+
+    Each has 12 obstacles and 4 targets. Returns the random world, the layouts (count, 16, 3) and
+    their seeds (the first that fit).
 
     Every robot of a batch gets its own arena and runs its own episode, as in an evaluation. The
     layouts go to the kernels as arrays (`run_layouts`), so the figures do not include building
@@ -195,8 +200,10 @@ def distinct_layouts(count: int) -> tuple[World, NDArray[np.float64], list[int]]
 
 
 def short_run(arena: World, robot: Robot, net: Network) -> tuple[float, bool]:
-    """Seconds of a 5-step `run`, and whether it compiled the fused loop (rather than loading
-    it from the cache or finding it loaded)."""
+    """Seconds of a 5-step `run`, and whether it compiled the fused loop.
+
+    Not compiled: it loaded the loop from the cache or found it loaded.
+    """
     misses = sum(drive.stats.cache_misses.values())
     seconds, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
     return seconds, sum(drive.stats.cache_misses.values()) > misses
@@ -215,9 +222,11 @@ def threads_in_use(n: int) -> Iterator[int]:
 def bench_batches(
     s: BenchSettings, robot: Robot, net: Network, note: Callable[[str], None], threads: int
 ) -> list[dict[str, Any]]:
-    """Robot-steps per second of the batched engine on a number of threads, for each batch
-    size in s.batches, one robot per arena (`distinct_layouts`); laying arenas out is not
-    timed."""
+    """Robot-steps per second of the batched engine on a number of threads, per batch size.
+
+    One row for each batch size in s.batches, one robot per arena (`distinct_layouts`); laying
+    arenas out is not timed.
+    """
     out = []
     for size in s.batches:
         note(f"batch: {size} robots, {threads} thread" + ("s" if threads > 1 else ""))
@@ -275,9 +284,11 @@ def bench_learning(s: BenchSettings, rng: np.random.Generator) -> dict[str, Any]
 
 
 def cold_start(timeout: float = 900.0) -> dict[str, Any]:
-    """The first `run` of a fresh Python process whose kernel cache is empty (a temporary
-    NUMBA_CACHE_DIR), as after installing: its seconds, the whole process's, and whether it
-    compiled."""
+    """The first `run` of a fresh Python process whose kernel cache is empty, as after installing.
+
+    The cache is a temporary NUMBA_CACHE_DIR. Returns its seconds, the whole process's, and whether
+    it compiled.
+    """
     env = dict(os.environ)
     with tempfile.TemporaryDirectory(prefix="huntgather-cold-") as cache:
         env["NUMBA_CACHE_DIR"] = cache
@@ -316,8 +327,9 @@ def _headless() -> Iterator[None]:
 
 
 def bench_window(seconds: float = WINDOW_SECONDS) -> dict[str, Any]:
-    """The live window's frames per second (capped at 60) while WINDOW_SCRIPT drives it in the
-    drive room with the window's lesson and the live score on, headless.
+    """The live window's frames per second (capped at 60) while WINDOW_SCRIPT drives it, headless.
+
+    The script drives in the drive room with the window's lesson and the live score on.
 
     The engine is compiled first (`warmup.warm_up`), so that the frames measure drawing,
     stepping and learning, not compilation; the live score's evaluations run in their

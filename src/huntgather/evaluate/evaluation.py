@@ -142,8 +142,10 @@ def _values(placed: list[dict[str, Any]], name: str) -> list[float | int | bool]
 
 
 def summarise(rows: Sequence[dict[str, Any]], level: float = 0.95) -> dict[str, MetricSummary]:
-    """Every aggregated metric over rows, by name (MetricSummary takes the values as floats;
-    t intervals are cut at FLOOR)."""
+    """Every aggregated metric over rows, by name.
+
+    MetricSummary takes the values as floats; t intervals are cut at FLOOR.
+    """
     placed = _placed(rows)
     return {
         name: MetricSummary.of(_values(placed, name), level, name in PROPORTIONS, FLOOR)
@@ -199,8 +201,11 @@ def run_seeds(
 def _run_layouts(
     world: World, robot: Robot, controller: Network, seconds: float, seeds: list[int]
 ) -> list[dict[str, Any]]:
-    """`run_seeds` for a world of random discs: the layouts go to the kernels as arrays, and
-    the rows take the episodes' metrics without any World or Episode object being made."""
+    """`run_seeds` for a world of random discs, without World or Episode objects.
+
+    The layouts go to the kernels as arrays, and the rows take the episodes' metrics without any
+    World or Episode object being made.
+    """
     layouts, fits = random_discs_of_seeds(world.config, seeds)
     ok = [s for s, f in zip(seeds, fits.tolist(), strict=True) if f]
     if not ok:
@@ -225,12 +230,12 @@ def worker_threads(jobs: int) -> int:
 
 
 def chunks(seeds: Sequence[int], size: int) -> list[list[int]]:
-    """seeds split, in order, into lists of at most size."""
+    """The seeds split, in order, into lists of at most size."""
     return [list(seeds[i : i + size]) for i in range(0, len(seeds), size)]
 
 
 def _clean(value: Any) -> Any:
-    """value with NaN and infinities (nested anywhere) as None, for strict JSON."""
+    """The value with NaN and infinities (nested anywhere) as None, for strict JSON."""
     if isinstance(value, float):
         return value if math.isfinite(value) else None
     if isinstance(value, dict):
@@ -305,7 +310,8 @@ def evaluate_controller(
         worlds: how many arenas, >= 1.
         seconds: simulated seconds per run, finite and > 0.
         seed: seed of the first arena.
-        obstacles, targets: random objects in each arena.
+        obstacles: random obstacles in each arena.
+        targets: random targets in each arena.
         jobs: processes (joblib's loky backend) to spread the chunks over; 1 runs in this one.
         chunk: most worlds per ``run_batch`` call (large, so that few calls start and drain
             the threads); smaller evaluations use smaller chunks (at least 64 worlds, about four

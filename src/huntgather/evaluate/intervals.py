@@ -20,8 +20,10 @@ import numpy as np
 
 @functools.lru_cache(maxsize=256)
 def t_quantile(p: float, df: float) -> float:
-    """The p-quantile of Student's t with df > 0 degrees of freedom (remembered, since a
-    summary asks for the same one for every metric)."""
+    """The p-quantile of Student's t with df > 0 degrees of freedom.
+
+    Remembered, since a summary asks for the same one for every metric.
+    """
     if not 0.0 < p < 1.0 or not df > 0:
         raise ValueError(f"expected 0 < p < 1 and df > 0, got p={p!r}, df={df!r}")
     from scipy.special import stdtrit

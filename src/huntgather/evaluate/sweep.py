@@ -39,7 +39,7 @@ SWEEP_SCHEMA_VERSION = 2
 
 
 def with_sensor_range(robot: Robot, sensor_range: float | None) -> Robot:
-    """robot with every sensor's range set to sensor_range (metres); None keeps it as it is."""
+    """The robot with every sensor's range set to sensor_range (metres); None keeps it as it is."""
     if sensor_range is None:
         return robot
     if not (math.isfinite(sensor_range) and sensor_range > 0):
@@ -106,8 +106,10 @@ LOCAL_CLUSTER: dict[str, Any] = {
 
 
 def _dask(tasks: Sequence[Task], scheduler: Any, done: Callable[[int], None]) -> list[list]:
-    """Run tasks on Dask: on a Client given, on the scheduler at an address, or on a local
-    cluster started (and closed) here for "local"; a Client given stays open."""
+    """Run tasks on Dask: on a Client given, on a scheduler's address, or on a local cluster.
+
+    The local cluster ("local") is started and closed here; a Client given stays open.
+    """
     from contextlib import ExitStack
 
     from distributed import Client, LocalCluster

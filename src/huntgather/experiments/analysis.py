@@ -201,8 +201,10 @@ BALL_GAP = 0.08
 
 
 def readings_at_a_ball(robot: Robot, gap: float = BALL_GAP) -> F64:
-    """The robot's readings with one ball dead ahead, `gap` past the front of its body, in an
-    empty room (so only the target sensors read), in the robot's sensor order."""
+    """The robot's readings with one ball dead ahead, `gap` past the front of its body.
+
+    In an empty room (so only the target sensors read), in the robot's sensor order.
+    """
     front = robot.config.body_offset + robot.config.body_radius
     radius = 0.04
     x0, y0 = 2.0, 2.0

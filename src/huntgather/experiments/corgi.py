@@ -84,8 +84,10 @@ class Settings:
 
 
 def joystick(robot: Robot, prefer: str | None, balls: bool = False) -> Demonstrator:
-    """The scripted joystick: turns away from what the obstacle outputs can see (0.6 m), halts
-    0.2 m short of a ball (the robot coasts)."""
+    """The scripted joystick: turns away from what the obstacle outputs can see (0.6 m).
+
+    It halts 0.2 m short of a ball (the robot coasts).
+    """
     return Demonstrator(
         robot,
         near=0.6,

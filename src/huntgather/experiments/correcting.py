@@ -90,8 +90,10 @@ def correct(net: Network, s: Settings) -> tuple[Network, dict[str, float]]:
 
 
 def _why_not_still(net: Network, robot: Robot, wheels: np.ndarray) -> str:
-    """One sentence on why the corrected robot does or does not stand still at a ball: each
-    unit's net input there, from its bias and its weights on what it reads."""
+    """One sentence on why the corrected robot does or does not stand still at a ball.
+
+    Each unit's net input there, from its bias and its weights on what it reads.
+    """
     if not np.any(wheels):
         return "The corrected robot stands still there."
     readings = readings_at_a_ball(robot)

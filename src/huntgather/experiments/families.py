@@ -67,8 +67,10 @@ def world_of(family: str, seed: int) -> World:
 def rates(
     net: Network, robot: Robot, family: str, seeds: Sequence[int], seconds: float = 60.0
 ) -> NDArray[np.float64]:
-    """Per world: gathered and collisions per minute, (len(seeds), 2); NaN where a world's
-    objects did not fit."""
+    """Per world: gathered and collisions per minute, (len(seeds), 2).
+
+    NaN where a world's objects did not fit.
+    """
     if family == "polys4":
         worlds = [_polys_world(s) for s in seeds]
         episodes = run_batch(worlds, robot, net, seconds, list(seeds), record=False)

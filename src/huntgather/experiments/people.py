@@ -92,8 +92,10 @@ TAKE_ON, TAKE_OFF, TAKE_HOLD, TAKE_ROLLING = 0.5, 0.25, 1.0, 0.1
 
 
 class Person:
-    """The shared sensible driver from the robot's-eye view: an intent each frame, then an input
-    device (subclasses, copied unchanged from round 1)."""
+    """The shared sensible driver from the robot's-eye view: an intent each frame, then a device.
+
+    The input device is the subclasses' (copied unchanged from round 1).
+    """
 
     def __init__(self, seed: int) -> None:
         self.rng = np.random.default_rng([seed, 20])
@@ -103,6 +105,10 @@ class Person:
 
     # --- called by the driver
     def reset(self, world_cfg) -> None:
+        """Get ready for a lesson in a world.
+
+        Its robot's-eye view, a reaction queue full of neutral outputs, and a new round.
+        """
         self.eye = RobotsEyeView(world_cfg)
         self.queue: list = [self.neutral()] * DELAY_FRAMES
         self.wander, self.wander_left = 0.0, 0.0
@@ -111,13 +117,19 @@ class Person:
         self.holding, self.held_for, self.takes = False, 0.0, None
 
     def new_round(self) -> None:
+        """Start a round afresh, as the robot is put down somewhere else.
+
+        No ball chosen, driving (not backing off), and no contact or stall counted.
+        """
         self.ball = -1
         self.mode, self.mode_left = "drive", 0.0
         self.contact_time, self.slow_time = 0.0, 0.0
 
     def frame(self, view: dict):
-        """Decide from the view at this frame; return the device output applied NOW (0.2 s
-        after it was decided)."""
+        """Decide from the view at this frame; return the device output applied NOW.
+
+        It was decided 0.2 s earlier (the reaction delay, DELAY_FRAMES).
+        """
         fwd, turn, rest = self.intent(view)
         self.wanted = (fwd, turn, rest)
         out = self.device(fwd, turn, rest, view)
@@ -163,6 +175,14 @@ class Person:
         return bool(self.takes.pop(0))
 
     def intent(self, v: dict):
+        """The intent at this frame: forward speed fwd* in [-0.5, 1], turn* in [-1, 1], and rest.
+
+        Stuck (in contact for 0.3 s, or slow for 1 s while driving on), the person backs off for
+        0.6 s, then spins away from the nearer obstacle for 0.6 s. Otherwise they head for the
+        cheapest ball they can see (distance plus a quarter of its bearing; the one chosen stays
+        unless another costs 30% less) along the free direction that best points at it, wander
+        gently when they see none, and rest (True) at the ball.
+        """
         bars = np.asarray(
             v["readings"], dtype=float
         )  # obstacle_left, obstacle_right, target_left, target_right
@@ -243,12 +263,21 @@ class Person:
 
     # --- device (subclasses)
     def neutral(self):
+        """The output of a device nobody touches (no key held).
+
+        The reaction queue starts full of it.
+        """
         return frozenset()
 
     def device(self, fwd, turn, rest, view):
+        """The device output that carries out the intent (fwd*, turn*, rest).
+
+        Each subclass is one input device.
+        """
         raise NotImplementedError
 
     def slip(self):
+        """A slip of the hand: one of the five keys held at random."""
         return frozenset({KEYS[int(self.rng.integers(len(KEYS)))]})
 
 
@@ -256,6 +285,11 @@ class PlainKeysPerson(Person):
     """(a) Holds one of the five plain commands as arrow keys / space (the issue's person)."""
 
     def device(self, fwd, turn, rest, view):
+        """The one plain command nearest the intent.
+
+        Space at rest, down to back off, left or right for a sharp turn (or a turn on the spot), up
+        to drive on, else space.
+        """
         if rest:
             return frozenset({"space"})
         if fwd < 0:
@@ -277,6 +311,7 @@ class GradedKeysPerson(Person):
     """
 
     def device(self, fwd, turn, rest, view):
+        """The keys to hold now to bring the scheme's (s, d) to the intent, by the class's rules."""
         s, d = self.scheme.s, self.scheme.d
         if rest:
             return frozenset({"space"})
@@ -295,22 +330,28 @@ class GradedKeysPerson(Person):
 
 
 class GamepadPerson(Person):
-    """(c) Holds the stick at the intent: y = -fwd*, x = -turn* (pygame axes), through a thumb
-    lag (time constant 0.08 s) plus tremor (Ornstein-Uhlenbeck, sd 0.1, time constant 0.3 s);
-    each axis clipped to [-1, 1]. At the ball (REST) the thumb lets go: the stick springs to
-    the centre (tremor sd 0.02). A slip: the stick jerks to a uniform random (x, y)."""
+    """(c) Holds the stick at the intent: y = -fwd*, x = -turn* (pygame axes).
+
+    The stick follows through a thumb lag (time constant 0.08 s) plus tremor (Ornstein-Uhlenbeck,
+    sd 0.1, time constant 0.3 s); each axis clipped to [-1, 1]. At the ball (REST) the thumb lets
+    go: the stick springs to the centre (tremor sd 0.02). A slip: the stick jerks to a uniform
+    random (x, y).
+    """
 
     LAG, TREMOR, TREMOR_TAU = 0.08, 0.1, 0.3
 
     def reset(self, world_cfg) -> None:
+        """Centre the stick and still the tremor, then get ready as every person does."""
         self.stick = np.zeros(2)
         self.tremor = np.zeros(2)
         super().reset(world_cfg)
 
     def neutral(self):
+        """The stick let go: centred."""
         return (0.0, 0.0)
 
     def device(self, fwd, turn, rest, view):
+        """The stick's (x, y) this frame: the thumb lagging towards the intent, plus tremor."""
         a = FRAME / self.TREMOR_TAU
         self.tremor += -a * self.tremor + self.TREMOR * math.sqrt(2 * a) * self.rng.standard_normal(
             2
@@ -326,6 +367,7 @@ class GamepadPerson(Person):
         return (float(out[0]), float(out[1]))
 
     def slip(self):
+        """A slip of the thumb: the stick jerks to a uniform random (x, y)."""
         return tuple(float(v) for v in self.rng.uniform(-1, 1, 2))
 
 

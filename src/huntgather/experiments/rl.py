@@ -40,15 +40,25 @@ class BatchVecEnv(VecEnv):
         super().__init__(env.num_envs, env.single_observation_space, env.single_action_space)
 
     def reset(self) -> np.ndarray:
+        """Start every env's next episode, each from its own seed; returns the observations.
+
+        Env i of the k-th reset takes seed + k * num_envs + i, so no two episodes share a world.
+        """
         seeds = [self._seed + self._episode * self.num_envs + i for i in range(self.num_envs)]
         self._episode += 1
         obs, _ = self.env.reset(seed=seeds)
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
+        """Keep the actions for `step_wait`, which steps every env at once in the batch."""
         self._actions = actions
 
     def step_wait(self):
+        """Step every env with the kept actions: observations, rewards, dones and infos.
+
+        An env whose episode ended has already started its next one; its info carries the last
+        observation (terminal_observation) and whether time ran out, as stable-baselines3 expects.
+        """
         obs, rewards, terminated, truncated, info = self.env.step(self._actions)
         done = terminated | truncated
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
@@ -60,21 +70,27 @@ class BatchVecEnv(VecEnv):
         return obs, rewards.astype(np.float32), done, infos
 
     def close(self) -> None:
+        """Nothing to release: the batched engine holds no outside resources."""
         return None
 
     def get_attr(self, attr_name: str, indices=None) -> list:
+        """The template environment's attribute, once per env: every env shares it."""
         return [getattr(self.env.template, attr_name)] * self.num_envs
 
     def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        """Set an attribute of the template environment, which every env shares."""
         setattr(self.env.template, attr_name, value)
 
     def env_method(self, method_name: str, *args, indices=None, **kwargs) -> list:
+        """Call a method of the template environment once; its result stands for every env."""
         return [getattr(self.env.template, method_name)(*args, **kwargs)] * self.num_envs
 
     def env_is_wrapped(self, wrapper_class, indices=None) -> list[bool]:
+        """False for every env: no Gymnasium wrapper stands between the batch and its envs."""
         return [False] * self.num_envs
 
     def seed(self, seed: int | None = None) -> list:
+        """Seed the resets from now on (None: 0); returns the seed, once per env."""
         self._seed = 0 if seed is None else int(seed)
         return [self._seed] * self.num_envs
 

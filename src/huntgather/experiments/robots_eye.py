@@ -33,8 +33,11 @@ def _seg_points(ax, ay, bx, by):
 
 
 class RobotsEyeView:
-    """What the teach window draws: obstacle samples inside the obstacle sectors, balls touching
-    the target sectors, all within range, in the robot frame (x forward from the axle, y left)."""
+    """What the teach window draws, in the robot frame (x forward from the axle, y left).
+
+    Obstacle samples inside the obstacle sectors and balls touching the target sectors, all within
+    range.
+    """
 
     def __init__(self, world_cfg) -> None:
         w, h = float(world_cfg.arena.width), float(world_cfg.arena.height)
@@ -70,6 +73,11 @@ class RobotsEyeView:
         )
 
     def look(self, pose, balls, ball_r):
+        """What the view shows at pose: the drawn obstacle samples and the balls in sight.
+
+        Returns the obstacle samples in the robot frame (n, 2), the sector each is in (n,: 0 both, 1
+        left, -1 right), and for each ball touching a sector (its index, x, y, in_left, in_right).
+        """
         x, y, th = pose
         c, s = math.cos(th), math.sin(th)
         dx, dy = self.obst[:, 0] - x, self.obst[:, 1] - y
@@ -96,12 +104,15 @@ class RobotsEyeView:
 
 
 def wrap(a: float) -> float:
+    """The angle a wrapped into [-pi, pi)."""
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def free_dirs(obst: np.ndarray, rel: np.ndarray) -> np.ndarray:
-    """How far the body centre (robot frame (OFFSET, 0)) can go along each direction past the
-    drawn obstacle samples (<= RAY_LEN)."""
+    """How far the body centre can go along each direction past the drawn obstacle samples.
+
+    The body centre is (OFFSET, 0) in the robot frame; distances are at most RAY_LEN.
+    """
     out = np.full(len(rel), RAY_LEN)
     if not len(obst):
         return out

@@ -1,5 +1,6 @@
-"""At scale: every preset and the taught controllers on the same 10,000 worlds, and Fig 3's
-failure frequencies counted over 10,000 worlds of each layout family.
+"""At scale: every preset and the taught controllers on the same 10,000 worlds.
+
+It also counts Fig 3's failure frequencies over 10,000 worlds of each layout family.
 
 The paper rests each claim on a few screen dumps; the compiled engine runs ten thousand worlds
 in seconds, so the same comparisons can be made with intervals narrow enough to rank the

@@ -1,4 +1,4 @@
-"""Is a demonstrated sensor-to-motor mapping linearly separable? (paper §5)
+"""Whether a demonstrated sensor-to-motor mapping is linearly separable (paper §5).
 
 The paper argues that a single layer suffices because the mapping a teacher shows is linearly
 separable unit by unit. For one threshold unit, the samples are separable exactly when some

@@ -1,5 +1,7 @@
-"""Shared pieces of the teaching experiments (Figs 5 and 6, and the training-length study):
-evaluating many taught networks on the same worlds in one batch, and the usual figure layouts."""
+"""Shared pieces of the teaching experiments (Figs 5 and 6, and the training-length study).
+
+Evaluating many taught networks on the same worlds in one batch, and the usual figure layouts.
+"""
 
 from __future__ import annotations
 

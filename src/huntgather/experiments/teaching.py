@@ -174,9 +174,9 @@ def drive_lesson(
     on_frame: Callable[[LiveSession], None] | None = None,
     correct_after: float | None = None,
 ) -> None:
-    """Run a lesson headless, frame by frame, as `live.window.run_window` would under a clock
-    that ticks FRAME_MS each frame: look, hold, drive input, advance.
+    """Run a lesson headless, frame by frame, as `live.window.run_window` would.
 
+    Each frame, under a clock that ticks FRAME_MS a frame: look, hold, drive input, advance.
     With correct_after, the person demonstrates for that many simulated seconds, then turns
     the window to watch mode and takes over where the network goes wrong (`Person.take_over`).
     """

@@ -67,9 +67,11 @@ def _drop_stale_cache() -> None:
 
 
 def on_disk(dispatcher: Any) -> bool:
-    """Whether the on-disk cache holds this compiled function for this machine's CPU, so that a
-    first call loads it instead of compiling. Reads numba's cache index, which is not a public
-    interface: it may raise when numba changes."""
+    """Whether the on-disk cache holds this compiled function for this machine's CPU.
+
+    If so, a first call loads it instead of compiling. Reads numba's cache index, which is not a
+    public interface: it may raise when numba changes.
+    """
     from numba.core.registry import cpu_target
 
     magic = cpu_target.target_context.codegen().magic_tuple()
@@ -77,11 +79,13 @@ def on_disk(dispatcher: Any) -> bool:
 
 
 def compiled_on_disk(fused: bool = True, stepwise: bool = False) -> bool | None:
-    """Whether the engine's loops are `on_disk`, so that a first call loads them instead of
-    compiling (None: the cache cannot be read).
+    """Whether the engine's loops are `on_disk` (None: the cache cannot be read).
 
-    fused: the whole-episode loop (`run`, `run_batch`, evaluations); stepwise: the Simulator's
-    sensing and settling (teaching, the live window).
+    If they are, a first call loads them instead of compiling.
+
+    Args:
+        fused: the whole-episode loop (`run`, `run_batch`, evaluations).
+        stepwise: the Simulator's sensing and settling (teaching, the live window).
     """
     try:
         from huntgather.kernels import rollout, sensing, step

@@ -36,8 +36,10 @@ INF = math.inf
 
 @helper
 def box_overlaps(cx: float, cy: float, rb: float, width: float, height: float) -> bool:
-    """Whether a disc (centre c, radius rb) overlaps the boundary walls of a width x height
-    arena: comes closer than rb to the boundary, from inside or (driven through) outside."""
+    """Whether a disc (centre c, radius rb) overlaps the boundary walls of a width x height arena.
+
+    That is, it comes closer than rb to the boundary, from inside or (driven through) outside.
+    """
     ox, oy = max(max(-cx, cx - width), 0.0), max(max(-cy, cy - height), 0.0)
     if ox > 0.0 or oy > 0.0:
         return ox * ox + oy * oy < rb * rb
@@ -48,9 +50,11 @@ def box_overlaps(cx: float, cy: float, rb: float, width: float, height: float) -
 def disc_overlaps(
     cx: float, cy: float, rb: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, n: int
 ) -> tuple[bool, float]:
-    """Whether a body disc (centre c, radius rb) overlaps one of the first n discs (centres xs,
-    ys, radii rs), and its clearance: how far the centre is from touching the closest (negative
-    when it overlaps one)."""
+    """Whether a body disc overlaps one of the first n discs, and its clearance.
+
+    The body has centre c and radius rb; the discs centres xs, ys and radii rs. The clearance is how
+    far the centre is from touching the closest (negative when it overlaps one).
+    """
     hit, clearance = False, INF
     for j in range(n):
         reach = rs[j] + rb
@@ -100,8 +104,9 @@ def nearest_gap(
     px: float, py: float, shrink: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray,
     present: np.ndarray, n: int,
 ) -> tuple[float, int]:  # fmt: skip
-    """The smallest gap from point p to the edge of one of the first n targets (centres xs, ys,
-    radii rs) that are present, less shrink, and its index.
+    """The smallest gap from point p to the edge of a present target, less shrink, and its index.
+
+    The targets are the first n (centres xs, ys, radii rs) whose present flag is set.
 
     Returns (inf, 0) when none is present; ties go to the lowest index.
     """

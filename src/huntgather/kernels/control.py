@@ -35,8 +35,9 @@ def act(
     index: np.ndarray, recurrent: bool, readings: np.ndarray, previous: np.ndarray,
     out: np.ndarray, motors: np.ndarray,
 ) -> tuple[float, float]:  # fmt: skip
-    """One network's unit outputs (U,) into out, and its two motor commands into motors and
-    returned (so that the step need not read them back).
+    """One network's unit outputs (U,) into out, and its two motor commands into motors.
+
+    The motor commands are also returned, so that the step need not read them back.
 
     weights (U, I [+ U]), bias (U,), motor_matrix (2, U): the network's rows; index picks its
     inputs from the readings. previous holds the last outputs; a recurrent network reads and

@@ -49,8 +49,10 @@ class DiscSet(NamedTuple):
 
 
 class WorldRow(NamedTuple):
-    """One robot's world, as the hot loops see it: its rows of the batch arrays, and where its
-    discs and targets are now."""
+    """One robot's world, as the hot loops see it.
+
+    Its rows of the batch arrays, and where its discs and targets are now.
+    """
 
     dxs: F64  # (N,) disc centres now
     dys: F64

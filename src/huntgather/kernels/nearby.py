@@ -44,9 +44,11 @@ OBSTACLES, TARGETS = float(OBSTACLE), float(TARGET)
 
 
 class Wedge(NamedTuple):
-    """A sensor's (or its group's) wedge in the world frame: apex p, right and left edge
-    vectors, and the slack: how far beyond an edge line an object may lie and still count as
-    near (`near_discs`, `near_segments`)."""
+    """A sensor's (or its group's) wedge in the world frame.
+
+    Its apex p, right and left edge vectors, and the slack: how far beyond an edge line an object
+    may lie and still count as near (`near_discs`, `near_segments`).
+    """
 
     px: float
     py: float
@@ -58,8 +60,10 @@ class Wedge(NamedTuple):
 
 
 class NearLists(NamedTuple):
-    """Each sensor's list of the discs (or targets) it may see, kept over steps (rows by
-    sensor; `made` is read in the row of the group's leading sensor)."""
+    """Each sensor's list of the discs (or targets) it may see, kept over steps.
+
+    Rows by sensor; `made` is read in the row of the group's leading sensor.
+    """
 
     discs: np.ndarray  # (S, max(N, T), 3): the objects' centres and radii (copies, in order)
     count: np.ndarray  # (S,) int64: how many
@@ -73,10 +77,12 @@ class NearLists(NamedTuple):
 def near_lists(
     n_sensors: int, n_objects: int, n_segments: int, keep: float, turn: float
 ) -> NearLists:
-    """Lists for a robot with n_sensors in worlds of up to n_objects discs or targets and
-    n_segments segments, to be marked out of date (`forget` ALL) before use; keep, turn: KEEP
-    and TURN to keep them over steps, or 0.0 for lists made afresh at every look. (Made in
-    Python and handed to the loops that use them, which do not allocate.)"""
+    """Empty near lists for a robot, to be marked out of date (`forget` ALL) before use.
+
+    The robot has n_sensors, in worlds of up to n_objects discs or targets and n_segments segments;
+    keep, turn: KEEP and TURN to keep them over steps, or 0.0 for lists made afresh at every look.
+    (Made in Python and handed to the loops that use them, which do not allocate.)
+    """
     return NearLists(
         np.empty((n_sensors, n_objects, 3)), np.empty(n_sensors, dtype=np.int64),
         np.empty((n_sensors, 4)), np.empty(n_segments, dtype=np.uint64), float(keep),
@@ -86,9 +92,11 @@ def near_lists(
 
 @helper
 def forget(made: np.ndarray, sens: np.ndarray, kind: float) -> None:
-    """Mark the kept lists of the sensors of one kind (any kind: ALL) as out of date, because
-    their objects moved or one went, or for a new robot: they are made again at the next look.
-    made: NearLists.made."""
+    """Mark the kept lists of the sensors of one kind (any kind: ALL) as out of date.
+
+    Their objects moved or one went, or the robot is new: they are made again at the next look.
+    made: NearLists.made.
+    """
     for k in range(sens.shape[0]):
         if kind == ALL or sens[k, S_KIND] == kind:
             made[k, 0] = math.nan
@@ -99,11 +107,13 @@ def out_of_date(
     made: np.ndarray, keep: float, turn: float, cos_turn: float, cut: float, px: float,
     py: float, c: float, s: float,
 ) -> float:  # fmt: skip
-    """Whether a group's lists (its row of NearLists.made, the lists' keep, turn and cos_turn;
-    cutoff cut) must be made again, now that its apex is at p with the heading's cosine c and
-    sine s. If so, records these in made and returns how far beyond an edge line of its wedge
-    (less its radius) a disc may lie when the list is made and still be seen while it serves;
-    else returns NaN."""
+    """Whether a group's lists must be made again, now that its apex is at p.
+
+    The group is its row of NearLists.made, the lists' keep, turn and cos_turn, and its cutoff cut;
+    c and s are the heading's cosine and sine. If the lists must be made again, records these in
+    made and returns how far beyond an edge line of its wedge (less its radius) a disc may lie when
+    the list is made and still be seen while it serves; else returns NaN.
+    """
     half = 0.5 * keep
     ox, oy = px - made[0], py - made[1]
     moved = not ox * ox + oy * oy <= half * half  # or never made (NaN)
@@ -119,9 +129,12 @@ def near_discs(
     g: Wedge, cut: float, xs: np.ndarray, ys: np.ndarray, rs: np.ndarray, present: np.ndarray,
     n: int, out: np.ndarray,
 ) -> int:  # fmt: skip
-    """The first n discs present (present: their flags, or an empty array for all) that may
-    come within cut of the wedge g's apex and do not lie wholly more than its slack beyond one
-    of its edge lines, into out (rows x, y, r, in order); how many."""
+    """The first n discs present that may come within cut of the wedge g, into out; how many.
+
+    present: their flags, or an empty array for all. A disc counts when it may come within cut of
+    the wedge's apex and does not lie wholly more than its slack beyond one of its edge lines; rows
+    x, y, r, in order.
+    """
     m = 0
     side = g.slack
     for j in range(n):
@@ -140,8 +153,11 @@ def near_discs(
 
 @helper
 def near_segments(g: Wedge, cut: float, seg: np.ndarray, n: int, out: np.ndarray) -> int:
-    """Indices (into out) of the first n segments whose bounding boxes come within cut of the
-    group's apex, and which do not lie wholly beyond one edge line of its wedge."""
+    """Indices (into out) of the first n segments near the group's wedge.
+
+    Those whose bounding boxes come within cut of the group's apex, and which do not lie wholly
+    beyond one edge line of its wedge.
+    """
     m = 0
     px, py, slack = g.px, g.py, g.slack
     for i in range(n):

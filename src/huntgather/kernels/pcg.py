@@ -49,8 +49,10 @@ def mix(x: np.uint64, y: np.uint64) -> np.uint64:
 
 @intrinsic
 def mulhi(typingctx: Any, a: Any, b: Any) -> Any:
-    """The high 64 bits of the 128-bit product a * b of two uint64: one widening multiply
-    (numba has no 128-bit integers; this is LLVM's, which x86 does in one instruction)."""
+    """The high 64 bits of the 128-bit product a * b of two uint64: one widening multiply.
+
+    numba has no 128-bit integers; this is LLVM's, which x86 does in one instruction.
+    """
     if a != types.uint64 or b != types.uint64:
         return None
 
@@ -85,7 +87,7 @@ def next_double(gen: np.ndarray) -> float:
 
 @helper
 def seed_generator(seed: np.uint64, gen: np.ndarray, work: np.ndarray) -> None:
-    """gen := the PCG64 state of numpy.random.default_rng(seed), for 0 <= seed < 2**64.
+    """Set gen to the PCG64 state of numpy.random.default_rng(seed), for 0 <= seed < 2**64.
 
     work: scratch for 12 words (SeedSequence's pool of 4, then the 8 words it generates).
     """

@@ -74,8 +74,17 @@ def place(
 
     Args:
         gens: (B, 4) uint64: each arena's PCG64 generator (kernels.pcg), advanced in place.
+        width: the arenas' width (metres).
+        height: the arenas' height.
         fixed: discs already there (x, y, radius): the start's clearance, fixed objects.
         segs: segment obstacles (ax, ay, bx, by).
+        n_obstacles: how many random disc obstacles, placed first.
+        r_lo: the smallest obstacle radius.
+        r_hi: the bound the obstacle radii stay below.
+        n_targets: how many targets, placed after the obstacles.
+        r_target: the targets' radius.
+        gap: the clearance every object keeps from the walls, the segments and the discs
+            placed before it.
         tries: attempts per object before giving up.
         out: (B, n_obstacles + n_targets, 3): centres and radii, filled in order (the radius
             of an object that cannot be placed too).

@@ -180,8 +180,10 @@ def copy_rows(
     sf: np.ndarray, si: np.ndarray, present: np.ndarray, to_sf: np.ndarray, to_si: np.ndarray,
     to_present: np.ndarray,
 ) -> None:  # fmt: skip
-    """Copy one robot's state rows (float and integer state, target flags) into others: a
-    robot's rows of the batch into the working rows, or back (one compiled copy serves both)."""
+    """Copy one robot's state rows (float and integer state, target flags) into others.
+
+    A robot's rows of the batch into the working rows, or back (one compiled copy serves both).
+    """
     for i in range(sf.shape[0]):
         to_sf[i] = sf[i]
     for i in range(si.shape[0]):
@@ -194,9 +196,11 @@ def scratch(
     w: WorldArrays, discs: DiscSet, targets: DiscSet, sens: np.ndarray, ctl: Controllers,
     st: State, timing: Schedule, steps: int, cells_x: int, cells_y: int,
 ) -> Scratch:  # fmt: skip
-    """Working arrays for one range of robots, run one at a time (`drive`) for up to steps
-    steps. Coverage is marked in one grid of cells_x by cells_y cells, cleared for each robot
-    (st.visited is not used: only the count is kept)."""
+    """Working arrays for one range of robots, run one at a time (`drive`) for up to steps steps.
+
+    Coverage is marked in one grid of cells_x by cells_y cells, cleared for each robot (st.visited
+    is not used: only the count is kept).
+    """
     n_s, n_u, n_d, n_t = sens.shape[0], ctl.bias.shape[1], discs.x0.shape[1], targets.x0.shape[1]
     ranges, inverse, presence = reading_terms(sens)
     return Scratch(
@@ -218,8 +222,9 @@ def drive(
     bp: Body, ctl: Controllers, timing: Schedule, st: State, rec: Record, log: EventLog,
     steps: int, dt: float, work: Scratch, worlds: np.ndarray,
 ) -> None:  # fmt: skip
-    """The whole episodes of robots lo .. hi - 1, one after the other, from their starts, for
-    up to `steps` steps.
+    """The whole episodes of robots lo .. hi - 1, one after the other, for up to `steps` steps.
+
+    Each robot runs from its own start.
 
     Runs without the GIL, so that threads can share a batch, each range in working arrays of
     its own (`scratch`). Each robot's state is worked on in the scratch copies (no

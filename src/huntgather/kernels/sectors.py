@@ -1,5 +1,7 @@
-"""What one sensor's wedge sees of one object: the distance from its apex to the object's
-closest point inside the wedge (SPEC "Sensors"), for discs, segments and an arena's walls.
+"""What one sensor's wedge sees of one object: the distance to its closest point in the wedge.
+
+The distance is from the wedge's apex to the object's closest point inside the wedge (SPEC
+"Sensors"), for discs, segments and an arena's walls.
 
 A wedge has a half-angle of at most 90 degrees, so it is the intersection of two half-planes
 and convex: it lies left of its right edge ray and right of its left one. Inside tests use cross
@@ -100,8 +102,10 @@ def sector_segment(
 def wall_distance(
     d: float, nx: float, ny: float, urx: float, ury: float, ulx: float, uly: float, cut: float
 ) -> float:
-    """Distance from the apex to a wall's line, d away along the outward unit normal n, inside
-    the wedge; inf when it is out of sight, or (cheaply) when d is beyond cut.
+    """Distance from the apex to a wall's line, inside the wedge.
+
+    The line is d away along the outward unit normal n. inf when it is out of sight, or (cheaply)
+    when d is beyond cut.
 
     The closest point of the line is the foot of the normal if n is inside the wedge, else where
     the edge ray nearer to n meets it.
@@ -119,8 +123,9 @@ def box_distance(
     px: float, py: float, urx: float, ury: float, ulx: float, uly: float, width: float,
     height: float, cut: float,
 ) -> float:  # fmt: skip
-    """Distance from an apex inside a width x height arena to its boundary walls, inside the
-    wedge (inf when none is within cut).
+    """Distance from an apex inside a width x height arena to its boundary walls, inside the wedge.
+
+    inf when none is within cut.
 
     The closest line of the four is the closest wall: where the wedge meets a line beyond the
     arena's box, the ray there crossed another wall first.

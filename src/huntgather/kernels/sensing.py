@@ -78,9 +78,11 @@ def buried(px: float, py: float, row: WorldRow) -> bool:
 
 
 def group_leads(sens: np.ndarray, cuts: np.ndarray) -> np.ndarray:
-    """Which sensors lead a group, (S,): those that share no mount, kind and cutoff with the
-    sensor before them. The others reuse the leader's apex and its list of segments. (Plain
-    numpy, worked out once before a loop.)"""
+    """Which sensors lead a group, (S,).
+
+    Those that share no mount, kind and cutoff with the sensor before them. The others reuse the
+    leader's apex and its list of segments. (Plain numpy, worked out once before a loop.)
+    """
     leads = np.ones(sens.shape[0], dtype=np.bool_)
     leads[1:] = ~(
         (sens[1:, S_MX] == sens[:-1, S_MX])
@@ -92,8 +94,11 @@ def group_leads(sens: np.ndarray, cuts: np.ndarray) -> np.ndarray:
 
 
 def reading_terms(sens: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """What `reading` takes of each sensor in a sensor table, (S,) each: its range (the
-    cutoff), 1 / range and whether it reads presence. (Plain numpy, once before a loop.)"""
+    """What `reading` takes of each sensor in a sensor table, (S,) each.
+
+    Its range (the cutoff), 1 / range and whether it reads presence. (Plain numpy, once before a
+    loop.)
+    """
     ranges = np.ascontiguousarray(sens[:, S_RANGE])
     return ranges, 1.0 / ranges, np.ascontiguousarray(sens[:, S_OUTPUT] == PRESENCE)
 
@@ -219,9 +224,11 @@ def sense_batch(
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
     as_readings: bool,
 ) -> np.ndarray:  # fmt: skip
-    """`sense_robot` for every robot, (B, S); frame (B, 4): x, y and the heading's cosine and
-    sine. as_readings: readings (searches cut off at the sensors' ranges); else distances at any
-    range (inf where nothing is in sight)."""
+    """`sense_robot` for every robot, (B, S).
+
+    frame (B, 4): x, y and the heading's cosine and sine. as_readings: readings (searches cut off
+    at the sensors' ranges); else distances at any range (inf where nothing is in sight).
+    """
     out = np.empty((frame.shape[0], sens.shape[0]))
     ranges, inverse, presence = reading_terms(sens)
     cuts = ranges if as_readings else np.full(sens.shape[0], np.inf)

@@ -14,8 +14,10 @@ _pool_key = (0, 0)
 
 
 def set_threads(n: int | None = None) -> int:
-    """Run batches on n threads (None: as many as numba's NUMBA_NUM_THREADS, by default the
-    number of CPUs). Returns the number now in use."""
+    """Run batches on n threads; returns the number now in use.
+
+    None: as many as numba's NUMBA_NUM_THREADS, by default the number of CPUs.
+    """
     global _threads
     _threads = max(1, int(numba.config.NUMBA_NUM_THREADS if n is None else n))
     return _threads
@@ -27,16 +29,21 @@ def threads() -> int:
 
 
 def chunks(n: int) -> list[tuple[int, int]]:
-    """Split robots 0 .. n - 1 into contiguous ranges for the threads (a few per thread, so
-    that robots whose episodes end early do not leave a thread idle)."""
+    """Split robots 0 .. n - 1 into contiguous ranges for the threads.
+
+    A few per thread, so that robots whose episodes end early do not leave a thread idle.
+    """
     parts = max(1, 1 if _threads == 1 else min(n, 4 * _threads))
     edges = [round(i * n / parts) for i in range(parts + 1)]
     return [(a, b) for a, b in itertools.pairwise(edges) if b > a] or [(0, 0)]
 
 
 def pool() -> ThreadPoolExecutor:
-    """The worker threads: made on first use, and again when the thread count changes or in a
-    forked child process (which inherits the pool but not its threads)."""
+    """The worker threads, made on first use.
+
+    Made again when the thread count changes or in a forked child process (which inherits the pool
+    but not its threads).
+    """
     global _pool, _pool_key
     key = (_threads, os.getpid())
     if _pool is None or _pool_key != key:

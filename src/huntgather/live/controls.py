@@ -160,8 +160,11 @@ class JoystickBindings:
 
 @dataclass(frozen=True)
 class Bindings:
-    """Key name -> command (drive), key name -> action (mode), the joystick's bindings and the
-    keyboard's scheme (KEY_SCHEMES)."""
+    """The window's bindings of the keys and the joystick to what they do.
+
+    Key name -> command (drive), key name -> action (mode), the joystick's bindings and the
+    keyboard's scheme (KEY_SCHEMES).
+    """
 
     drive: dict[str, str] = field(default_factory=lambda: dict(DRIVE_KEYS))
     mode: dict[str, str] = field(default_factory=lambda: dict(MODE_KEYS))

@@ -50,8 +50,9 @@ def _toward(value: float, goal: float, rate: float, dt: float) -> float:
 
 
 class GradedKeys:
-    """Held drive keys ramp a speed s in [-0.5, 1] and a turn d in [-1, 1]; released, they ease
-    back to 0.
+    """Held drive keys ramp a speed s in [-0.5, 1] and a turn d in [-1, 1].
+
+    Released, they ease back to 0.
 
     Up: s -> 1 at 1.0/s. Down: s -> -0.5 at 1.5/s. Neither or both: s -> 0 at 0.5/s. Left:
     d -> +1 at 3/s. Right: d -> -1 at 3/s. Neither or both: d -> 0 at 4/s. Space (stop) brakes
@@ -70,8 +71,10 @@ class GradedKeys:
         self.speed, self.turn = 0.0, 0.0
 
     def update(self, held: Iterable[str], dt: float) -> F64:
-        """Move s and d by dt seconds of the held keys ("up", "down", "left", "right",
-        "space"); returns the wheel targets."""
+        """Move s and d by dt seconds of the held keys; returns the wheel targets.
+
+        The held keys are among "up", "down", "left", "right" and "space".
+        """
         held = set(held)
         if "space" in held:
             self.speed = _toward(self.speed, 0.0, self.BRAKE, dt)
@@ -103,9 +106,11 @@ def stick_axes(x: float, y: float) -> tuple[float, float] | None:
 
 
 def wheels_from_axes(x: float, y: float, dead_zone: float) -> F64 | None:
-    """Arcade drive of a stick: y up (negative, as pygame reports) is forward, x left
-    (negative) turns left. A radial dead zone: |(x, y)| <= dead_zone is centred (None), beyond
-    it the deflection is rescaled to run from 0 at the dead zone to 1 at full."""
+    """Arcade drive of a stick: y up (negative, as pygame reports) is forward, x left turns left.
+
+    x left is negative. A radial dead zone: |(x, y)| <= dead_zone is centred (None), beyond it the
+    deflection is rescaled to run from 0 at the dead zone to 1 at full.
+    """
     r = math.hypot(x, y)
     if r <= dead_zone:
         return None
@@ -157,8 +162,11 @@ class DriveInput:
     def update(
         self, pressed: Iterable[str], dt: float, axes: tuple[float, float] | None = None
     ) -> str | F64 | None:
-        """The drive of this frame from the held keys, dt seconds since the last frame and the
-        stick's (turn, forward) axes (None: no stick)."""
+        """The drive of this frame from the held keys and the stick.
+
+        dt is the seconds since the last frame; axes the stick's (turn, forward) axes (None: no
+        stick).
+        """
         drive = self._keyboard(pressed, dt)
         self._since_stick += dt
         if drive is None and axes is not None:

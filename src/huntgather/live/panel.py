@@ -1,6 +1,8 @@
-"""The live window's side panel: mode and counters, the wheel targets asked for, the weight
-matrix, the network's outputs V beside the teacher's targets ζ, the readings, the error trace,
-the live score, a legend, and the help card (keys, and how to teach).
+"""The live window's side panel, drawn beside the arena.
+
+It shows the mode and counters, the wheel targets asked for, the weight matrix, the network's
+outputs V beside the teacher's targets ζ, the readings, the error trace, the live score, a
+legend, and the help card (keys, and how to teach).
 
 A mixin of the Renderer: it draws onto the renderer's surface with its fonts. The session is
 read through getattr with fallbacks, so a session without a live score, rounds or a record of
@@ -196,8 +198,10 @@ class PanelDrawing:
         return y + 10
 
     def _draw_outputs(self, session, x: int, y: int, width: int) -> int:
-        """Per unit: the network's own output V for the readings now (grey) beside the
-        teacher's target ζ of the last teaching step (orange)."""
+        """Per unit: the network's own output V for the readings now beside the teacher's target ζ.
+
+        V is grey; ζ, the target of the last teaching step, orange.
+        """
         outputs = getattr(session, "network_outputs", None)
         if outputs is None:
             outputs = session.outputs
@@ -249,8 +253,11 @@ class PanelDrawing:
         return y + 6
 
     def _draw_score(self, score: Any, x: int, y: int) -> int:
-        """The live score, when the session keeps one: gathered and collisions a minute of the
-        weights now and of the reference controller on the same worlds, and the best kept."""
+        """The live score, when the session keeps one.
+
+        Gathered and collisions a minute of the weights now and of the reference controller on the
+        same worlds, and the best kept.
+        """
         if score is None:
             return y
         samples, age = _field(score, "samples"), _field(score, "age")

@@ -1,6 +1,7 @@
-"""Drawing a live teaching session onto a pygame surface: the arena on the left, a panel on the
-right (mode, counters, the weight matrix, outputs beside the teacher's targets, the readings,
-the error trace, the live score, a legend).
+"""Drawing a live teaching session onto a pygame surface: the arena left, a panel right.
+
+The panel shows the mode, counters, the weight matrix, outputs beside the teacher's targets, the
+readings, the error trace, the live score and a legend.
 
 The arena has two views. "map" shows the whole world. "robot", the robot's-eye view, fogs the
 map everywhere but inside the sensors' sectors, so a person teaching sees what the robot can
@@ -202,8 +203,10 @@ class Renderer(PanelDrawing):
             pygame.draw.circle(self.surface, TARGET_EDGE, centre, r, 1)
 
     def _draw_path(self, path: NDArray[np.float64], drivers=None) -> None:
-        """The path so far, thinned to MAX_PATH_POINTS; where the network drove (drivers True)
-        in its own colour."""
+        """The path so far, thinned to MAX_PATH_POINTS.
+
+        Where the network drove (drivers True) it is drawn in its own colour.
+        """
         if len(path) < 2:
             return
         step = max(1, math.ceil(len(path) / MAX_PATH_POINTS))
@@ -274,9 +277,12 @@ class Renderer(PanelDrawing):
         return DEFAULT_VIEW if getattr(session, "mode", "teach") == "teach" else "map"
 
     def _draw_beams(self, pose: NDArray[np.float64], readings: NDArray[np.float64]) -> None:
-        """Each sensor's sector, shaded by its reading: an obstacle beam a blue wedge from faint
-        (reading 0) to strong (1); a target beam a green outline, filled green as strongly as it
-        reads (obstacle and target sensors often share a sector, so the two stay apart)."""
+        """Each sensor's sector, shaded by its reading.
+
+        An obstacle beam is a blue wedge from faint (reading 0) to strong (1); a target beam a green
+        outline, filled green as strongly as it reads (obstacle and target sensors often share a
+        sector, so the two stay apart).
+        """
         robot = self.robot
         lo_alpha, hi_alpha = BEAM_ALPHA
         for k, pts in enumerate(self._sectors(pose)):
@@ -318,8 +324,10 @@ class Renderer(PanelDrawing):
         view: str = "map",
         drivers=None,
     ) -> None:
-        """Draw robot 0 of a simulator in its world: objects, path so far, beams and body; in
-        the "robot" view the map outside the sensors' sectors is fogged (the robot is not)."""
+        """Draw robot 0 of a simulator in its world: objects, path so far, beams and body.
+
+        In the "robot" view the map outside the sensors' sectors is fogged (the robot is not).
+        """
         world = getattr(sim.scene, "worlds", (self.world,))[0]
         if world.config is not self._world_cfg:
             self._layout(world)

@@ -195,6 +195,7 @@ class RobotSession(ModeSwitch):
         return self.paused
 
     def set_speed(self, speed: float) -> None:
+        """Refuse any speed but 1 (a ValueError): a real robot runs in real time."""
         if speed != 1.0:
             raise ValueError("a real robot runs in real time")
         self.speed = 1.0

@@ -97,8 +97,10 @@ class LiveScore:
         return self._thread is not None and self._thread.is_alive()
 
     def offer(self, network: Network, samples: int) -> bool:
-        """Start scoring network (taught on `samples` samples) if it is time; returns whether
-        an evaluation started."""
+        """Start scoring network (taught on `samples` samples) if it is time.
+
+        Returns whether an evaluation started.
+        """
         now = self.clock()
         if self.busy or self.error or now - self._started < self.every or samples == 0:
             return False
@@ -129,8 +131,10 @@ class LiveScore:
             self._thread.join(timeout)
 
     def forget(self) -> None:
-        """Drop the current and best scores (the weights they scored were undone or replaced);
-        the reference stays."""
+        """Drop the current and best scores; the reference stays.
+
+        The weights they scored were undone or replaced.
+        """
         self.wait()
         self.current = self.best = None
         self.best_network = None

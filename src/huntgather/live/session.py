@@ -73,9 +73,10 @@ def _numbered(path: Path, n: int) -> Path:
 
 
 class ModeSwitch(ABC):
-    """What the simulated and the real robot's live sessions share: the modes, what the
-    learning behind them shows (the network, the targets, samples, recording, saving), and
-    starting again from a network, recorded to a new file.
+    """What the simulated and the real robot's live sessions share.
+
+    The modes, what the learning behind them shows (the network, the targets, samples, recording,
+    saving), and starting again from a network, recorded to a new file.
 
     A session calls `_begin` first, and provides `_new_learning` and `_started_again`.
     """
@@ -99,16 +100,20 @@ class ModeSwitch(ABC):
     def _new_learning(
         self, network: Network, record: Path | None, init: str = "network"
     ) -> Learning:
-        """A fresh learning, starting from the network's weights (or init's), recorded to
-        record: the session's first, and each one it starts again with."""
+        """A fresh learning, starting from the network's weights (or init's), recorded to record.
+
+        The session's first, and each one it starts again with.
+        """
 
     @abstractmethod
     def _started_again(self) -> None:
         """What else a session puts back when it starts again (time, clocks, paths)."""
 
     def _next_recording(self) -> Path | None:
-        """Where the next run is recorded: the first free ``<name>-2.jsonl``, ``-3``, ...;
-        None when the session is not recorded."""
+        """Where the next run is recorded: the first free ``<name>-2.jsonl``, ``-3`` and so on.
+
+        None when the session is not recorded.
+        """
         if self._record_base is None:
             return None
         n = 2
@@ -256,10 +261,12 @@ class LiveSession(ModeSwitch):
 
     @property
     def gathered(self) -> int:
+        """Targets gathered since the (last) start."""
         return int(self.lesson.sim.gathered[0])
 
     @property
     def collisions(self) -> int:
+        """Collisions since the (last) start."""
         return int(self.lesson.sim.collisions[0])
 
     @property
@@ -274,8 +281,10 @@ class LiveSession(ModeSwitch):
 
     @property
     def network_outputs(self) -> F64:
-        """What the network itself outputs for the current readings, (units,): its V, beside
-        the teacher's targets zeta while teaching."""
+        """What the network itself outputs for the current readings, (units,).
+
+        Its V, beside the teacher's targets zeta while teaching.
+        """
         lesson = self.lesson
         x = self.readings[lesson.index]
         inputs = np.concatenate([x, lesson.previous]) if lesson.template.recurrent else x
@@ -293,9 +302,11 @@ class LiveSession(ModeSwitch):
 
     @property
     def score(self) -> dict | None:
-        """The live score as the window's panel reads it: the current weights' gathered and
-        collisions per minute, the reference's (ref_*) on the same unseen arenas, the best
-        kept, the arenas scored on (samples) and how long ago (age); None without a score."""
+        """The live score as the window's panel reads it; None without a score.
+
+        The current weights' gathered and collisions per minute, the reference's (ref_*) on the same
+        unseen arenas, the best kept, the arenas scored on (samples) and how long ago (age).
+        """
         live = self.live_score
         if live is None:
             return None
@@ -330,8 +341,10 @@ class LiveSession(ModeSwitch):
 
     # ------------------------------------------------------------------ stepping
     def step(self, command: str | NDArray[np.float64] | None, takeover: bool = False) -> bool:
-        """One 10 ms step with what the person gives: a command name, graded wheel targets
-        (one per motor, in [-1, 1]) or None; returns whether it learned."""
+        """One 10 ms step with what the person gives; returns whether it learned.
+
+        The person gives a command name, graded wheel targets (one per motor, in [-1, 1]) or None.
+        """
         self.takeover = bool(takeover)
         if self.paused:
             return False
@@ -392,21 +405,27 @@ class LiveSession(ModeSwitch):
         return steps
 
     def new_round(self) -> None:
-        """Put the robot down somewhere else and scatter the balls: a new round of the lesson,
-        so that it shows the robot many places and many approaches."""
+        """Put the robot down somewhere else and scatter the balls: a new round of the lesson.
+
+        Rounds show the robot many places and many approaches.
+        """
         self.lesson.new_round()
 
     def undo(self, seconds: float = 3.0) -> int:
-        """Withdraw the last `seconds` of demonstration and put the weights back to before
-        them (the recording keeps them, marked withdrawn); returns the samples withdrawn."""
+        """Withdraw the last `seconds` of demonstration and put the weights back to before them.
+
+        The recording keeps them, marked withdrawn. Returns the samples withdrawn.
+        """
         dropped = self.lesson.undo(seconds)
         for _ in range(min(dropped, len(self.errors))):
             self.errors.pop()
         return dropped
 
     def save_best(self, path: str | os.PathLike[str]) -> Path | None:
-        """Write the best weights the live score has seen as a controller file; None when
-        nothing has been scored yet."""
+        """Write the best weights the live score has seen as a controller file.
+
+        None when nothing has been scored yet.
+        """
         live = self.live_score
         if live is None or live.best_network is None:
             return None

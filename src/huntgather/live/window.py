@@ -42,8 +42,11 @@ PLAIN_ONLY = "this session takes the five plain commands only: plain keys, no st
 
 
 def takes_graded(session) -> bool:
-    """Whether the session's advance takes graded wheel targets as its drive: it says so
-    (`takes_graded`), or its advance's second parameter is the drive (not a command)."""
+    """Whether the session's advance takes graded wheel targets as its drive.
+
+    It does when it says so (`takes_graded`), or when its advance's second parameter is the drive
+    (not a command).
+    """
     said = getattr(session, "takes_graded", None)
     if said is not None:
         return bool(said)
@@ -61,11 +64,20 @@ class NoDisplay(RuntimeError):
 class Joystick(Protocol):
     """What the loop reads from a joystick (pygame's, or a test's stand-in)."""
 
-    def get_name(self) -> str: ...
-    def get_numaxes(self) -> int: ...
-    def get_axis(self, i: int) -> float: ...
-    def get_numbuttons(self) -> int: ...
-    def get_button(self, i: int) -> bool: ...
+    def get_name(self) -> str:
+        """The stick's name, as it reports itself."""
+
+    def get_numaxes(self) -> int:
+        """How many axes the stick has."""
+
+    def get_axis(self, i: int) -> float:
+        """Axis i's position, in [-1, 1]."""
+
+    def get_numbuttons(self) -> int:
+        """How many buttons the stick has."""
+
+    def get_button(self, i: int) -> bool:
+        """Whether button i is held."""
 
 
 def open_window(size: tuple[int, int], title: str = "huntgather drive") -> pygame.Surface:
@@ -95,8 +107,10 @@ def pygame_quit() -> None:
 
 
 def _beside_recording(session, stem: str, suffix: str) -> Path:
-    """<stem>-<UTC time><suffix> beside the recording (or in the working directory), numbered
-    -2, -3 ... rather than overwrite a file."""
+    """A new file <stem>-<UTC time><suffix> beside the recording (or in the working directory).
+
+    Numbered -2, -3 ... rather than overwrite a file.
+    """
     recording = getattr(session, "recording", None)
     where = Path(recording).parent if recording else Path.cwd()
     name = f"{stem}-{datetime.now(UTC).strftime('%Y%m%dT%H%M%SZ')}"
@@ -216,8 +230,10 @@ def _apply(action: str, session, renderer: Renderer, drive: DriveInput) -> None:
 
 
 def _stick_input(stick: Joystick, bindings, buttons: list[int]) -> tuple[tuple, bool]:
-    """The stick's (turn, forward) axes and whether take-over is held; pygame.error when the
-    stick has gone."""
+    """The stick's (turn, forward) axes and whether take-over is held.
+
+    Raises pygame.error when the stick has gone.
+    """
     js = bindings.joystick
     n_axes, n_buttons = stick.get_numaxes(), stick.get_numbuttons()
     x = stick.get_axis(js.turn_axis) if js.turn_axis < n_axes else 0.0

@@ -79,9 +79,12 @@ class Episode:
 
 
 def rounded(value: float) -> float:
-    """value rounded to 9 decimals, as round(value, 9) gives it: the times in the metrics are sums
-    of 10 ms steps. A whole number (a run's seconds, and the zeros of most runs' contact and stall
-    times) is its own rounding, which spares the decimal conversion (some 0.4 µs a call)."""
+    """The value rounded to 9 decimals, as round(value, 9) gives it.
+
+    The times in the metrics are sums of 10 ms steps. A whole number (a run's seconds, and the zeros
+    of most runs' contact and stall times) is its own rounding, which spares the decimal conversion
+    (some 0.4 µs a call).
+    """
     return value if value.is_integer() else round(value, 9)
 
 

@@ -74,9 +74,11 @@ class ControllerBank:
 
 
 def _stack(arrays: list[F64], b: int) -> F64:
-    """Stack per-network arrays into a new, writable array for b networks (one array: the
-    batch repeats one network): the kernels are compiled for writable arrays, and a read-only
-    one would need a second compilation."""
+    """Stack per-network arrays into a new, writable array for b networks.
+
+    One array: the batch repeats one network. The kernels are compiled for writable arrays, and a
+    read-only one would need a second compilation.
+    """
     if len(arrays) == 1:
         return np.repeat(np.asarray(arrays[0], dtype=float)[None], b, axis=0)
     return np.stack(arrays).astype(float, copy=False)
@@ -185,8 +187,9 @@ def fused_episodes(
 
 
 def metric_args(sf: F64, si: I64, wi: I64, ends: I64) -> list[tuple[Any, ...]]:
-    """`metrics_dict`'s arguments, as Python numbers, for robots whose episodes ended at steps
-    ends (B,), from their final state rows sf, si and their worlds' rows wi (B, ...).
+    """`metrics_dict`'s arguments, as Python numbers, for robots whose episodes ended at steps ends.
+
+    ends is (B,); sf and si are their final state rows and wi their worlds' rows (B, ...).
 
     Taken column by column, which costs about 1.5 µs a robot less than row by row (an evaluation
     of 4096 worlds spends some 50 ms outside the kernels).

@@ -25,7 +25,7 @@ class LazyEpisodes(MutableSequence[Episode]):
     def __init__(
         self, n: int, build: Callable[[int], Episode], metrics: Callable[[int], dict[str, Any]]
     ) -> None:
-        """n episodes; build(i) makes episode i of the batch, metrics(i) its metrics alone.
+        """A batch of n episodes: build(i) makes episode i of it, metrics(i) its metrics alone.
 
         Once every episode is built, build and metrics (and the batch arrays they hold) are let
         go.

@@ -56,8 +56,10 @@ class DiscArrays:
 
     @cached_property
     def arrays(self) -> DiscSet:
-        """The same arrays (shared, not copied) as the kernels take them, so in-place changes
-        show through."""
+        """The same arrays as the kernels take them, shared, not copied.
+
+        In-place changes therefore show through.
+        """
         return DiscSet(
             self.x0, self.y0, self.r, self.kind, self.vx, self.vy, self.wp, self.wp_cum,
             self.speed,

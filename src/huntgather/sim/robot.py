@@ -86,8 +86,10 @@ class Robot:
         return np.array([s.reliability for s in self.config.sensors])
 
     def check_fits(self, width: float, height: float) -> None:
-        """Refuse, in one line, an arena too small for the body (its diameter is not less
-        than the arena's shorter side), where every step would be a collision."""
+        """Refuse, in one line, an arena too small for the body: every step would be a collision.
+
+        Too small: the body's diameter is not less than the arena's shorter side.
+        """
         r = self.config.body_radius
         if 2.0 * r >= min(width, height):
             raise ValueError(

@@ -55,6 +55,13 @@ def run_batch(
     which builds each Episode when first looked at and gives metrics without building any.
 
     Args:
+        worlds: one robot runs in each (a world with random objects is laid out from its seed).
+        robot: the robot every run drives.
+        controllers: one network for every world, or one per world.
+        seconds: simulated seconds of each run (a world may end its run sooner).
+        seeds: one per world: its random objects and the noise of its sensors.
+        record: keep each episode's logs (poses, readings, outputs, motors), not only its
+            metrics and events.
         fused: True to require the fused kernel, False to step the Simulator, None (default)
             to use the fused kernel whenever `fusable` allows.
     """

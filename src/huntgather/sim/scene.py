@@ -247,8 +247,10 @@ def _polygon_arrays(polys: list[list[PolygonObstacle]]):
 
 
 def _append_static(d: DiscArrays, placed: F64) -> DiscArrays:
-    """Discs d (the same in every world) followed by static discs placed (B, n, 3) per world,
-    padded as disc_arrays pads them."""
+    """Discs d (the same in every world) followed by static discs placed (B, n, 3) per world.
+
+    Padded as disc_arrays pads them.
+    """
     b, n = placed.shape[:2]
     real = int(d.on[0].sum())
     total = max(1, real + n)

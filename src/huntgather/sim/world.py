@@ -195,8 +195,11 @@ def _no_room(radius: float) -> str:
 
 
 def _fixed(cfg: WorldConfig) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
-    """What random objects must keep clear of: discs (x, y, radius) around the start, the
-    fixed discs, polygons and targets; and the segment obstacles (ax, ay, bx, by)."""
+    """What random objects must keep clear of: discs around fixed things, and segment obstacles.
+
+    The discs (x, y, radius) are around the start, the fixed discs, polygons and targets; the
+    segment obstacles are (ax, ay, bx, by).
+    """
     sx, sy, _ = cfg.start.pose
     taken: list[tuple[float, ...]] = [(sx, sy, START_CLEARANCE_RADIUS)]
     segments: list[tuple[float, ...]] = []

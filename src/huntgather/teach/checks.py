@@ -1,6 +1,8 @@
-"""The one check of a learner's settings, so that η and the rest are judged in one place with
-one message whatever the caller: an estimator's fit, ``make_learner``, the settings object, the
-batched learner and the command line."""
+"""The one check of a learner's settings, so that η and the rest are judged in one place.
+
+One message, whatever the caller: an estimator's fit, ``make_learner``, the settings object,
+the batched learner and the command line.
+"""
 
 from __future__ import annotations
 
@@ -22,8 +24,10 @@ def _number(value: Any) -> bool:
 
 
 def check_eta(eta: Any, name: str = "eta") -> float:
-    """η itself, if it is a finite number in the limits' range (`config.limits`, "eta"); else
-    the one ValueError every caller reports.
+    """The learning rate η itself, if it is a finite number in the limits' range.
+
+    The range is `config.limits`' "eta"; anything else raises the one ValueError every caller
+    reports.
 
     Args:
         eta: the learning rate to check.

@@ -64,8 +64,11 @@ def env_spec(rec: Recording) -> EnvSpec:
 
 
 def rounds(rec: Recording) -> NDArray[np.int64]:
-    """The round of every sample: its ``round`` field (schema 2), else from the header's round
-    length (schema 1 files have no field)."""
+    """The round of every sample.
+
+    Its ``round`` field (schema 2), else from the header's round length (schema 1 files have no
+    field).
+    """
     if rec.header.get("schema_version", 1) >= 2:
         return np.asarray(rec.round, dtype=np.int64)
     seconds = (rec.header.get("notes") or {}).get("rounds")

@@ -139,9 +139,11 @@ class _OnlineLearner(BaseEstimator):
         return x, zeta
 
     def _plain(self, X: Any, Y: Any) -> bool:
-        """Whether X and Y are float arrays of the fitted shapes, finite (and 0/1 if threshold),
-        as teaching hands them over sample by sample: then scikit-learn's validation, which
-        costs more than the update itself, has nothing to add."""
+        """Whether X and Y are finite float arrays of the fitted shapes (and 0/1 if threshold).
+
+        They are when teaching hands them over sample by sample: then scikit-learn's validation,
+        which costs more than the update itself, has nothing to add.
+        """
         return (
             not self._one_output
             and not hasattr(self, "feature_names_in_")

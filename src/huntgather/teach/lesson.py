@@ -139,13 +139,12 @@ class Lesson(Learning):
         self.taught: NDArray[np.float64] | None = None
 
     def step(self, command: str | NDArray[np.float64] | None, tag: str | None = None) -> bool:
-        """Advance 10 ms: teach with a command or graded wheel targets, or let the network
-        drive (None).
+        """Advance 10 ms: teach with a command or graded wheel targets, or let the network drive.
 
-        A command is one of the robot's teacher commands ("forward", "left", ...); graded
-        wheel targets are one number in [-1, 1] per motor, turned into unit targets by
-        `targets_from_wheels` and recorded as command "graded". Returns whether a learning
-        sample was taken.
+        With None the network drives. A command is one of the robot's teacher commands
+        ("forward", "left", ...); graded wheel targets are one number in [-1, 1] per motor,
+        turned into unit targets by `targets_from_wheels` and recorded as command "graded".
+        Returns whether a learning sample was taken.
         """
         sim = self.sim
         x = sim.sense()[0, self.index]
@@ -191,8 +190,10 @@ class Lesson(Learning):
         self._seen.clear()  # what was seen before the robot was moved does not count
 
     def hold_still(self) -> None:
-        """A step with the motors off and no sample (a person touching no control): the
-        readings still count as seen, for the reaction delay."""
+        """A step with the motors off and no sample (a person touching no control).
+
+        The readings still count as seen, for the reaction delay.
+        """
         sim = self.sim
         x = sim.sense()[0, self.index]
         stop = np.zeros(self.template.n_units)
@@ -203,9 +204,11 @@ class Lesson(Learning):
         self.path.append(sim.pose[0].copy())
 
     def undo(self, seconds: float) -> int:
-        """Withdraw the samples of the last `seconds` of simulated time and put the weights
-        back to before them (`Learning.undo`); the robot stays where it is. Returns how many
-        samples were withdrawn."""
+        """Withdraw the samples of the last `seconds` of simulated time and put the weights back.
+
+        The weights go back to before those samples (`Learning.undo`); the robot stays where it is.
+        Returns how many samples were withdrawn.
+        """
         if not (np.isfinite(seconds) and seconds >= 0):
             raise ValueError(f"undo: seconds must be a finite number >= 0, got {seconds}")
         # Whole steps, so that "the last second" is the last 100 steps' samples exactly.

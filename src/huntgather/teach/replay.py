@@ -1,6 +1,9 @@
-"""Re-learning from recordings without the simulator, so one demonstration (or several, one
-after another) can be compared across rules, learning rates and numbers of passes (and checked:
-one recording, with the same rule and rate, in one pass, gives the same weights)."""
+"""Re-learning from recordings without the simulator.
+
+One demonstration (or several, one after another) can then be compared across rules, learning
+rates and numbers of passes (and checked: one recording, with the same rule and rate, in one
+pass, gives the same weights).
+"""
 
 from __future__ import annotations
 
@@ -57,8 +60,10 @@ def template(recording: Recording, rule: str) -> Network:
 
 
 def _shape(recording: Recording) -> dict[str, object]:
-    """What recordings must share to be learned one after another: the rule, the unit type,
-    the inputs, the number of units, the mask and the motors."""
+    """What recordings must share to be learned one after another.
+
+    The rule, the unit type, the inputs, the number of units, the mask and the motors.
+    """
     h = recording.header
     return {
         "rule": h["rule"],

@@ -50,7 +50,7 @@ RULE_DEFAULTS: dict[str, dict[str, Any]] = {
 
 
 def check_rule(rule: Any) -> str:
-    """rule if it is a known rule name, else a ValueError with a did-you-mean."""
+    """The rule itself if it is a known rule name, else a ValueError with a did-you-mean."""
     if rule in RULES:
         return rule
     close = difflib.get_close_matches(str(rule), RULES, n=1)

@@ -109,11 +109,14 @@ def scripted_lesson(
     """Teach a network with a programmed teacher and write what it learned.
 
     Args:
-        world, robot: the world file and robot file (default robot: the paper's).
-        record: the recording to write (must not exist); out: the directory for the rest.
+        world: the world file.
+        record: the recording to write (must not exist).
+        out: the directory for the rest.
+        robot: the robot file (default: the paper's).
         teacher: one of TEACHERS. "tapping" brings its own lesson unless told otherwise:
             rounds, a learning rate in Hz and, for widrow-hoff, eta (`huntgather.teach.tapping`).
-        rule, eta: the learning rule and rate (default eta: RULE_DEFAULTS).
+        rule: the learning rule.
+        eta: the learning rate (default: RULE_DEFAULTS).
         samples: learning updates to make.
         init: zero, random or network (default: RULE_DEFAULTS; network with a controller).
         controller: a preset or controller file to start from; default: a blank network.
@@ -211,8 +214,11 @@ def session_summary(
     try_seconds: float,
     files: dict[str, Path],
 ) -> dict[str, Any]:
-    """The layout of session.json: the lesson's settings, what the lesson did ("taught"), how
-    the trained network then drove ("trained"), its weights and the files written."""
+    """The layout of session.json.
+
+    The lesson's settings, what the lesson did ("taught"), how the trained network then drove
+    ("trained"), its weights and the files written.
+    """
     from huntgather.teach.lesson import session_seconds
 
     taught = {
