@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -90,7 +91,7 @@ def compiled_on_disk(fused: bool = True, stepwise: bool = False) -> bool | None:
     try:
         from huntgather.kernels import rollout, sensing, step
 
-        loops = [rollout.drive] if fused else []
+        loops: list[Callable[..., None]] = [rollout.drive] if fused else []
         loops += [sensing.sense_rows, step.settle_rows] if stepwise else []
         return all(on_disk(loop) for loop in loops)
     except Exception:  # numba's cache layout is not a public interface

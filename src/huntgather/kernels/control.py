@@ -25,7 +25,9 @@ class Controllers(NamedTuple):
     bias: F64  # (B, U)
     motors: F64  # (B, 2, U)
     threshold: NDArray[np.bool_]  # (B,)
-    index: NDArray[np.uint64]  # (I,) which readings feed the inputs (unsigned: no wraparound)
+    # (I,) which readings feed the inputs (unsigned: no wraparound). A field may be named like a
+    # tuple method, which a type checker takes for overriding it.
+    index: NDArray[np.uint64]  # type: ignore[assignment]
     recurrent: bool
 
 

@@ -24,6 +24,7 @@ from huntgather.kernels.constants import (
     Y,
 )
 from huntgather.kernels.jit import helper, inlined, kernel
+from huntgather.kernels.layout import BodyTable
 
 
 @helper
@@ -94,7 +95,7 @@ def arc(
 
 @inlined
 def drive(
-    sf: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float
+    sf: np.ndarray, m0: float, m1: float, bp: BodyTable, dt: float
 ) -> tuple[float, float, float, float, float]:
     """Apply motor commands to one robot for a step: new wheel speeds, then the arc.
 

@@ -21,6 +21,9 @@ from huntgather.kernels import constants as k
 F64 = NDArray[np.float64]
 I64 = NDArray[np.int64]
 Bool = NDArray[np.bool_]
+#: A robot's body table (`Robot.body_table`): the array, or in the fused loop a tuple of its
+#: numbers, which stay in registers. The helpers that take one are compiled for each.
+BodyTable = np.ndarray | tuple[float, ...]
 
 
 class WorldArrays(NamedTuple):

@@ -66,7 +66,7 @@ class NearLists(NamedTuple):
     """
 
     discs: np.ndarray  # (S, max(N, T), 3): the objects' centres and radii (copies, in order)
-    count: np.ndarray  # (S,) int64: how many
+    count: np.ndarray  # type: ignore[assignment]  # (S,) int64: how many (a field: not tuple.count)
     made: np.ndarray  # (S, 4): the apex and the heading's cosine and sine when made (NaN: never)
     segments: np.ndarray  # (G,) uint64: scratch for the segments near the apex (made each step)
     keep: float  # KEEP and TURN, or 0.0 for lists made afresh at every look

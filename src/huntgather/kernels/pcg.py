@@ -68,7 +68,8 @@ def mulhi(typingctx: Any, a: Any, b: Any) -> Any:
 def step(gen: np.ndarray) -> None:
     """Advance a PCG64 state (gen: state high, low, increment high, low) by one LCG step."""
     s_hi, s_lo = gen[0], gen[1]
-    hi = mulhi(s_lo, MUL_LO) + s_lo * MUL_HI + s_hi * MUL_LO
+    # Compiled code calls an intrinsic without its typing context, which numba passes.
+    hi = mulhi(s_lo, MUL_LO) + s_lo * MUL_HI + s_hi * MUL_LO  # type: ignore[call-arg]
     lo = s_lo * MUL_LO
     new_lo = lo + gen[3]
     gen[0] = hi + gen[2] + U64(new_lo < lo)

@@ -91,12 +91,15 @@ def place(
         result: (B, 2): outcome, PLACED, NO_ROOM (no place found in tries) or TOO_BIG (the
             disc cannot fit in the arena), and the index of the object that failed.
     """
-    args = (gens, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets)
-    args += (r_target, gap, tries, out, result)
+    args = (
+        gens, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target, gap,
+        tries, out, result,
+    )  # fmt: skip
     parts = chunks(gens.shape[0])
 
     def place_part(part: tuple[int, int]) -> None:
-        place_range(*part, *args, np.empty((fixed.shape[0] + out.shape[1], 3)))
+        lo, hi = part
+        place_range(lo, hi, *args, np.empty((fixed.shape[0] + out.shape[1], 3)))
 
     if len(parts) == 1:
         place_part(parts[0])

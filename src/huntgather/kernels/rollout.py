@@ -82,9 +82,10 @@ class EventLog(NamedTuple):
 
     kind: NDArray[np.int8]  # (B, cap): constants.EV_*
     step: I64  # (B, cap)
-    index: I64  # (B, cap): the target gathered, or -1
+    # index and count are fields, which a type checker takes for tuple's methods of those names.
+    index: I64  # type: ignore[assignment]  # (B, cap): the target gathered, or -1
     xy: F64  # (B, cap, 2): where the robot was
-    count: I64  # (B,)
+    count: I64  # type: ignore[assignment]  # (B,)
 
 
 def new_record(on: bool, b: int, steps: int, s: int, u: int) -> Record:
@@ -312,7 +313,8 @@ def rollout(
 
     def run_part(part: tuple[int, int]) -> None:
         work = scratch(w, discs, targets, sens, ctl, st, timing, steps, *cells)
-        drive(*part, *args, work, rows)
+        lo, hi = part
+        drive(lo, hi, *args, work, rows)
 
     if len(parts) == 1:
         run_part(parts[0])

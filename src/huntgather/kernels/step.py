@@ -50,14 +50,14 @@ from huntgather.kernels.constants import (
 )
 from huntgather.kernels.jit import helper, inlined, kernel, loop
 from huntgather.kernels.kinematics import drive
-from huntgather.kernels.layout import DiscSet, State, WorldArrays, WorldRow
+from huntgather.kernels.layout import BodyTable, DiscSet, State, WorldArrays, WorldRow
 from huntgather.kernels.motion import locate
 from huntgather.kernels.sensing import world_row
 
 
 @inlined
 def move(
-    sf: np.ndarray, si: np.ndarray, m0: float, m1: float, bp: np.ndarray, dt: float
+    sf: np.ndarray, si: np.ndarray, m0: float, m1: float, bp: BodyTable, dt: float
 ) -> tuple[float, float, float, float]:
     """Drive one robot (state rows sf, si) for a step; a finished robot stands still.
 
@@ -83,7 +83,7 @@ def finish(si: np.ndarray, step: int) -> bool:
 
 @inlined
 def cover_body(
-    sf: np.ndarray, si: np.ndarray, visited: np.ndarray, wi: np.ndarray, bp: np.ndarray
+    sf: np.ndarray, si: np.ndarray, visited: np.ndarray, wi: np.ndarray, bp: BodyTable
 ) -> None:
     """Mark the coverage cells under one robot's body (state rows sf, si, visited)."""
     cx, cy = sf[X] + bp[B_OFFSET] * sf[COS], sf[Y] + bp[B_OFFSET] * sf[SIN]
@@ -93,7 +93,7 @@ def cover_body(
 
 @helper
 def cover_start(
-    sf: np.ndarray, si: np.ndarray, visited: np.ndarray, wi: np.ndarray, bp: np.ndarray
+    sf: np.ndarray, si: np.ndarray, visited: np.ndarray, wi: np.ndarray, bp: BodyTable
 ) -> None:
     """`cover_body` at the start of an episode (a call: the rollout's loop inlines it once)."""
     cover_body(sf, si, visited, wi, bp)
@@ -101,7 +101,7 @@ def cover_start(
 
 @inlined
 def settle(
-    sf: np.ndarray, si: np.ndarray, visited: np.ndarray, row: WorldRow, bp: np.ndarray,
+    sf: np.ndarray, si: np.ndarray, visited: np.ndarray, row: WorldRow, bp: BodyTable,
     live: bool, step: int, dt: float, c: float, s: float, ev: np.ndarray, keep: bool,
 ) -> None:  # fmt: skip
     """Collisions, the rest clock, gathering and coverage after one robot's move to `step`.

@@ -8,7 +8,14 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numba
 
-_threads = int(numba.config.NUMBA_NUM_THREADS)
+
+def numba_threads() -> int:
+    """The thread count numba was given, NUMBA_NUM_THREADS (by default the number of CPUs)."""
+    # numba.config sets its options from the environment when imported; its stubs list none.
+    return int(numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
+
+
+_threads = numba_threads()
 _pool: ThreadPoolExecutor | None = None
 _pool_key = (0, 0)
 
@@ -19,7 +26,7 @@ def set_threads(n: int | None = None) -> int:
     None: as many as numba's NUMBA_NUM_THREADS, by default the number of CPUs.
     """
     global _threads
-    _threads = max(1, int(numba.config.NUMBA_NUM_THREADS if n is None else n))
+    _threads = max(1, numba_threads() if n is None else int(n))
     return _threads
 
 
