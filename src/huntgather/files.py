@@ -57,7 +57,9 @@ def shipped(kind: str, name: str) -> Path:
     return path
 
 
-def by_name(kind: str, source: str | os.PathLike[str] | Mapping[str, Any]):
+def by_name(
+    kind: str, source: str | os.PathLike[str] | Mapping[str, Any]
+) -> str | os.PathLike[str] | Mapping[str, Any]:
     """A shipped file for a bare name that is not a file here ("paper-arena"), else source as is.
 
     So `load_world("paper-arena")` and `--world paper-arena` work from any directory, while a

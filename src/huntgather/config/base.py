@@ -53,7 +53,7 @@ PositiveNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0)]
 """A finite number > 0."""
 NonNegativeNumber = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0)]
 """A finite number >= 0."""
-Coordinate = bounded("coordinate")
+Coordinate = Annotated[float, bounded("coordinate")]
 """A coordinate in metres, finite and within the documented range (config.limits)."""
 Point = tuple[Coordinate, Coordinate]
 """A point ``[x, y]`` in metres."""
@@ -76,14 +76,16 @@ class _Loader(yaml.SafeLoader):
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
+                # PyYAML's stubs leave peek_event untyped.
+                mark = self.peek_event().start_mark  # type: ignore[no-untyped-call]
                 raise yaml.composer.ComposerError(
-                    None, None, TOO_DEEP.format(depth=MAX_DEPTH), self.peek_event().start_mark
+                    None, None, TOO_DEEP.format(depth=MAX_DEPTH), mark
                 )
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
 
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: set[Any] = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=True)
@@ -99,7 +101,9 @@ class _Loader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-def read_yaml(source: str | os.PathLike | Mapping, allow_empty: bool = True) -> tuple[dict, str]:
+def read_yaml(
+    source: str | os.PathLike[str] | Mapping[str, Any], allow_empty: bool = True
+) -> tuple[dict[str, Any], str]:
     """Read a YAML file with a safe loader, or copy a mapping.
 
     Only a regular file of at most ``MAX_FILE_BYTES`` is read, nested at most ``MAX_DEPTH``
@@ -157,7 +161,7 @@ def _yaml_problem(exc: yaml.YAMLError) -> str:
     return f"{NOT_YAML}{where}: {detail}"
 
 
-def validate(model_cls: type[ModelT], data: Any, source: str | os.PathLike) -> ModelT:
+def validate(model_cls: type[ModelT], data: Any, source: str | os.PathLike[str]) -> ModelT:
     """Validate ``data`` against ``model_cls``, reporting the first problem as a ConfigError.
 
     An unknown key is reported before any other problem, since a misspelt key also

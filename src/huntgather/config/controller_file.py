@@ -49,7 +49,7 @@ def _mask_bit(value: Any) -> Any:
 
 MaskBit = Annotated[bool, Field(strict=True), BeforeValidator(_mask_bit)]
 InputName = Annotated[str, Field(strict=True, min_length=1)]
-Weight = bounded("weight")
+Weight = Annotated[float, bounded("weight")]
 MAX_UNITS = int(LIMITS["units"].high)
 MAX_INPUTS = int(LIMITS["sensors"].high)
 
@@ -189,7 +189,9 @@ class ControllerConfig(ConfigModel):
         return [[1.0 if i == j else 0.0 for j in range(self.n_units)] for i in range(N_MOTORS)]
 
 
-def load_controller_config(source: str | os.PathLike | Mapping) -> ControllerConfig:
+def load_controller_config(
+    source: str | os.PathLike[str] | Mapping[str, Any],
+) -> ControllerConfig:
     """Read and validate a controller file (or mapping).
 
     Args:
@@ -205,7 +207,7 @@ def load_controller_config(source: str | os.PathLike | Mapping) -> ControllerCon
     return validate(ControllerConfig, data, label)
 
 
-class _Row(list):
+class _Row(list[Any]):
     """A list that YAML writes in flow style (``[1.0, 0.0]``)."""
 
 
@@ -262,7 +264,7 @@ def controller_to_yaml(cfg: ControllerConfig) -> str:
     )
 
 
-def dump_controller_config(cfg: ControllerConfig, path: str | os.PathLike) -> None:
+def dump_controller_config(cfg: ControllerConfig, path: str | os.PathLike[str]) -> None:
     """Write a controller file atomically (a temporary file, then a rename).
 
     A new file gets mode 0644; an existing file keeps its mode.

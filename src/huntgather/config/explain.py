@@ -95,7 +95,7 @@ _EXPECTED = {
 """What each simple pydantic error type expected, in words."""
 
 
-def _describe(kind: str, value: Any, ctx: dict, annotation: Any, error: Any) -> str:
+def _describe(kind: str, value: Any, ctx: dict[str, Any], annotation: Any, error: Any) -> str:
     """A person-readable 'expected ..., got ...' for one pydantic error type."""
     got = f", got {show(value)}"
     if kind == "missing":
@@ -199,7 +199,7 @@ def _union_member(tp: Any, discriminator: Any, tag: Any) -> Any:
     return None
 
 
-def _walk(model_cls: type[BaseModel], loc: tuple) -> tuple[list[str | int], Any]:
+def _walk(model_cls: type[BaseModel], loc: tuple[str | int, ...]) -> tuple[list[str | int], Any]:
     """Follow a pydantic location through the model classes.
 
     Drops the tag elements pydantic inserts for discriminated unions.
@@ -260,10 +260,10 @@ def _literal_options(annotation: Any) -> str:
     return ", ".join(repr(option) for option in typing.get_args(annotation))
 
 
-def _tags_of(model_cls: type[BaseModel], loc: tuple) -> str:
+def _tags_of(model_cls: type[BaseModel], loc: tuple[str | int, ...]) -> str:
     """The accepted tags of the discriminated union at ``loc``."""
     _, tp = _walk(model_cls, loc)
-    tags = []
+    tags: list[Any] = []
     for member in typing.get_args(tp):
         member, _ = _unwrap(member)
         if _is_model(member):

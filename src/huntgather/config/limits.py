@@ -15,12 +15,13 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Any
 
 from pydantic import Field
 
 if TYPE_CHECKING:
     import numpy as np
+    from pydantic.fields import FieldInfo
 
 __all__ = [
     "LIMITS",
@@ -225,14 +226,24 @@ def _show(value: Any) -> str:
     return repr(value)
 
 
-def bounded(name: str) -> Any:
-    """A pydantic field type for a float in ``LIMITS[name]`` (strict: no bools or strings)."""
+def bounded(name: str) -> FieldInfo:
+    """The pydantic field of a float in ``LIMITS[name]`` (strict: no bools or strings).
+
+    Written ``Annotated[float, bounded(name)]``, so that a type checker sees the float and
+    pydantic checks the range.
+    """
     limit = LIMITS[name]
-    low = {"gt": limit.low} if limit.open_low else {"ge": limit.low}
-    return Annotated[float, Field(strict=True, allow_inf_nan=False, le=limit.high, **low)]
+    low, high = limit.low, limit.high
+    gt, ge = (low, None) if limit.open_low else (None, low)
+    field: FieldInfo = Field(strict=True, allow_inf_nan=False, gt=gt, ge=ge, le=high)
+    return field
 
 
-def bounded_int(name: str) -> Any:
-    """A pydantic field type for an integer in ``LIMITS[name]`` (strict: ``2.5`` is refused)."""
+def bounded_int(name: str) -> FieldInfo:
+    """The pydantic field of an integer in ``LIMITS[name]`` (strict: ``2.5`` is refused).
+
+    Written ``Annotated[int, bounded_int(name)]``, as `bounded` is.
+    """
     limit = LIMITS[name]
-    return Annotated[int, Field(strict=True, ge=int(limit.low), le=int(limit.high))]
+    field: FieldInfo = Field(strict=True, ge=int(limit.low), le=int(limit.high))
+    return field

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
@@ -29,9 +29,9 @@ __all__ = [
 
 Probability = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0, le=1)]
 BeamWidth = Annotated[float, Field(strict=True, allow_inf_nan=False, gt=0, le=180)]
-Angle = bounded("angle")
-Rate = bounded("rate")
-Weight = bounded("weight")
+Angle = Annotated[float, bounded("angle")]
+Rate = Annotated[float, bounded("rate")]
+Weight = Annotated[float, bounded("weight")]
 MAX_SENSORS = int(LIMITS["sensors"].high)
 
 
@@ -44,7 +44,7 @@ class MotorConfig(ConfigModel):
     """
 
     model: Literal["ideal", "first_order"] = "ideal"
-    tau: bounded("tau") = 0.4
+    tau: Annotated[float, bounded("tau")] = 0.4
 
 
 class SensorConfig(ConfigModel):
@@ -60,7 +60,7 @@ class SensorConfig(ConfigModel):
     kind: Literal["obstacle", "target"]
     direction_deg: Angle = 0.0
     beam_deg: BeamWidth = 60.0
-    range: bounded("sensor_range") = 1.0
+    range: Annotated[float, bounded("sensor_range")] = 1.0
     mount: Point = (0.18, 0.0)
     output: Literal["proximity", "presence"] = "proximity"
     reliability: Probability = 1.0
@@ -103,10 +103,10 @@ class RobotConfig(ConfigModel):
     """
 
     name: Annotated[str, Field(strict=True)] | None = None
-    body_radius: bounded("body_radius") = 0.10
+    body_radius: Annotated[float, bounded("body_radius")] = 0.10
     body_offset: Coordinate = 0.08
-    wheel_base: bounded("wheel_base") = 0.20
-    max_wheel_speed: bounded("wheel_speed") = 0.30
+    wheel_base: Annotated[float, bounded("wheel_base")] = 0.20
+    max_wheel_speed: Annotated[float, bounded("wheel_speed")] = 0.30
     motor: MotorConfig = MotorConfig()
     sensors: Annotated[list[SensorConfig], Field(min_length=1, max_length=MAX_SENSORS)] = Field(
         default_factory=_default_sensors
@@ -143,7 +143,9 @@ class RobotConfig(ConfigModel):
         return [sensor.name for sensor in self.sensors]
 
 
-def load_robot_config(source: str | os.PathLike | Mapping | None = None) -> RobotConfig:
+def load_robot_config(
+    source: str | os.PathLike[str] | Mapping[str, Any] | None = None,
+) -> RobotConfig:
     """Read and validate a robot file (or mapping); no argument gives the default robot.
 
     Args:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
-from typing import Annotated, Literal, Self
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Self
 
 from pydantic import ConfigDict, Field, field_validator, model_validator
 
@@ -37,12 +37,13 @@ __all__ = [
 
 _EPS = 1e-9
 
-Side = bounded("arena")
-Radius = bounded("object_radius")
-Speed = bounded("speed")
-Angle = bounded("angle")
-RandomCount = bounded_int("random_objects")
-Velocity = tuple[bounded("velocity"), bounded("velocity")] | None
+Side = Annotated[float, bounded("arena")]
+Radius = Annotated[float, bounded("object_radius")]
+Speed = Annotated[float, bounded("speed")]
+Angle = Annotated[float, bounded("angle")]
+RandomCount = Annotated[int, bounded_int("random_objects")]
+_VelocityComponent = Annotated[float, bounded("velocity")]
+Velocity = tuple[_VelocityComponent, _VelocityComponent] | None
 Waypoints = Annotated[list[Point], Field(min_length=1)] | None
 
 
@@ -60,6 +61,12 @@ class ArenaConfig(ConfigModel):
 
 class _Moving:
     """Motion checks shared by discs and targets (fields are declared on each model)."""
+
+    if TYPE_CHECKING:  # the fields these checks read, as each model declares them
+        x: float
+        y: float
+        velocity: tuple[float, float] | None
+        waypoints: list[tuple[float, float]] | None
 
     @property
     def dynamic(self) -> bool:
@@ -186,7 +193,7 @@ class RandomConfig(ConfigModel):
     targets: RandomCount = 0
     obstacle_radius: tuple[Radius, Radius] = (0.1, 0.3)
     target_radius: Radius = 0.04
-    clearance: bounded("clearance") = 0.3
+    clearance: Annotated[float, bounded("clearance")] = 0.3
     polygons: Annotated[bool, Field(strict=True)] = False
 
     @model_validator(mode="after")
@@ -245,7 +252,7 @@ def _inside(arena: ArenaConfig, point: tuple[float, float], margin: float = 0.0)
     )
 
 
-def _check_object(arena: ArenaConfig, loc: tuple, obj: object) -> None:
+def _check_object(arena: ArenaConfig, loc: tuple[str | int, ...], obj: object) -> None:
     """Raise a FieldProblem at ``loc`` when a fixed object leaves the arena."""
     where = f"inside the arena ({arena.bounds()})"
     if isinstance(obj, SegmentObstacle):
@@ -276,7 +283,7 @@ def _check_object(arena: ArenaConfig, loc: tuple, obj: object) -> None:
             )
 
 
-def load_world_config(source: str | os.PathLike | Mapping) -> WorldConfig:
+def load_world_config(source: str | os.PathLike[str] | Mapping[str, Any]) -> WorldConfig:
     """Read and validate a world file (or mapping).
 
     Args:

@@ -111,8 +111,9 @@ def fused_episodes(
     st = new_state(pose, scene.targets.on[rows], front, (0, 0))  # coverage: per thread
     rates = [s.rate_hz for s in robot.config.sensors]
     due_sensors = np.ascontiguousarray(np.stack([schedule(steps, r) for r in rates], axis=1))
+    any_sensor: NDArray[np.bool_] = np.any(due_sensors, axis=1)
     timing = rollout.Schedule(
-        due_sensors, due_sensors.any(axis=1), schedule(steps, robot.config.controller_rate_hz)
+        due_sensors, any_sensor, schedule(steps, robot.config.controller_rate_hz)
     )
     b, s, u = len(rows), robot.n_sensors, bank.bias.shape[1]
     rec = rollout.new_record(record, b, steps, s, u)
@@ -133,9 +134,9 @@ def fused_episodes(
         DT,
         rows,
     )
-    over = np.flatnonzero(log.count > cap)
+    over: list[int] = np.flatnonzero(log.count > cap).tolist()
     again: dict[int, Episode] = {}
-    if over.size:
+    if over:
         worlds = [world_of(i) for i in over]
         again_scene, again_rows = Scene.distinct(worlds)
         redo = fused_episodes(
@@ -149,7 +150,7 @@ def fused_episodes(
             int(log.count.max()),
             again_rows,
         )
-        again = dict(zip(over.tolist(), redo, strict=True))
+        again = dict(zip(over, redo, strict=True))
     end_step = st.si[:, k.END_STEP]
     last = steps if np.any(end_step < 0) else int(end_step.max(initial=0))
     ends = np.where(end_step >= 0, end_step, last)
@@ -177,7 +178,7 @@ def fused_episodes(
                 strict=True,
             )
         ]
-        logs = None
+        logs: tuple[F64, ...] | None = None
         if record:
             logs = (rec.poses[i, : end + 1], rec.readings[i, :end], rec.outputs[i, :end])
             logs += (rec.motors[i, :end], rec.rest[i, :end])
@@ -227,7 +228,7 @@ def episode_from(
         poses, readings, outputs, motors, rest = (np.array(a) for a in logs)
     return Episode(
         world=world,
-        times=np.arange(end + 1) * DT,
+        times=np.arange(end + 1, dtype=float) * DT,
         poses=poses,
         readings=readings,
         outputs=outputs,

@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-Array = NDArray[np.float64]
+#: Numbers or arrays of them, which broadcast.
+Array = NDArray[np.float64] | float
 
 
 def point_segment_distance(
@@ -18,4 +19,5 @@ def point_segment_distance(
     ex, ey = bx - ax, by - ay
     t = ((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey)
     t = np.clip(t, 0.0, 1.0)
-    return np.hypot(ax + t * ex - px, ay + t * ey - py)
+    distance: Array = np.hypot(ax + t * ex - px, ay + t * ey - py)
+    return distance

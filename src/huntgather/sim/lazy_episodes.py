@@ -97,8 +97,9 @@ class LazyEpisodes(MutableSequence[Episode]):
     def metrics_list(self) -> list[dict[str, Any]]:
         """Every episode's metrics, in order, without building the episodes not yet built."""
         metrics = self._metrics
-        return [s.metrics if metrics is None or not isinstance(s, int) else metrics(s)
-                for s in self._slots]  # fmt: skip
+        if metrics is None:  # every episode is built
+            return [self._get(i).metrics for i in range(len(self))]
+        return [metrics(s) if isinstance(s, int) else s.metrics for s in self._slots]
 
     def extend(self, values: Iterable[Episode]) -> None:
         """Append episodes."""

@@ -68,7 +68,8 @@ class DiscArrays:
     @cached_property
     def moving(self) -> NDArray[np.bool_]:
         """Whether any disc of each world moves, (B,)."""
-        return np.any(self.on & (self.kind != STATIC), axis=1)
+        moving: NDArray[np.bool_] = np.any(self.on & (self.kind != STATIC), axis=1)
+        return moving
 
     def positions(
         self, t: float, width: NDArray[np.float64], height: NDArray[np.float64]

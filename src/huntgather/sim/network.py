@@ -6,14 +6,16 @@ network, the units' own previous outputs. Units drive the motors through a fixed
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Literal, cast
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from huntgather.config import ControllerConfig
 from huntgather.config.limits import LIMITS, LimitError, check_array
 
+UnitKind = Literal["linear", "threshold"]
 UNIT_KINDS = ("linear", "threshold")
 N_MOTORS = 2
 
@@ -25,9 +27,12 @@ def heaviside(x: F64) -> F64:
     return (np.asarray(x) > 0.0).astype(float)
 
 
-@dataclass
+@dataclass(init=False)
 class Network:
     """A single layer of units with a connectivity mask and a fixed motor matrix.
+
+    The constructor takes array-likes (nested lists, arrays) and keeps float and bool arrays;
+    mask defaults to every connection, motors to one unit per motor.
 
     Attributes:
         units: "linear" or "threshold".
@@ -40,28 +45,42 @@ class Network:
         name, description: for listings and reports.
     """
 
-    units: str
+    units: UnitKind
     inputs: list[str]
     weights: F64
     bias: F64
-    mask: NDArray[np.bool_] = field(default=None)  # type: ignore[assignment]
-    motors: F64 = field(default=None)  # type: ignore[assignment]
+    mask: NDArray[np.bool_]
+    motors: F64
     recurrent: bool = False
     name: str | None = None
     description: str | None = None
 
-    def __post_init__(self) -> None:
-        if self.units not in UNIT_KINDS:
-            raise LimitError(f"units: expected 'linear' or 'threshold', got {self.units!r}")
-        self.weights = np.array(self.weights, dtype=float, ndmin=2)
-        self.bias = np.array(self.bias, dtype=float).reshape(-1)
+    def __init__(
+        self,
+        units: str,
+        inputs: list[str],
+        weights: ArrayLike,
+        bias: ArrayLike,
+        mask: ArrayLike | None = None,
+        motors: ArrayLike | None = None,
+        recurrent: bool = False,
+        name: str | None = None,
+        description: str | None = None,
+    ) -> None:
+        if units not in UNIT_KINDS:
+            raise LimitError(f"units: expected 'linear' or 'threshold', got {units!r}")
+        self.units = cast(UnitKind, units)  # one of UNIT_KINDS, checked above
+        self.inputs = inputs
+        self.recurrent, self.name, self.description = recurrent, name, description
+        self.weights = np.array(weights, dtype=float, ndmin=2)
+        self.bias = np.array(bias, dtype=float).reshape(-1)
         n_units = self.weights.shape[0]
-        if self.mask is None:
-            self.mask = np.ones_like(self.weights, dtype=bool)
-        self.mask = np.array(self.mask, dtype=bool)
-        if self.motors is None:
-            self.motors = np.eye(2, n_units)
-        self.motors = np.array(self.motors, dtype=float, ndmin=2)
+        if mask is None:
+            mask = np.ones_like(self.weights, dtype=bool)
+        self.mask = np.array(mask, dtype=bool)
+        if motors is None:
+            motors = np.eye(2, n_units)
+        self.motors = np.array(motors, dtype=float, ndmin=2)
         expected = len(self.inputs) + (n_units if self.recurrent else 0)
         if self.weights.shape[1] != expected or self.mask.shape != self.weights.shape:
             raise ValueError(
@@ -96,7 +115,7 @@ class Network:
     @property
     def n_units(self) -> int:
         """Number of units."""
-        return self.weights.shape[0]
+        return int(self.weights.shape[0])
 
     @property
     def threshold(self) -> bool:

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from huntgather.config import ConfigError, load_controller_config
 from huntgather.sim.network import Network
@@ -43,7 +44,9 @@ CORGI_HANDWIRED = [
 ]
 
 
-def _net(name: str, description: str, units: str, weights, bias, **kw: Any) -> Network:
+def _net(
+    name: str, description: str, units: str, weights: ArrayLike, bias: ArrayLike, **kw: Any
+) -> Network:
     return Network(
         units=units,
         inputs=kw.pop("inputs", INPUTS),
@@ -161,7 +164,11 @@ def _presets() -> dict[str, Network]:
             motors=CORGI_MOTORS,
         ),
     ]
-    return {n.name: n for n in nets}
+    presets: dict[str, Network] = {}
+    for net in nets:
+        assert net.name is not None  # _net names every preset
+        presets[net.name] = net
+    return presets
 
 
 PRESETS: dict[str, Network] = _presets()
@@ -176,11 +183,11 @@ def load_controller(source: str | os.PathLike[str] | Mapping[str, Any] | Network
     """A network from a preset name, a controller file or a mapping (SPEC public surface)."""
     if isinstance(source, Network):
         return source.copy()
-    if isinstance(source, str) and source in PRESETS:
-        return PRESETS[source].copy()
-    looks_like_name = isinstance(source, str) and not source.endswith((".yaml", ".yml"))
-    if looks_like_name and not Path(source).exists():
-        close = difflib.get_close_matches(source, PRESETS, n=1)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise ConfigError(str(source), "", UNKNOWN_PRESET.format(name=str(source)) + hint)
+    if isinstance(source, str):
+        if source in PRESETS:
+            return PRESETS[source].copy()
+        if not source.endswith((".yaml", ".yml")) and not Path(source).exists():
+            close = difflib.get_close_matches(source, PRESETS, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ConfigError(source, "", UNKNOWN_PRESET.format(name=source) + hint)
     return Network.from_config(load_controller_config(source))

@@ -167,7 +167,7 @@ def _stepwise(
     table = metric_args(sim.state.sf, sim.state.si, scene.arrays.wi, ends)
     for i in range(b):
         end = int(ends[i])
-        logs = None
+        logs: tuple[F64, ...] | None = None
         if record:
             logs = (poses[: end + 1, i], readings[:end, i], outputs[:end, i])
             logs += (motors_log[:end, i], resting[:end, i])
@@ -196,4 +196,5 @@ def sense(world: World, robot: Robot, pose: Sequence[float], seed: int = 0) -> F
     concrete = world.populate(np.random.default_rng(check_int("seed", seed, "seed")))
     scene = Scene.from_worlds([concrete])
     where = frame(where.reshape(1, 3))
-    return sense_scene(scene, robot, where, 0.0, scene.targets, scene.targets.on, True)[0]
+    readings: F64 = sense_scene(scene, robot, where, 0.0, scene.targets, scene.targets.on, True)[0]
+    return readings

@@ -16,13 +16,20 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import NDArray
 
-from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
+from huntgather.config import (
+    DiscObstacle,
+    PolygonObstacle,
+    SegmentObstacle,
+    TargetConfig,
+    WorldConfig,
+)
 from huntgather.kernels import constants as k
 from huntgather.kernels.layout import WorldArrays
 from huntgather.sim.moving import BOUNCE, STATIC, WAYPOINTS, DiscArrays
 from huntgather.sim.world import World
 
 F64 = NDArray[np.float64]
+Bool = NDArray[np.bool_]
 
 
 @dataclass(frozen=True)
@@ -163,8 +170,7 @@ class Scene:
         n_obs = spec.obstacles
         discs = _append_static(base.discs, placed[:, :n_obs])
         targets = _append_static(base.targets, placed[:, n_obs:])
-        fields = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)}
-        out = Scene(**(fields | {"discs": discs, "targets": targets}))
+        out = dataclasses.replace(base, discs=discs, targets=targets)
         out.__dict__["starts"] = base.starts
         return out
 
@@ -185,7 +191,7 @@ class Scene:
         )
         out = Scene(worlds=tuple(worlds), discs=discs, targets=targets, **fields)
         # cached_property stores in the instance dict, which a frozen dataclass allows.
-        out.__dict__["arrays"] = WorldArrays(*(a[rows] for a in self.arrays))
+        out.__dict__["arrays"] = WorldArrays._make(a[rows] for a in self.arrays)
         out.__dict__["starts"] = self.starts[rows]
         return out
 
@@ -220,7 +226,9 @@ class Scene:
         )
 
 
-def _segments(cfg, polys: list[PolygonObstacle]) -> list[tuple[float, float, float, float]]:
+def _segments(
+    cfg: WorldConfig, polys: list[PolygonObstacle]
+) -> list[tuple[float, float, float, float]]:
     out: list[tuple[float, float, float, float]] = []
     out += [(*o.start, *o.end) for o in cfg.obstacles if isinstance(o, SegmentObstacle)]
     for p in polys:
@@ -229,7 +237,7 @@ def _segments(cfg, polys: list[PolygonObstacle]) -> list[tuple[float, float, flo
     return out
 
 
-def _polygon_arrays(polys: list[list[PolygonObstacle]]):
+def _polygon_arrays(polys: list[list[PolygonObstacle]]) -> tuple[F64, F64, Bool, Bool]:
     n_poly = max(1, max(len(p) for p in polys))
     n_vert = max([3] + [len(o.points) for p in polys for o in p])
     shape = (len(polys), n_poly, n_vert)
@@ -271,7 +279,7 @@ def _append_static(d: DiscArrays, placed: F64) -> DiscArrays:
     )  # fmt: skip
 
 
-def disc_arrays(per_world: Sequence[Sequence]) -> DiscArrays:
+def disc_arrays(per_world: Sequence[Sequence[DiscObstacle | TargetConfig]]) -> DiscArrays:
     """Pad lists of disc-like configs (x, y, radius, velocity, waypoints, speed) to arrays."""
     b = len(per_world)
     n = max(1, max(len(d) for d in per_world))

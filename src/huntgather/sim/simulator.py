@@ -91,7 +91,7 @@ def due(step: int, rate_hz: float | None, dt: float = DT) -> bool:
     """Whether a process running at rate_hz (None: every step) samples at this step."""
     if rate_hz is None or step == 0:
         return True
-    return np.floor(step * dt * rate_hz + _EPS) > np.floor((step - 1) * dt * rate_hz + _EPS)
+    return bool(np.floor(step * dt * rate_hz + _EPS) > np.floor((step - 1) * dt * rate_hz + _EPS))
 
 
 def schedule(steps: int, rate_hz: float | None, dt: float = DT) -> NDArray[np.bool_]:
@@ -153,7 +153,8 @@ class Simulator:
     @property
     def in_contact(self) -> NDArray[np.bool_]:
         """Whether each body overlaps an obstacle or wall now (a copy), (B,)."""
-        return self.state.si[:, k.IN_CONTACT] != 0
+        touching: NDArray[np.bool_] = self.state.si[:, k.IN_CONTACT] != 0
+        return touching
 
     @property
     def collisions(self) -> NDArray[np.int64]:
@@ -198,7 +199,8 @@ class Simulator:
     @property
     def done(self) -> NDArray[np.bool_]:
         """Whose episode has ended (a copy), (B,)."""
-        return self.state.si[:, k.DONE] != 0
+        done: NDArray[np.bool_] = self.state.si[:, k.DONE] != 0
+        return done
 
     @property
     def visited(self) -> NDArray[np.bool_]:
@@ -305,8 +307,8 @@ class Simulator:
         avoid: list[tuple[float, float, float]] = []
         for j in np.flatnonzero(self.scene.targets.on[b]):
             self._place_target(b, int(j), avoid)
-            placed = (self.targets.x0[b, j], self.targets.y0[b, j], self.targets.r[b, j])
-            avoid.append(tuple(float(v) for v in placed))
+            t = self.targets
+            avoid.append((float(t.x0[b, j]), float(t.y0[b, j]), float(t.r[b, j])))
             self.present[b, j] = True
 
     def _event(self, b: int, kind: str, index: int = -1) -> None:

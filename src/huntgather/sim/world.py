@@ -5,7 +5,7 @@ from __future__ import annotations
 import contextlib
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -92,7 +92,9 @@ class World:
         targets = [TargetConfig(x=x, y=y, radius=r) for x, y, r in rows[spec.obstacles :]]
         return self._with(obstacles[: spec.obstacles], targets)
 
-    def _with(self, obstacles: list, targets: list[TargetConfig]) -> World:
+    def _with(
+        self, obstacles: Sequence[DiscObstacle | PolygonObstacle], targets: list[TargetConfig]
+    ) -> World:
         """This world with random objects added after its fixed ones."""
         cfg = self.config.model_copy(
             update={
@@ -147,10 +149,13 @@ def random_discs(cfg: WorldConfig, rng: np.random.Generator) -> NDArray[np.float
         raise PlacementError(f"a disc of radius {radius} m does not fit in the arena")
     if outcome == placer.NO_ROOM:
         raise PlacementError(_no_room(radius))
-    return out[0]
+    layout: NDArray[np.float64] = out[0]
+    return layout
 
 
-def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, NDArray]:
+def random_discs_of_seeds(
+    cfg: WorldConfig, seeds: list[int]
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """`random_discs` for the generators default_rng(seed) of many seeds, at once.
 
     Returns the layouts (B, n, 3) and whether each seed's fits (B,); a seed's layout is the one
@@ -172,7 +177,9 @@ def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, 
     return out, fits
 
 
-def _place(cfg: WorldConfig, gens: NDArray, out: NDArray) -> NDArray:
+def _place(
+    cfg: WorldConfig, gens: NDArray[np.uint64], out: NDArray[np.float64]
+) -> NDArray[np.int64]:
     """Run the compiled placer on generators gens (B, 4) into out; its results (B, 2)."""
     spec = cfg.random
     assert spec is not None
@@ -180,10 +187,12 @@ def _place(cfg: WorldConfig, gens: NDArray, out: NDArray) -> NDArray:
     fixed = np.array(taken, dtype=float).reshape(-1, 3)
     segs = np.array(segments, dtype=float).reshape(-1, 4)
     lo, hi = spec.obstacle_radius
-    args = (float(cfg.arena.width), float(cfg.arena.height), fixed, segs, spec.obstacles)
-    args += (float(lo), float(hi), spec.targets, float(spec.target_radius))
+    width, height = float(cfg.arena.width), float(cfg.arena.height)
     result = np.zeros((len(gens), 2), dtype=np.int64)
-    placer.place(gens, *args, float(spec.clearance), MAX_PLACEMENT_TRIES, out, result)
+    placer.place(
+        gens, width, height, fixed, segs, spec.obstacles, float(lo), float(hi), spec.targets,
+        float(spec.target_radius), float(spec.clearance), MAX_PLACEMENT_TRIES, out, result,
+    )  # fmt: skip
     return result
 
 
