@@ -1,5 +1,6 @@
 # Two entry points: `make demo` (reproduce the paper's figures and write the report) and
-# `make test` (lint and the test suite). Both set up the virtual environment first.
+# `make test` (lint, the type checker and the test suite). Both set up the virtual environment
+# first.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -25,14 +26,16 @@ demo: setup
 test: setup
 	$(BIN)/ruff check src tests
 	$(BIN)/ruff format --check src tests
+	$(BIN)/mypy
 	MPLBACKEND=Agg SDL_VIDEODRIVER=dummy $(BIN)/pytest
 
 lint: setup
 	$(BIN)/ruff check src tests
+	$(BIN)/mypy
 
 format: setup
 	$(BIN)/ruff format src tests
 	$(BIN)/ruff check --fix src tests
 
 clean:
-	rm -rf $(VENV) $(OUT) .pytest_cache .ruff_cache .hypothesis
+	rm -rf $(VENV) $(OUT) .pytest_cache .ruff_cache .mypy_cache .hypothesis

@@ -125,7 +125,8 @@ class _AfterGymnasium:
         sys.meta_path.remove(self)
         spec = importlib.util.find_spec(name)
         if spec is not None and spec.loader is not None:
-            spec.loader = _RegisteringLoader(spec.loader)
+            # A plain class on purpose (see _RegisteringLoader): it has a loader's two methods.
+            spec.loader = _RegisteringLoader(spec.loader)  # type: ignore[assignment]
         return spec
 
 

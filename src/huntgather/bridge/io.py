@@ -174,7 +174,7 @@ def drive_loop(
     index: NDArray[np.int_] | None = None
     previous: F64 | None = None
     last: SensorFrame | None = None
-    counters: dict[str, object] = {"ticks": 0, "frames": 0, "stale": 0, "commands": 0, "late": 0}
+    counters = {"ticks": 0, "frames": 0, "stale": 0, "commands": 0, "late": 0}
     motors = (0.0, 0.0)
     n = 0
     while True:
@@ -202,9 +202,7 @@ def drive_loop(
             counters["commands"] += 1
         n += 1
     io.wait_until(start + seconds)
-    counters["seconds"] = io.clock() - start
-    counters["last_motors"] = motors
-    return counters
+    return {**counters, "seconds": io.clock() - start, "last_motors": motors}
 
 
 def wall_sleep_until(clock, t: float, sleep=time.sleep) -> None:

@@ -90,7 +90,8 @@ class LineLink:
             raise ValueError(f"watchdog timeout must be > 0, got {timeout:g}")
         self.names = None if names is None else list(names)
         self.key = key
-        self.tracker = FrameTracker(n_readings=None if names is None else len(self.names), key=key)
+        n_readings = None if self.names is None else len(self.names)
+        self.tracker = FrameTracker(n_readings=n_readings, key=key)
         self.watchdog = Watchdog(timeout, self.clock())
         self.heartbeat = heartbeat
         self.events: list[str] = []
@@ -331,7 +332,8 @@ class UdpLink(LineLink):
             info = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)
         except OSError as exc:
             raise OSError(f"cannot resolve {host}:{port}: {exc}") from None
-        self.address = info[0][4]
+        ip, port_number = info[0][4][:2]  # AF_INET: (host, port)
+        self.address = (str(ip), int(port_number))
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         try:
             # Bind to the interface that reaches the board, not 0.0.0.0, and connect, so the

@@ -34,7 +34,7 @@ def teach_tick(
     previous: np.ndarray,
     command: str | None,
     t: float,
-    tag: str = "robot",
+    tag: str | None = "robot",
 ) -> np.ndarray:
     """One control tick on a new frame: drive by the command and learn, or let the network drive.
 

@@ -10,7 +10,7 @@ inside each command, so that ``huntgather --help`` stays light.
 from __future__ import annotations
 
 import sys
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -28,6 +28,9 @@ from huntgather.cli import (
 )
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
 from huntgather.cli.option_limits import with_limits
+
+if TYPE_CHECKING:
+    from typer._click.exceptions import UsageError
 
 #: The order ``huntgather --help`` lists the commands in: a first run, teaching, a real robot,
 #: datasets, evaluation at scale, and the engine (a command not named here comes last).
@@ -97,10 +100,10 @@ def main(argv: list[str] | None = None) -> None:
     sys.exit(code if isinstance(code, int) else 0)
 
 
-def _usage_error() -> type[Exception]:
+def _usage_error() -> type[UsageError]:
     """Click's UsageError: typer's own copy of click where it carries one, else click's."""
     try:
         from typer._click.exceptions import UsageError
-    except ImportError:  # a typer that uses click itself
-        from click.exceptions import UsageError
+    except ImportError:  # a typer that uses click itself: the same class, from click
+        from click.exceptions import UsageError  # type: ignore[assignment]
     return UsageError

@@ -47,16 +47,24 @@ def kind_of_file(path: Path) -> str:
 
 def _loader(kind: str) -> Callable[[Path], Any]:
     if kind == "world":
-        from huntgather.config import load_world_config as load
-    elif kind == "robot":
-        from huntgather.config import load_robot_config as load
-    elif kind == "controller":
-        from huntgather.sim.presets import load_controller as load
-    elif kind == "bindings":
-        from huntgather.live.controls import load_bindings as load
-    else:
-        from huntgather.teach.recording import load_recording as load
-    return load
+        from huntgather.config import load_world_config
+
+        return load_world_config
+    if kind == "robot":
+        from huntgather.config import load_robot_config
+
+        return load_robot_config
+    if kind == "controller":
+        from huntgather.sim.presets import load_controller
+
+        return load_controller
+    if kind == "bindings":
+        from huntgather.live.controls import load_bindings
+
+        return load_bindings
+    from huntgather.teach.recording import load_recording
+
+    return load_recording
 
 
 def check_file(path: Path, kind: str | None = None) -> str:

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.table import Table
@@ -20,6 +21,11 @@ from huntgather.cli.common import (
 )
 from huntgather.cli.option_limits import episode_bytes
 from huntgather.config.limits import check_memory
+
+if TYPE_CHECKING:
+    from rich.progress import TaskID
+
+    from huntgather.experiments.base import Section
 
 #: What `reproduce` can run, for its --help (the experiments package is not imported for help;
 #: a test checks this against `huntgather.experiments.EXPERIMENTS` and `GROUPS`).
@@ -110,7 +116,7 @@ def reproduce_command(
     compile_notice(stepwise=True)
     console = _console()
     started = time.perf_counter()
-    results: dict[str, object] = {}
+    results: dict[str, Section] = {}
     timings: dict[str, float] = {}
     columns = (
         SpinnerColumn(),
@@ -124,7 +130,7 @@ def reproduce_command(
             for key in keys:
                 progress.start_task(tasks[key])
 
-                def status(message: str, task: int = tasks[key]) -> None:
+                def status(message: str, task: TaskID = tasks[key]) -> None:
                     progress.update(task, description=message)
 
                 results[key], timings[key] = _timed(key, out, status)
@@ -163,7 +169,9 @@ def reproduce_command(
     )
 
 
-def _timed(key: str, out: Path, status=None):
+def _timed(
+    key: str, out: Path, status: Callable[[str], None] | None = None
+) -> tuple[Section, float]:
     """Run one experiment; its section and how long it took (used in worker processes too)."""
     from huntgather.experiments import EXPERIMENTS
 

@@ -132,11 +132,15 @@ def _plot(
 
     seeds = list(range(seed, seed + min(PLOT_WORLDS, result.settings["worlds"])))
     label = net.name or "controller"
-    common = {"seeds": seeds, "seconds": seconds, "targets": targets, "jobs": jobs}
+    nets = {label: net}
     with progress_bar("density sweep", len(PLOT_DENSITIES) * len(seeds)) as done:
-        by_density = run_sweep({label: net}, bot, PLOT_DENSITIES, [None], progress=done, **common)
+        by_density = run_sweep(
+            nets, bot, PLOT_DENSITIES, [None], seeds, seconds, targets, jobs, progress=done
+        )
     with progress_bar("range sweep", len(PLOT_RANGES) * len(seeds)) as done:
-        by_range = run_sweep({label: net}, bot, [density], PLOT_RANGES, progress=done, **common)
+        by_range = run_sweep(
+            nets, bot, [density], PLOT_RANGES, seeds, seconds, targets, jobs, progress=done
+        )
     for path in write_evaluation_plots(result, out, by_density, by_range):
         _console().print(f"wrote {path}")
     return {"density": by_density.to_dict(), "range": by_range.to_dict()}

@@ -135,6 +135,7 @@ def _open_link(
         host, udp_port = parse_udp_address(udp)
         link = UdpLink(host, udp_port, local_port=local_port, names=names, key=key)
         return link, f"udp {udp}"
+    assert port is not None  # the commands take exactly one of --port and --udp
     return SerialLink(port, baud=baud, names=names, key=key), f"serial {port}"
 
 

@@ -14,6 +14,8 @@ vector environment of `huntgather.envs.vector`, stepped by one engine.
 
 from __future__ import annotations
 
+from typing import Any
+
 from huntgather.files import shipped
 
 IDS = ("huntgather/HuntGather-v0", "huntgather/HuntGatherArena-v0", "huntgather/HuntGatherCorgi-v0")
@@ -29,7 +31,7 @@ def register_envs() -> None:
         return
     entry = "huntgather.envs.hunt_gather:HuntGatherEnv"
     vector = "huntgather.envs.vector:HuntGatherVectorEnv"
-    kwargs = {
+    kwargs: dict[str, dict[str, Any]] = {
         IDS[0]: {},
         IDS[1]: {"world": str(shipped("worlds", "paper-arena"))},
         IDS[2]: {

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -36,6 +36,9 @@ from huntgather.sim.robot import DT, Robot, load_robot
 from huntgather.sim.scene import Scene
 from huntgather.sim.simulator import Simulator
 from huntgather.sim.world import World, load_world
+
+if TYPE_CHECKING:
+    from huntgather.envs.view import ArenaView
 
 #: The default world: a 4 m x 4 m walled arena with 6 obstacles and 4 targets placed per episode
 #: (4 targets, as `huntgather eval` places by default).
@@ -72,7 +75,11 @@ class HuntGatherEnv(gym.Env):
         render_mode: None, "human" (a pygame window) or "rgb_array".
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+    # Declared as gymnasium's Env declares it (an instance attribute with a class default).
+    metadata: dict[str, Any] = {  # noqa: RUF012
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 10,
+    }
 
     def __init__(
         self,
@@ -118,7 +125,7 @@ class HuntGatherEnv(gym.Env):
         self._spec: EnvSpec | None = None
         self._last = np.zeros(self.robot.n_sensors)
         self.path: list[NDArray[np.float64]] = []
-        self._renderer = None
+        self._renderer: ArenaView | None = None
         self._window = None
 
     @property
@@ -179,7 +186,9 @@ class HuntGatherEnv(gym.Env):
     def motors_for(self, action: Any) -> NDArray[np.float64]:
         """Motor commands (2,) for an action, or a clear error for a bad one."""
         units = None if self.action_type == "motors" else self.motor_matrix
-        return motor_commands(action, self.action_space.shape, units)
+        shape = self.action_space.shape
+        assert shape is not None  # a Box or a MultiBinary: shaped
+        return motor_commands(action, shape, units)
 
     def render(self) -> NDArray[np.uint8] | None:
         """An RGB frame (rgb_array) or a window update (human) of the arena as it is now."""
@@ -205,10 +214,12 @@ class HuntGatherEnv(gym.Env):
     # ------------------------------------------------------------------- helpers
     def _observe(self) -> NDArray[np.float32]:
         # Sensed once per simulator step: drawing again (to render) would use up noise draws.
+        assert self.sim is not None  # reset made it
         self._last = self.sim.sense()[0].copy()
         return np.clip(self._last, 0.0, 1.0).astype(np.float32)
 
     def _info(self) -> dict[str, Any]:
+        assert self.sim is not None  # reset made it
         return episode_info(self.sim, 0)
 
 

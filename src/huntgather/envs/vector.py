@@ -16,10 +16,12 @@ SyncVectorEnv's ``env.reset()`` does.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 import numpy as np
+from gymnasium.envs.registration import EnvSpec
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 from numpy.typing import NDArray
@@ -71,7 +73,8 @@ class HuntGatherVectorEnv(VectorEnv):
             frame_skip, max_seconds, collision_penalty, shaping).
     """
 
-    metadata: ClassVar[dict[str, Any]] = {
+    # Declared as gymnasium's VectorEnv declares it; each instance sets its own (autoreset_mode).
+    metadata: dict[str, Any] = {  # noqa: RUF012
         "autoreset_mode": AutoresetMode.NEXT_STEP,
         "render_modes": ["rgb_array"],
         "render_fps": HuntGatherEnv.metadata["render_fps"],
@@ -84,7 +87,7 @@ class HuntGatherVectorEnv(VectorEnv):
         render_mode: str | None = None,
         **kwargs: Any,
     ) -> None:
-        self._spec = None
+        self._spec: EnvSpec | None = None
         if num_envs < 1:
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
         try:
@@ -105,7 +108,7 @@ class HuntGatherVectorEnv(VectorEnv):
         self.rngs: list[np.random.Generator | None] = [None] * self.num_envs
         self.cohorts: list[_Cohort] = []
         self.place: list[tuple[_Cohort, int] | None] = [None] * self.num_envs
-        self._obs = np.zeros(self.observation_space.shape, dtype=np.float32)
+        self._obs = np.zeros((self.num_envs, self.template.robot.n_sensors), dtype=np.float32)
         self._finished = np.zeros(self.num_envs, dtype=bool)
         self._views: list[Any] = [None] * self.num_envs
 
@@ -125,7 +128,10 @@ class HuntGatherVectorEnv(VectorEnv):
 
     # ------------------------------------------------------------------ the VectorEnv contract
     def reset(
-        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+        self,
+        *,
+        seed: int | Sequence[int | None] | None = None,
+        options: dict[str, Any] | None = None,
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         """Start new episodes: every environment, or those in options["reset_mask"]."""
         if seed is None:
@@ -199,7 +205,9 @@ class HuntGatherVectorEnv(VectorEnv):
         """Motor commands (B, 2) for a batch of actions, or a clear error for a bad one."""
         t = self.template
         units = None if t.action_type == "motors" else t.motor_matrix
-        return motor_commands(actions, self.action_space.shape, units)
+        shape = self.action_space.shape
+        assert shape is not None  # a batched Box or MultiBinary: shaped
+        return motor_commands(actions, shape, units)
 
     def render(self) -> tuple[NDArray[np.uint8], ...] | None:
         """One RGB frame per environment (rgb_array), as the single environment draws it."""
@@ -224,11 +232,13 @@ class HuntGatherVectorEnv(VectorEnv):
     def _start(self, envs: list[int], add: bool = True) -> dict[Any, Any]:
         """New episodes for envs on one new simulator; their reset infos (batched if add)."""
         for i in envs:
-            if self.place[i] is not None:
-                cohort, row = self.place[i]
+            placed = self.place[i]
+            if placed is not None:
+                cohort, row = placed
                 cohort.drop(row)
         self.cohorts = [c for c in self.cohorts if c.live.any()]
-        rngs = [self.rngs[i] for i in envs]
+        rngs = [g for g in (self.rngs[i] for i in envs) if g is not None]
+        assert len(rngs) == len(envs)  # reset gave every environment its generator
         worlds = [self.template.world.populate(g) for g in rngs]
         sim = Simulator(Scene.from_worlds(worlds), self.template.robot, rngs)
         cohort = _Cohort(sim, list(envs), np.ones(len(envs), dtype=bool), [sim.pose.copy()])
@@ -283,5 +293,7 @@ class HuntGatherVectorEnv(VectorEnv):
 
     def _env_info(self, i: int) -> dict[str, Any]:
         """Environment i's info, as the single environment gives it."""
-        cohort, row = self.place[i]
+        placed = self.place[i]
+        assert placed is not None  # environment i has been reset
+        cohort, row = placed
         return episode_info(cohort.sim, row)

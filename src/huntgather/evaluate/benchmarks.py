@@ -17,6 +17,7 @@ runs in the background (`bench_window`, headless).
 from __future__ import annotations
 
 import contextlib
+import functools
 import json
 import os
 import platform
@@ -150,7 +151,8 @@ def machine() -> dict[str, Any]:
 
 def layouts(count: int) -> list[World]:
     """Concrete arenas of 12 obstacles and 4 targets, count of them: the first seeds that fit."""
-    world, out, seed = random_world(OBSTACLES, TARGETS), [], 0
+    world, seed = random_world(OBSTACLES, TARGETS), 0
+    out: list[World] = []
     while len(out) < count:
         with contextlib.suppress(PlacementError):
             out.append(world.populate(np.random.default_rng(seed)))
@@ -204,9 +206,14 @@ def short_run(arena: World, robot: Robot, net: Network) -> tuple[float, bool]:
 
     Not compiled: it loaded the loop from the cache or found it loaded.
     """
-    misses = sum(drive.stats.cache_misses.values())
+    misses = _compilations(drive)
     seconds, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
-    return seconds, sum(drive.stats.cache_misses.values()) > misses
+    return seconds, _compilations(drive) > misses
+
+
+def _compilations(dispatcher: Any) -> int:
+    """How often numba compiled a kernel in this process: its dispatcher's cache misses."""
+    return sum(dispatcher.stats.cache_misses.values())
 
 
 @contextlib.contextmanager
@@ -233,12 +240,8 @@ def bench_batches(
         steps = max(s.min_steps, min(s.max_steps, s.robot_steps // size))
         world, placed, seeds = distinct_layouts(size)
         with threads_in_use(threads):
-            seconds, eps = _best(
-                s.repeats,
-                lambda w=world, p=placed, n=steps, b=seeds: run_layouts(
-                    w, p, robot, net, n * DT, b
-                ),
-            )
+            batch = functools.partial(run_layouts, world, placed, robot, net, steps * DT, seeds)
+            seconds, eps = _best(s.repeats, batch)
         ran = sum(round(m["seconds"] / DT) for m in eps.metrics_list())
         out.append(
             {

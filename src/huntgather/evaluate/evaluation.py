@@ -220,7 +220,9 @@ def with_threads(threads: int, fn: Callable[..., T], *args: Any) -> T:
     with contextlib.suppress(ImportError):
         import numba
 
-        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+        from huntgather.kernels.threads import numba_threads
+
+        numba.set_num_threads(max(1, min(threads, numba_threads())))
     return fn(*args)
 
 

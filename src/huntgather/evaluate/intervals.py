@@ -16,6 +16,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import NDArray
 
 
 @functools.lru_cache(maxsize=256)
@@ -31,7 +32,9 @@ def t_quantile(p: float, df: float) -> float:
     return float(stdtrit(df, p))
 
 
-def confidence_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+def confidence_interval(
+    values: Sequence[float] | NDArray[np.float64], level: float = 0.95
+) -> tuple[float, float]:
     """Two-sided Student-t interval for the mean: mean ± t_{(1+level)/2, n−1} · s / √n.
 
     NaN ends for fewer than two values, where the sample spread is undefined.

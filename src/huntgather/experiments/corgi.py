@@ -13,6 +13,7 @@ in five unseen offices, and each §4 statement gets a number.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -171,7 +172,7 @@ def run(
     seeds = list(range(s.first_run_seed, s.first_run_seed + len(worlds)))
     n_train = s.training_runs
 
-    def split(eps: list[Episode]) -> tuple[list[Episode], list[Episode]]:
+    def split(eps: Sequence[Episode]) -> tuple[Sequence[Episode], Sequence[Episode]]:
         return eps[:n_train], eps[n_train:]
 
     say(f"running {len(nets)} networks x {len(worlds)} runs of {s.seconds:.0f} s")
@@ -352,7 +353,7 @@ def _teaching_figure(sessions: list[TeachingSession], robot: Robot, path: Path) 
     save(fig, path)
 
 
-def _runs_figure(eps: list[Episode], n_train: int, per: int, robot: Robot, path: Path) -> None:
+def _runs_figure(eps: Sequence[Episode], n_train: int, per: int, robot: Robot, path: Path) -> None:
     picks = [eps[0]] + [
         eps[n_train + i * per] for i in range(len(UNSEEN)) if n_train + i * per < len(eps)
     ]

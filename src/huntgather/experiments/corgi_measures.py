@@ -6,6 +6,8 @@ so that the report can set a number beside every sentence of the paper.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from huntgather.experiments.base import wrap_angle
@@ -19,7 +21,7 @@ APPROACH = 0.5
 GATHER_GAP = 0.15
 
 
-def turn_shares(episodes: list[Episode], robot: Robot) -> dict[str, float]:
+def turn_shares(episodes: Sequence[Episode], robot: Robot) -> dict[str, float]:
     """Share of left among left-or-right turning controller steps with an obstacle reported."""
     obst = np.flatnonzero(robot.kind == OBSTACLE)
     left = right = 0
@@ -79,7 +81,7 @@ def approaches(ep: Episode, robot: Robot) -> list[dict[str, float]]:
     return out
 
 
-def approach_summary(eps: list[Episode], robot: Robot) -> dict[str, float]:
+def approach_summary(eps: Sequence[Episode], robot: Robot) -> dict[str, float]:
     """Medians of the per-approach spreads, and the share of approaches that ended halted."""
     rows = [a for ep in eps for a in approaches(ep, robot)]
     if not rows:
@@ -102,7 +104,7 @@ def approach_summary(eps: list[Episode], robot: Robot) -> dict[str, float]:
     }
 
 
-def cpm(eps: list[Episode]) -> dict[str, float]:
+def cpm(eps: Sequence[Episode]) -> dict[str, float]:
     """Collisions per minute: mean and standard error over runs, and the collision-free share."""
     v = np.array([e.metrics["collisions_per_minute"] for e in eps])
     se = float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else float("nan")

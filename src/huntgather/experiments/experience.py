@@ -47,7 +47,7 @@ from huntgather.teach.tapping import (
     TappingDemonstrator,
     taught_blank,
 )
-from huntgather.teach.teachers import Demonstrator
+from huntgather.teach.teachers import Demonstrator, Teacher
 
 KEY = "experience"
 #: Rough seconds it takes here, so that the slowest experiments are started first.
@@ -181,6 +181,7 @@ def teach_curve(s: Settings, seed: int, how: tuple, score_many) -> list[dict[str
     """One demonstration, its snapshots' scores, and the experience up to each."""
     rule, units, eta, init, teacher, hz, rounds = how
     robot = load_robot({"learning_rate_hz": hz or s.learn_hz})
+    guide: Teacher
     if teacher == "tapping":
         blank, guide = taught_blank(units), TappingDemonstrator(robot)
     else:

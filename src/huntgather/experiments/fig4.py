@@ -9,6 +9,7 @@ one world where the weak robot passes through a target that the corrected one st
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -81,7 +82,7 @@ def pass_throughs(episode: Episode, robot: Robot, near: float, far: float) -> tu
     return passes, approaches
 
 
-def _summary(episodes: list[Episode], counted: list[tuple[list, int]]) -> dict:
+def _summary(episodes: Sequence[Episode], counted: list[tuple[list, int]]) -> dict:
     """Totals and means for one controller over the worlds."""
     n = len(episodes)
     firsts = [
@@ -107,7 +108,7 @@ def _summary(episodes: list[Episode], counted: list[tuple[list, int]]) -> dict:
     }
 
 
-def _panel_index(weak: list, strong: list[Episode], seeds: list[int], s: Settings) -> int:
+def _panel_index(weak: list, strong: Sequence[Episode], seeds: list[int], s: Settings) -> int:
     """The world to draw: the weak robot passes a target the strong one gathers first."""
 
     def fits(i: int) -> bool:

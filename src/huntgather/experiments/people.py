@@ -56,6 +56,7 @@ decision reaches the take-over key with the same 0.2 s reaction delay as every o
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -101,7 +102,7 @@ class Person:
         self.rng = np.random.default_rng([seed, 20])
         self.side = 1.0 if self.rng.random() < 0.5 else -1.0
         #: The window's graded keyboard scheme, when this person works one (set by the driver).
-        self.scheme = None
+        self.scheme: Any = None
 
     # --- called by the driver
     def reset(self, world_cfg) -> None:

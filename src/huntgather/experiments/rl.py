@@ -97,7 +97,7 @@ class BatchVecEnv(VecEnv):
 
 def policy_network(model: PPO, units: str = "threshold") -> Network:
     """The deterministic policy of a linear PPO actor as two threshold units."""
-    layer = model.policy.action_net
+    layer: torch.nn.Linear = model.policy.action_net  # type: ignore[assignment]  # linear actor
     w = layer.weight.detach().cpu().numpy().astype(float)
     b = layer.bias.detach().cpu().numpy().astype(float)
     return Network(units, INPUTS, w, b, name="ppo")

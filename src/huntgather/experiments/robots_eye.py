@@ -49,7 +49,8 @@ class RobotsEyeView:
             shape = getattr(ob, "shape", "disc")
             if shape == "disc":
                 n = max(8, math.ceil(2 * math.pi * ob.radius / SAMPLE))
-                a = np.linspace(0, 2 * math.pi, n, endpoint=False)
+                # a, a wall's corner above, is reused for the angles round the disc.
+                a = np.linspace(0, 2 * math.pi, n, endpoint=False)  # type: ignore[assignment]
                 pts.append(
                     np.column_stack([ob.x + ob.radius * np.cos(a), ob.y + ob.radius * np.sin(a)])
                 )

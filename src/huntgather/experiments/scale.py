@@ -115,7 +115,7 @@ def taught() -> dict[str, Network]:
     )
     tapped = "taught by tapping, Widrow-Hoff"
     a.network.name, b.network.name, c.network.name = wh.name, pe.name, tapped
-    return {wh.name: a.network, pe.name: b.network, tapped: c.network}
+    return {wh.name: a.network, pe.name: b.network, tapped: c.network}  # type: ignore[dict-item]
 
 
 def failures(s: Settings) -> dict[str, dict[str, int]]:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from sklearn.neural_network import MLPClassifier
@@ -70,13 +71,14 @@ def closed_loop(model: MLPClassifier, s: Settings, seeds: list[int]) -> dict[str
     for _ in range(round(s.world_seconds / DT)):
         units = model.predict(obs[:, index].astype(float))
         obs, _, terminated, truncated, _ = env.step(units)
-        ended = np.where(terminated & (ended == s.world_seconds), env.sim.time, ended)
+        # env.sim: the simulator the reset above made.
+        ended = np.where(terminated & (ended == s.world_seconds), env.sim.time, ended)  # type: ignore[union-attr]
         if np.all(terminated | truncated):
             break
     minutes = ended / 60.0
     return {
-        "gathered_per_minute": float(np.mean(env.sim.gathered / minutes)),
-        "collisions_per_minute": float(np.mean(env.sim.collisions / minutes)),
+        "gathered_per_minute": float(np.mean(env.sim.gathered / minutes)),  # type: ignore[union-attr]
+        "collisions_per_minute": float(np.mean(env.sim.collisions / minutes)),  # type: ignore[union-attr]
     }
 
 
@@ -88,7 +90,8 @@ def run(
     robot, teaching_robot = load_robot(), load_robot({"learning_rate_hz": s.learn_hz})
     room = load_world(ROOM)
     seeds = list(range(s.first_world_seed, s.first_world_seed + s.worlds))
-    rows, metrics = [], {"seeds": {}}
+    rows: list[list[str]] = []
+    metrics: dict[str, Any] = {"seeds": {}}
     for seed in s.teaching_seeds:
         say(f"demonstration {seed}: {s.samples} samples")
         blank = Network("threshold", INPUTS, np.zeros((2, 4)), [0.0, 0.0], name="perceptron")

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -48,7 +49,7 @@ PAPER = (
     "Perceptron Learning Algorithm has both stability and plasticity when applied to the robot "
     "behaviour control problem."
 )
-RULES = {
+RULES: dict[str, dict[str, Any]] = {
     "widrow-hoff": {"units": "linear", "eta": 0.01, "init": "random"},
     "perceptron": {"units": "threshold", "eta": 0.5, "init": "zero"},
 }
@@ -200,7 +201,8 @@ def _report(
     cseeds: list[int],
     nets: dict[int, Network],
 ):
-    rows, metrics = [], {"stops": list(s.stops), "curves": {}, "compare": compared}
+    rows: list[list[str]] = []
+    metrics: dict[str, Any] = {"stops": list(s.stops), "curves": {}, "compare": compared}
     for (rule, seed), scores in per.items():
         coll = [sc["collisions_per_minute"] for sc in scores]
         gath = [sc["gathered_per_minute"] for sc in scores]

@@ -5,7 +5,7 @@ Evaluating many taught networks on the same worlds in one batch, and the usual f
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -95,7 +95,7 @@ def learning_figure(session: TeachingSession, marks: dict[str, int], path: Path)
 
 def curve_figure(
     stops: Sequence[int],
-    series: dict[str, Sequence[float]],
+    series: Mapping[str, Sequence[float]],
     ylabel: str,
     path: Path,
     title: str,

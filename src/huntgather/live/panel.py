@@ -329,7 +329,8 @@ class PanelDrawing:
             xs = np.linspace(box.left + 2, box.right - 3, len(values))
             ys = box.bottom - 3 - (box.height - 6) * values / top
             pts = np.rint(np.stack([xs, ys], axis=1)).astype(int)
-            pygame.draw.lines(self.surface, NEGATIVE, False, pts, 2)
+            # pygame takes an array of points; its stubs ask for a Sequence.
+            pygame.draw.lines(self.surface, NEGATIVE, False, pts, 2)  # type: ignore[arg-type]
             self._text(f"{top:.3g}", (box.right - 40, box.top + 2), MUTED, self.small)
         return box.bottom + 10
 

@@ -23,7 +23,7 @@ import numpy as np
 import pygame
 from numpy.typing import NDArray
 
-from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
+from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle, WorldConfig
 from huntgather.live.palette import (
     ARENA_WIDTH,
     BACKGROUND,
@@ -101,6 +101,7 @@ class Renderer(PanelDrawing):
         self._fog: pygame.Surface | None = None
         self._fog_grey: pygame.Surface | None = None
         self._text_cache: dict[tuple, pygame.Surface] = {}
+        self._world_cfg: WorldConfig | None = None  # the world laid out (None: no map)
         if world is None:
             self._layout_robot()
         else:
@@ -218,7 +219,8 @@ class Renderer(PanelDrawing):
         if drivers is not None and len(drivers) == len(path):
             net = np.asarray(drivers, dtype=bool)[index]
         if net is None or not net.any():
-            pygame.draw.lines(self.surface, PATH_COLOUR, False, pts, 2)
+            # pygame takes any sequence of points, an array too; its stubs ask for a Sequence.
+            pygame.draw.lines(self.surface, PATH_COLOUR, False, pts, 2)  # type: ignore[arg-type]
             return
         # runs of one driver, each drawn in its colour (a run shares its first point)
         cuts = np.flatnonzero(net[1:] != net[:-1]) + 1
@@ -226,7 +228,7 @@ class Renderer(PanelDrawing):
             seg = pts[max(lo - 1, 0) : hi]
             if len(seg) >= 2:
                 colour = NETWORK_PATH if net[lo] else PATH_COLOUR
-                pygame.draw.lines(self.surface, colour, False, seg, 2)
+                pygame.draw.lines(self.surface, colour, False, seg, 2)  # type: ignore[arg-type]
 
     def _sectors(self, pose: NDArray[np.float64]) -> list[NDArray[np.int64]]:
         """Each sensor's sector in pixels: its mount point, then ARC_POINTS along its range."""
@@ -257,11 +259,11 @@ class Renderer(PanelDrawing):
         frame, the fastest of pygame's ways (per-pixel alpha takes twice as long).
         """
         size = (min(ARENA_WIDTH, self.size[0]), self.size[1])
-        if self._fog is None or self._fog.get_size() != size:
-            self._fog = pygame.Surface(size)
-            self._fog_grey = pygame.Surface(size)
-        sectors = [[tuple(p) for p in pts] for pts in self._sectors(pose)]
         mask, grey = self._fog, self._fog_grey
+        if mask is None or grey is None or mask.get_size() != size:
+            mask, grey = pygame.Surface(size), pygame.Surface(size)
+            self._fog, self._fog_grey = mask, grey
+        sectors = [[tuple(p) for p in pts] for pts in self._sectors(pose)]
         mask.fill((0, 0, 0))
         grey.fill((FOG_SHADE,) * 3)
         for pts in sectors:
@@ -329,6 +331,7 @@ class Renderer(PanelDrawing):
         In the "robot" view the map outside the sensors' sectors is fogged (the robot is not).
         """
         world = getattr(sim.scene, "worlds", (self.world,))[0]
+        assert world is not None  # a map to draw: the simulator's world, or the renderer's
         if world.config is not self._world_cfg:
             self._layout(world)
         surf = self.surface

@@ -100,7 +100,7 @@ class RobotSession(ModeSwitch):
         self._last: SensorFrame | None = None
         self._previous = np.zeros(self.learning.template.n_units)
         self._outputs = np.zeros(self.learning.template.n_units)
-        self._path_from = len(self.io.poses) - 1 if self._has_pose else 0
+        self._path_from = len(self._poses()) - 1 if self._has_pose else 0
 
     # ------------------------------------------------------------------ what is shown
     @property
@@ -123,7 +123,12 @@ class RobotSession(ModeSwitch):
         """The simulated robot's poses since the (last) start; empty (0, 3) for a real robot."""
         if not self._has_pose:
             return np.zeros((0, 3))
-        return np.array(self.io.poses[self._path_from :], dtype=float).reshape(-1, 3)
+        return np.array(self._poses()[self._path_from :], dtype=float).reshape(-1, 3)
+
+    def _poses(self) -> list[F64]:
+        """The poses a simulated robot's io keeps (`SimulatedIO.poses`); none for a real one."""
+        poses: list[F64] = getattr(self.io, "poses", [])
+        return poses
 
     # ------------------------------------------------------------------ ticking
     def _stop(self) -> None:
@@ -138,7 +143,7 @@ class RobotSession(ModeSwitch):
             tag = TAKEOVER_TAG if self.mode == "watch" else "robot"
         frame = self.io.read_frame()
         fresh = frame is not None and frame is not self._last
-        if fresh:
+        if frame is not None and fresh:
             self._last = frame
             self._readings = np.asarray(frame.readings, dtype=float)
         self.command = command

@@ -380,7 +380,9 @@ class LiveSession(ModeSwitch):
         """A step with the motors off and no sample: idle time teaches nothing."""
         self.lesson.hold_still()
 
-    def advance(self, real_seconds: float, command: str | None, takeover: bool = False) -> int:
+    def advance(
+        self, real_seconds: float, command: str | F64 | None, takeover: bool = False
+    ) -> int:
         """Run the steps that real_seconds at the current speed make; returns steps run.
 
         The fraction of a step left over is carried to the next call; at most

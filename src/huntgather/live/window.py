@@ -296,7 +296,7 @@ def run_window(
         renderer.hint = f"{help_keys[0]}: help" if help_keys else ""
         held_keys = pressed or _key_reader(bindings)
         hot_plug = joystick is True
-        stick = _first_joystick() if hot_plug else joystick or None
+        stick = _first_joystick() if joystick is True else joystick or None
         takeover_keys = {k for k, a in bindings.mode.items() if a == "takeover"}
         takeover_buttons = [b for b, a in bindings.joystick.buttons.items() if a == "takeover"]
         clock = clock or pygame.time.Clock()

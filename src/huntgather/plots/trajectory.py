@@ -116,7 +116,8 @@ def _draw_path(ax: Axes, poses: np.ndarray) -> None:
     if not np.array_equal(pts[-1], poses[-1, :2]):
         pts = np.vstack([pts, poses[-1:, :2]])
     segs = np.stack([pts[:-1], pts[1:]], axis=1)
-    lc = LineCollection(segs, cmap=PATH_CMAP, lw=1.6, zorder=5)
+    # An (N, 2, 2) array of segments, which matplotlib takes; its stubs ask for a sequence.
+    lc = LineCollection(segs, cmap=PATH_CMAP, lw=1.6, zorder=5)  # type: ignore[arg-type]
     lc.set_array(np.linspace(0.35, 1.0, len(segs)))
     lc.set_clim(0.0, 1.0)
     ax.add_collection(lc)

@@ -14,6 +14,7 @@ are counted in ``dropped`` and left out.
 from __future__ import annotations
 
 import os
+from collections.abc import Generator
 from pathlib import Path
 from types import TracebackType
 
@@ -72,7 +73,7 @@ class VideoWriter:
         self.dropped = 0
         self._size: tuple[int, int] | None = None
         self._gif: list = []
-        self._mp4 = None
+        self._mp4: Generator[None, bytes | None, None] | None = None
         self.closed = False
 
     def _check(self, frame: NDArray[np.uint8]) -> NDArray[np.uint8]:
@@ -100,14 +101,14 @@ class VideoWriter:
                 return
             from PIL import Image
 
-            self._gif.append(Image.fromarray(frame).quantize(colors=255, dither=0))
+            self._gif.append(Image.fromarray(frame).quantize(colors=255, dither=Image.Dither.NONE))
         else:
             if self._mp4 is None:
                 self._mp4 = self._start_mp4()
             self._mp4.send(frame.tobytes())
         self.frames += 1
 
-    def _start_mp4(self):
+    def _start_mp4(self) -> Generator[None, bytes | None, None]:
         import imageio_ffmpeg
 
         self.partial.parent.mkdir(parents=True, exist_ok=True)
@@ -142,7 +143,7 @@ class VideoWriter:
                 loop=0,
             )
             self._gif = []
-        else:
+        elif self._mp4 is not None:  # frames came, so the writer started
             self._mp4.close()
         os.replace(self.partial, self.path)
         return self.path

@@ -192,4 +192,5 @@ def plot_network(network: Network, ax: Axes | None = None) -> Figure:
         frameon=False,
         bbox_to_anchor=(0.5, -0.02),
     )
-    return ax.figure
+    figure = ax.figure
+    return figure if isinstance(figure, Figure) else figure.figure  # a subfigure's own figure

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Mapping
 from typing import Any
 
 from huntgather.sim.network import Network
@@ -38,7 +39,7 @@ def check_eta(eta: Any, name: str = "eta") -> float:
     return float(check("eta", eta, name))
 
 
-def check_learner_params(params: dict[str, Any]) -> None:
+def check_learner_params(params: Mapping[str, Any]) -> None:
     """The one check of a learner's settings (η, init, init_scale, average, pocket, rates).
 
     Raises:
@@ -52,7 +53,8 @@ def check_learner_params(params: dict[str, Any]) -> None:
     if not (_number(scale) and 0 <= scale < math.inf):
         raise ValueError(f"init_scale must be a finite number >= 0, got {scale!r}")
     average = params.get("average", False)
-    if not (isinstance(average, bool) or (isinstance(average, numbers.Integral) and average > 0)):
+    # numbers.Integral's stubs have no ">", which every integer type has.
+    if not (isinstance(average, bool) or (isinstance(average, numbers.Integral) and average > 0)):  # type: ignore[operator]
         raise ValueError(f"average must be False, True or a whole number >= 1, got {average!r}")
     rate = params.get("learning_rate", "constant")
     if rate not in LEARNING_RATES:

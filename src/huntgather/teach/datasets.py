@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -94,7 +95,7 @@ def episode_buffers(
         raise ValueError(TOO_SHORT.format(path=path, n=n))
     command_index = np.array([COMMANDS.index(c) if c in COMMANDS else -1 for c in rec.command])
     reward, which = rewards(rec), rounds(rec)
-    buffers = []
+    buffers: list[EpisodeBuffer] = []
     for r in np.unique(which):
         rows = np.flatnonzero(which == r)
         if len(rows) < 2:
@@ -121,7 +122,7 @@ def episode_buffers(
 
 
 def export_minari(
-    recordings: str | os.PathLike[str] | list[str | os.PathLike[str]],
+    recordings: str | os.PathLike[str] | Sequence[str | os.PathLike[str]],
     dataset_id: str,
     root: str | os.PathLike[str] | None = None,
     force: bool = False,

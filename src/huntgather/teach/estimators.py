@@ -95,7 +95,7 @@ class _OnlineLearner(BaseEstimator):
         """The targets ζ as numbers, (n_samples, units) or (n_samples,)."""
         return z
 
-    def _validate(self, X: ArrayLike, Y: ArrayLike, min_samples: int, classes=None):
+    def _validate(self, X: Any, Y: Any, min_samples: int, classes: ArrayLike | None = None):
         if Y is None:
             raise ValueError(
                 f"{type(self).__name__} requires y to be passed, but the target y is None"

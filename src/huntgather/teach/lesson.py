@@ -203,7 +203,8 @@ class Lesson(Learning):
         sim.step(np.zeros((1, len(self.template.motors))))
         self.path.append(sim.pose[0].copy())
 
-    def undo(self, seconds: float) -> int:
+    # A lesson undoes by simulated time; Learning.undo, which it overrides, by sample index.
+    def undo(self, seconds: float) -> int:  # type: ignore[override]
         """Withdraw the samples of the last `seconds` of simulated time and put the weights back.
 
         The weights go back to before those samples (`Learning.undo`); the robot stays where it is.

@@ -60,7 +60,7 @@ def check_rule(rule: Any) -> str:
 
 def make_learner(
     rule: str, network: Network | None = None, **settings: Any
-) -> WidrowHoff | Perceptron:
+) -> WidrowHoff | Perceptron | RecursiveLeastSquares:
     """A learner for the rule, with the paper's defaults for whatever settings are not given.
 
     Args:

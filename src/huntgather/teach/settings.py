@@ -17,6 +17,7 @@ from huntgather.config.limits import LIMITS
 from huntgather.sim.network import Network
 from huntgather.teach.checks import LEARNING_RATES, check_learner_params
 from huntgather.teach.estimators import Perceptron, WidrowHoff
+from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.rules import RULE_DEFAULTS, check_rule, make_learner
 
 #: The longest reaction delay a lesson takes, seconds (the limits table's).
@@ -89,6 +90,6 @@ class TeachingSettings(BaseModel):
 
     def learner(
         self, network: Network, rng: np.random.Generator | None = None
-    ) -> WidrowHoff | Perceptron:
+    ) -> WidrowHoff | Perceptron | RecursiveLeastSquares:
         """The learner for network: weights created, from rng when init is "random"."""
         return make_learner(self.rule, network, random_state=rng, **self.learner_params())

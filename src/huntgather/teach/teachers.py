@@ -94,7 +94,8 @@ class Demonstrator:
     _probe: Robot = field(init=False, repr=False)
     _turn: str | None = field(default=None, init=False)
     _turn_left_s: float = field(default=0.0, init=False)
-    _rng: np.random.Generator | None = field(default=None, init=False)
+    # None until reset, which every use follows.
+    _rng: np.random.Generator = field(default=None, init=False)  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
         self._probe = _probe_robot(self.robot)
@@ -269,7 +270,8 @@ class Humanised:
     _queue: deque = field(default_factory=deque, init=False)
     _slip_left: float = field(default=0.0, init=False)
     _slip_key: str = field(default="forward", init=False)
-    _rng: np.random.Generator | None = field(default=None, init=False)
+    # None until reset, which every use follows.
+    _rng: np.random.Generator = field(default=None, init=False)  # type: ignore[assignment]
 
     @property
     def done(self) -> bool:
