@@ -114,8 +114,10 @@ class _RegisteringLoader:
 
 
 class _AfterGymnasium:
-    """Finds gymnasium the usual way the first time it is imported, with a registering loader;
-    then leaves the import system."""
+    """An import finder that wraps gymnasium's loader the first time gymnasium is imported.
+
+    It finds gymnasium the usual way, hands it a registering loader, then leaves the import system.
+    """
 
     def find_spec(self, name: str, path: Any = None, target: Any = None) -> ModuleSpec | None:
         if name != "gymnasium":
@@ -123,7 +125,8 @@ class _AfterGymnasium:
         sys.meta_path.remove(self)
         spec = importlib.util.find_spec(name)
         if spec is not None and spec.loader is not None:
-            spec.loader = _RegisteringLoader(spec.loader)
+            # A plain class on purpose (see _RegisteringLoader): it has a loader's two methods.
+            spec.loader = _RegisteringLoader(spec.loader)  # type: ignore[assignment]
         return spec
 
 

@@ -1,14 +1,16 @@
-"""The ``huntgather`` command: run one episode, list presets, reproduce the paper's figures,
-teach a network by driving it (scripted, or live in a window), replay a teaching recording,
-drive or teach a real robot, export a recording as a dataset, evaluate, sweep and benchmark
-at scale, and compile the engine ahead. Each group of commands lives in its own module, which
-imports the library it calls inside each command, so that ``huntgather --help`` stays light.
+"""The ``huntgather`` command, one module per group of commands.
+
+It runs one episode, lists presets, reproduces the paper's figures, teaches a network by driving
+it (scripted, or live in a window), replays a teaching recording, drives or teaches a real robot,
+exports a recording as a dataset, evaluates, sweeps and benchmarks at scale, and compiles the
+engine ahead. Each group of commands lives in its own module, which imports the library it calls
+inside each command, so that ``huntgather --help`` stays light.
 """
 
 from __future__ import annotations
 
 import sys
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -27,6 +29,9 @@ from huntgather.cli import (
 )
 from huntgather.cli.common import EXIT_USER_ERROR, USER_ERRORS, _fail, app
 from huntgather.cli.option_limits import with_limits
+
+if TYPE_CHECKING:
+    from typer._click.exceptions import UsageError
 
 #: ``huntgather --help`` lists the commands in panels (run and look, teach, a real robot,
 #: evaluate at scale, reproduce), each command with examples (helptext.PANELS, EXAMPLES).
@@ -93,10 +98,10 @@ def main(argv: list[str] | None = None) -> None:
     sys.exit(code if isinstance(code, int) else 0)
 
 
-def _usage_error() -> type[Exception]:
+def _usage_error() -> type[UsageError]:
     """Click's UsageError: typer's own copy of click where it carries one, else click's."""
     try:
         from typer._click.exceptions import UsageError
-    except ImportError:  # a typer that uses click itself
-        from click.exceptions import UsageError
+    except ImportError:  # a typer that uses click itself: the same class, from click
+        from click.exceptions import UsageError  # type: ignore[assignment]
     return UsageError

@@ -1,5 +1,7 @@
-"""What ``huntgather --help`` and each ``COMMAND --help`` show beyond the options: the panels
-the commands are grouped in, an example or two of every command, and the live window's keys.
+"""What ``huntgather --help`` and each ``COMMAND --help`` show beyond the options.
+
+The panels the commands are grouped in, an example or two of every command, and the live
+window's keys.
 
 The examples are real command lines that work as written from any folder (bundled names such
 as ``--world paper-arena``, outputs under ``out/``); a test runs every one of them. Nothing here
@@ -81,16 +83,22 @@ def examples_of(text: str | None) -> list[str]:
 
 
 def default_key_lines() -> list[str]:
-    """``help_lines(default_bindings())`` of :mod:`huntgather.live.controls`: the window's own
-    default keys and their words (the key table loads neither pydantic nor numpy)."""
+    """The window's own default keys and their words, as its help card lists them.
+
+    ``help_lines(default_bindings())`` of :mod:`huntgather.live.controls` (the key table loads
+    neither pydantic nor numpy).
+    """
     from huntgather.live.controls import default_bindings, help_lines
 
     return help_lines(default_bindings())
 
 
 def keys_epilog(width: int = WIDTH) -> str:
-    """The live window's default keys, for ``drive --help``: whole entries ("↑/W forward")
-    packed into lines of at most width characters, "; " between them."""
+    """The live window's default keys, for ``drive --help``.
+
+    Whole entries ("↑/W forward") packed into lines of at most width characters, "; " between
+    them.
+    """
     from rich.markup import escape
 
     try:
@@ -108,8 +116,10 @@ def keys_epilog(width: int = WIDTH) -> str:
 
 
 def apply(app: Any) -> None:
-    """Put each registered command of app in its panel, in the panels' order, with its
-    examples (and, for drive, the keys) as its epilog."""
+    """Put each registered command of app in its panel, in the panels' order.
+
+    Each command gets its examples (and, for drive, the keys) as its epilog.
+    """
     order = [name for names in PANELS.values() for name in names]
     panel_of = {name: panel for panel, names in PANELS.items() for name in names}
     app.registered_commands.sort(

@@ -49,8 +49,11 @@ def paired_values(base: Evaluation, other: Evaluation, name: str) -> list[tuple[
 
 @dataclass
 class Comparison:
-    """Each controller's evaluation, by label (the first is the baseline), and for each other
-    one the summary of its paired differences from the baseline, by metric (COMPARED)."""
+    """Several controllers evaluated on the same worlds, paired by world.
+
+    Each controller's evaluation, by label (the first is the baseline), and for each other one
+    the summary of its paired differences from the baseline, by metric (COMPARED).
+    """
 
     evaluations: dict[str, Evaluation]
     paired: dict[str, dict[str, MetricSummary]]
@@ -68,8 +71,11 @@ class Comparison:
         return shared
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready record: versions, shared settings, every evaluation (as ``eval --json``
-        writes one) and the paired differences."""
+        """A JSON-ready record of the comparison.
+
+        Versions, shared settings, every evaluation (as ``eval --json`` writes one) and the
+        paired differences.
+        """
         return {
             "schema_version": EVALUATION_SCHEMA_VERSION,
             "huntgather_version": __version__,
@@ -105,8 +111,14 @@ def compare_controllers(
 
     Args:
         controllers: networks by label, at least one; the first is the baseline.
-        robot, worlds, seconds, seed, obstacles, targets, jobs, level: as for
-            ``evaluate_controller``, the same for every controller.
+        robot: the robot every controller drives.
+        worlds: how many random worlds each controller is evaluated on (the same for all).
+        seconds: simulated seconds of every run.
+        seed: the first world's seed; world i is laid out from seed + i.
+        obstacles: random disc obstacles per world.
+        targets: targets per world.
+        jobs: worker processes for the runs.
+        level: the confidence level of the intervals.
         progress: called with the number of runs finished, over all controllers.
     """
     if not controllers:

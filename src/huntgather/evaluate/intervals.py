@@ -16,12 +16,15 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import NDArray
 
 
 @functools.lru_cache(maxsize=256)
 def t_quantile(p: float, df: float) -> float:
-    """The p-quantile of Student's t with df > 0 degrees of freedom (remembered, since a
-    summary asks for the same one for every metric)."""
+    """The p-quantile of Student's t with df > 0 degrees of freedom.
+
+    Remembered, since a summary asks for the same one for every metric.
+    """
     if not 0.0 < p < 1.0 or not df > 0:
         raise ValueError(f"expected 0 < p < 1 and df > 0, got p={p!r}, df={df!r}")
     from scipy.special import stdtrit
@@ -29,7 +32,9 @@ def t_quantile(p: float, df: float) -> float:
     return float(stdtrit(df, p))
 
 
-def confidence_interval(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+def confidence_interval(
+    values: Sequence[float] | NDArray[np.float64], level: float = 0.95
+) -> tuple[float, float]:
     """Two-sided Student-t interval for the mean: mean ± t_{(1+level)/2, n−1} · s / √n.
 
     NaN ends for fewer than two values, where the sample spread is undefined.

@@ -39,7 +39,7 @@ SWEEP_SCHEMA_VERSION = 2
 
 
 def with_sensor_range(robot: Robot, sensor_range: float | None) -> Robot:
-    """robot with every sensor's range set to sensor_range (metres); None keeps it as it is."""
+    """The robot with every sensor's range set to sensor_range (metres); None keeps it as it is."""
     if sensor_range is None:
         return robot
     check("sensor_range", sensor_range, "sensor range")
@@ -105,8 +105,10 @@ LOCAL_CLUSTER: dict[str, Any] = {
 
 
 def local_workers(jobs: int | None = None) -> int:
-    """The worker processes of the "local" cluster: jobs if given, else LOCAL_CLUSTER's
-    n_workers if set there, else one per core."""
+    """The worker processes of the "local" cluster.
+
+    Jobs if given, else LOCAL_CLUSTER's n_workers if set there, else one per core.
+    """
     if jobs is not None:
         return jobs
     return int(LOCAL_CLUSTER.get("n_workers", os.cpu_count() or 1))
@@ -115,9 +117,11 @@ def local_workers(jobs: int | None = None) -> int:
 def _dask(
     tasks: Sequence[Task], scheduler: Any, done: Callable[[int], None], jobs: int | None = None
 ) -> list[list]:
-    """Run tasks on Dask: on a Client given, on the scheduler at an address, or on a local
-    cluster of local_workers(jobs) processes started (and closed) here for "local"; a Client
-    given stays open."""
+    """Run tasks on Dask: on a Client given, on a scheduler's address, or on a local cluster.
+
+    The local cluster ("local", of local_workers(jobs) processes) is started and closed here;
+    a Client given stays open.
+    """
     from contextlib import ExitStack
 
     from distributed import Client, LocalCluster

@@ -25,7 +25,9 @@ class Controllers(NamedTuple):
     bias: F64  # (B, U)
     motors: F64  # (B, 2, U)
     threshold: NDArray[np.bool_]  # (B,)
-    index: NDArray[np.uint64]  # (I,) which readings feed the inputs (unsigned: no wraparound)
+    # (I,) which readings feed the inputs (unsigned: no wraparound). A field may be named like a
+    # tuple method, which a type checker takes for overriding it.
+    index: NDArray[np.uint64]  # type: ignore[assignment]
     recurrent: bool
 
 
@@ -35,8 +37,9 @@ def act(
     index: np.ndarray, recurrent: bool, readings: np.ndarray, previous: np.ndarray,
     out: np.ndarray, motors: np.ndarray,
 ) -> tuple[float, float]:  # fmt: skip
-    """One network's unit outputs (U,) into out, and its two motor commands into motors and
-    returned (so that the step need not read them back).
+    """One network's unit outputs (U,) into out, and its two motor commands into motors.
+
+    The motor commands are also returned, so that the step need not read them back.
 
     weights (U, I [+ U]), bias (U,), motor_matrix (2, U): the network's rows; index picks its
     inputs from the readings. previous holds the last outputs; a recurrent network reads and

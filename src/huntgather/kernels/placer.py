@@ -74,20 +74,32 @@ def place(
 
     Args:
         gens: (B, 4) uint64: each arena's PCG64 generator (kernels.pcg), advanced in place.
+        width: the arenas' width (metres).
+        height: the arenas' height.
         fixed: discs already there (x, y, radius): the start's clearance, fixed objects.
         segs: segment obstacles (ax, ay, bx, by).
+        n_obstacles: how many random disc obstacles, placed first.
+        r_lo: the smallest obstacle radius.
+        r_hi: the bound the obstacle radii stay below.
+        n_targets: how many targets, placed after the obstacles.
+        r_target: the targets' radius.
+        gap: the clearance every object keeps from the walls, the segments and the discs
+            placed before it.
         tries: attempts per object before giving up.
         out: (B, n_obstacles + n_targets, 3): centres and radii, filled in order (the radius
             of an object that cannot be placed too).
         result: (B, 2): outcome, PLACED, NO_ROOM (no place found in tries) or TOO_BIG (the
             disc cannot fit in the arena), and the index of the object that failed.
     """
-    args = (gens, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets)
-    args += (r_target, gap, tries, out, result)
+    args = (
+        gens, width, height, fixed, segs, n_obstacles, r_lo, r_hi, n_targets, r_target, gap,
+        tries, out, result,
+    )  # fmt: skip
     parts = chunks(gens.shape[0])
 
     def place_part(part: tuple[int, int]) -> None:
-        place_range(*part, *args, np.empty((fixed.shape[0] + out.shape[1], 3)))
+        lo, hi = part
+        place_range(lo, hi, *args, np.empty((fixed.shape[0] + out.shape[1], 3)))
 
     if len(parts) == 1:
         place_part(parts[0])

@@ -175,8 +175,11 @@ class JoystickBindings:
 
 @dataclass(frozen=True)
 class Bindings:
-    """Key name -> command (drive), key name -> action (mode), the joystick's bindings and the
-    keyboard's scheme (KEY_SCHEMES)."""
+    """The window's bindings of the keys and the joystick to what they do.
+
+    Key name -> command (drive), key name -> action (mode), the joystick's bindings and the
+    keyboard's scheme (KEY_SCHEMES).
+    """
 
     drive: dict[str, str] = field(default_factory=lambda: dict(DRIVE_KEYS))
     mode: dict[str, str] = field(default_factory=lambda: dict(MODE_KEYS))
@@ -245,7 +248,7 @@ def _merge(defaults: dict, user: dict) -> dict:
 
 
 def _limited(name: str, value: Any, label: str, where: str) -> Any:
-    """value checked against LIMITS[name] (config.limits), a ConfigError naming the field."""
+    """Value checked against LIMITS[name] (config.limits), a ConfigError naming the field."""
     try:
         return check(name, value)
     except LimitError as exc:

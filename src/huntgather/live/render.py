@@ -1,6 +1,7 @@
-"""Drawing a live teaching session onto a pygame surface: the arena on the left, a panel on the
-right (mode, counters, the weight matrix, outputs beside the teacher's targets, the readings,
-the error trace, the live score, a legend).
+"""Drawing a live teaching session onto a pygame surface: the arena left, a panel right.
+
+The panel shows the mode, counters, the weight matrix, outputs beside the teacher's targets, the
+readings, the error trace, the live score and a legend.
 
 The arena has two views. "map" shows the whole world. "robot", the robot's-eye view, fogs the
 map everywhere but inside the sensors' sectors, so a person teaching sees what the robot can
@@ -22,7 +23,7 @@ import numpy as np
 import pygame
 from numpy.typing import NDArray
 
-from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
+from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle, WorldConfig
 from huntgather.live.palette import (
     ARENA_WIDTH,
     BACKGROUND,
@@ -100,6 +101,7 @@ class Renderer(PanelDrawing):
         self._fog: pygame.Surface | None = None
         self._fog_grey: pygame.Surface | None = None
         self._text_cache: dict[tuple, pygame.Surface] = {}
+        self._world_cfg: WorldConfig | None = None  # the world laid out (None: no map)
         if world is None:
             self._layout_robot()
         else:
@@ -242,8 +244,10 @@ class Renderer(PanelDrawing):
             pygame.draw.circle(self.surface, TARGET_EDGE, centre, r, 1)
 
     def _draw_path(self, path: NDArray[np.float64], drivers=None) -> None:
-        """The path so far, thinned to MAX_PATH_POINTS; where the network drove (drivers True)
-        in its own colour."""
+        """The path so far, thinned to MAX_PATH_POINTS.
+
+        Where the network drove (drivers True) it is drawn in its own colour.
+        """
         if len(path) < 2:
             return
         step = max(1, math.ceil(len(path) / MAX_PATH_POINTS))
@@ -255,7 +259,8 @@ class Renderer(PanelDrawing):
         if drivers is not None and len(drivers) == len(path):
             net = np.asarray(drivers, dtype=bool)[index]
         if net is None or not net.any():
-            pygame.draw.lines(self.surface, PATH_COLOUR, False, pts, 2)
+            # pygame takes any sequence of points, an array too; its stubs ask for a Sequence.
+            pygame.draw.lines(self.surface, PATH_COLOUR, False, pts, 2)  # type: ignore[arg-type]
             return
         # runs of one driver, each drawn in its colour (a run shares its first point)
         cuts = np.flatnonzero(net[1:] != net[:-1]) + 1
@@ -263,7 +268,7 @@ class Renderer(PanelDrawing):
             seg = pts[max(lo - 1, 0) : hi]
             if len(seg) >= 2:
                 colour = NETWORK_PATH if net[lo] else PATH_COLOUR
-                pygame.draw.lines(self.surface, colour, False, seg, 2)
+                pygame.draw.lines(self.surface, colour, False, seg, 2)  # type: ignore[arg-type]
 
     def _sectors(self, pose: NDArray[np.float64]) -> list[NDArray[np.int64]]:
         """Each sensor's sector in pixels: its mount point, then ARC_POINTS along its range."""
@@ -294,11 +299,11 @@ class Renderer(PanelDrawing):
         frame, the fastest of pygame's ways (per-pixel alpha takes twice as long).
         """
         size = (min(ARENA_WIDTH, self.size[0]), self.size[1])
-        if self._fog is None or self._fog.get_size() != size:
-            self._fog = pygame.Surface(size)
-            self._fog_grey = pygame.Surface(size)
-        sectors = [[tuple(p) for p in pts] for pts in self._sectors(pose)]
         mask, grey = self._fog, self._fog_grey
+        if mask is None or grey is None or mask.get_size() != size:
+            mask, grey = pygame.Surface(size), pygame.Surface(size)
+            self._fog, self._fog_grey = mask, grey
+        sectors = [[tuple(p) for p in pts] for pts in self._sectors(pose)]
         mask.fill((0, 0, 0))
         grey.fill((FOG_SHADE,) * 3)
         for pts in sectors:
@@ -314,9 +319,12 @@ class Renderer(PanelDrawing):
         return DEFAULT_VIEW if getattr(session, "mode", "teach") == "teach" else "map"
 
     def _draw_beams(self, pose: NDArray[np.float64], readings: NDArray[np.float64]) -> None:
-        """Each sensor's sector, shaded by its reading: an obstacle beam a blue wedge from faint
-        (reading 0) to strong (1); a target beam a green outline, filled green as strongly as it
-        reads (obstacle and target sensors often share a sector, so the two stay apart)."""
+        """Each sensor's sector, shaded by its reading.
+
+        An obstacle beam is a blue wedge from faint (reading 0) to strong (1); a target beam a green
+        outline, filled green as strongly as it reads (obstacle and target sensors often share a
+        sector, so the two stay apart).
+        """
         robot = self.robot
         lo_alpha, hi_alpha = BEAM_ALPHA
         for k, pts in enumerate(self._sectors(pose)):
@@ -358,9 +366,12 @@ class Renderer(PanelDrawing):
         view: str = "map",
         drivers=None,
     ) -> None:
-        """Draw robot 0 of a simulator in its world: objects, path so far, beams and body; in
-        the "robot" view the map outside the sensors' sectors is fogged (the robot is not)."""
+        """Draw robot 0 of a simulator in its world: objects, path so far, beams and body.
+
+        In the "robot" view the map outside the sensors' sectors is fogged (the robot is not).
+        """
         world = getattr(sim.scene, "worlds", (self.world,))[0]
+        assert world is not None  # a map to draw: the simulator's world, or the renderer's
         if world.config is not self._world_cfg:
             self._layout(world)
         surf = self.surface

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
@@ -61,9 +62,11 @@ class EpisodeVideo:
 
 
 def frame_times(seconds: float, fps: float = VIDEO_FPS, most: int | None = None) -> np.ndarray:
-    """The simulated times of a run's frames: every 1/fps s from 0, and the run's end (so the
-    last frame shows how it ended); past ``most`` frames, ``most`` times spread evenly over the
-    run instead."""
+    """The simulated times of a run's frames.
+
+    Every 1/fps s from 0, and the run's end (so the last frame shows how it ended); past
+    ``most`` frames, ``most`` times spread evenly over the run instead.
+    """
     if not (math.isfinite(seconds) and seconds >= 0 and math.isfinite(fps) and fps > 0):
         raise ValueError(f"expected a duration >= 0 and fps > 0, got {seconds!r}, {fps!r}")
     times = np.arange(math.floor(seconds * fps + 1e-9) + 1) / fps
@@ -143,13 +146,13 @@ def write_video(
     (stars,) = ax.plot([], [], ls="", marker="*", ms=12, mfc="#1a9641", mec="black", zorder=8)
     (crosses,) = ax.plot([], [], ls="", marker="x", ms=8, mew=2, color="#d7191c", zorder=8)
     _legend(ax, robot)
-    title = ax.set_title(f"{heading}\nt = {0.0:5.1f} s, gathered 0, collisions 0", fontsize=9)
+    caption = ax.set_title(f"{heading}\nt = {0.0:5.1f} s, gathered 0, collisions 0", fontsize=9)
     canvas.draw()
     fig.set_layout_engine("none")  # the layout of the first frame holds for every frame
     # What changes from frame to frame is drawn over a copy of what does not (blitting).
-    moving = (path, stars, crosses, title)
-    for artist in moving:
-        artist.set_animated(True)
+    moving: list[Artist] = [path, stars, crosses, caption]
+    for still in moving:
+        still.set_animated(True)
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)
 
@@ -157,23 +160,25 @@ def write_video(
         for t in times:
             i = min(len(poses) - 1, round(t / DT))
             shown = int(np.searchsorted(ends, i, side="right"))
-            path.set_segments(segments[:shown])
+            path.set_segments(list(segments[:shown]))
             path.set_array(shade[:shown])
             got = [p for when, p in gathers if when <= t + 1e-9]
             stars.set_data([float(x) for x, _ in got], [float(y) for _, y in got])
             hit = [c for when, c in hits if when <= t + 1e-9]
             crosses.set_data([float(x) for x, _ in hit], [float(y) for _, y in hit])
-            title.set_text(f"{heading}\nt = {t:5.1f} s, gathered {len(got)}, collisions {len(hit)}")
+            caption.set_text(
+                f"{heading}\nt = {t:5.1f} s, gathered {len(got)}, collisions {len(hit)}"
+            )
             patches, lines = len(ax.patches), len(ax.lines)
             _draw_beams(ax, robot, poses[i])
             _draw_body(ax, robot, poses[i], "end")
-            added = [*ax.patches[patches:], *ax.lines[lines:]]
+            added: list[Artist] = [*ax.patches[patches:], *ax.lines[lines:]]
             canvas.restore_region(background)
             for artist in sorted([*added, *moving], key=lambda a: a.get_zorder()):
                 fig.draw_artist(artist)
             writer.append(np.asarray(canvas.buffer_rgba())[:, :, :3])
-            for artist in added:
-                artist.remove()
+            for gone in added:
+                gone.remove()
     except BaseException:
         writer.discard()
         raise

@@ -56,8 +56,10 @@ class DiscArrays:
 
     @cached_property
     def arrays(self) -> DiscSet:
-        """The same arrays (shared, not copied) as the kernels take them, so in-place changes
-        show through."""
+        """The same arrays as the kernels take them, shared, not copied.
+
+        In-place changes therefore show through.
+        """
         return DiscSet(
             self.x0, self.y0, self.r, self.kind, self.vx, self.vy, self.wp, self.wp_cum,
             self.speed,
@@ -66,7 +68,8 @@ class DiscArrays:
     @cached_property
     def moving(self) -> NDArray[np.bool_]:
         """Whether any disc of each world moves, (B,)."""
-        return np.any(self.on & (self.kind != STATIC), axis=1)
+        moving: NDArray[np.bool_] = np.any(self.on & (self.kind != STATIC), axis=1)
+        return moving
 
     def positions(
         self, t: float, width: NDArray[np.float64], height: NDArray[np.float64]

@@ -113,8 +113,10 @@ class Robot:
         return np.array([s.reliability for s in self.config.sensors])
 
     def check_fits(self, width: float, height: float) -> None:
-        """Refuse, in one line, an arena too small for the body (its diameter is not less
-        than the arena's shorter side), where every step would be a collision."""
+        """Refuse, in one line, an arena too small for the body: every step would be a collision.
+
+        Too small: the body's diameter is not less than the arena's shorter side.
+        """
         r = self.config.body_radius
         if 2.0 * r >= min(width, height):
             raise ValueError(
@@ -181,7 +183,9 @@ def load_robot(source: str | os.PathLike[str] | Mapping[str, Any] | Robot | None
         return source
     if source is None or isinstance(source, Mapping):
         return Robot(load_robot_config(source))
-    return Robot(load_robot_config(source), os.fspath(by_name("robots", source)))
+    found = by_name("robots", source)  # a path: source is not a mapping here
+    label = "" if isinstance(found, Mapping) else os.fspath(found)
+    return Robot(load_robot_config(source), label)
 
 
 #: How a sensor mismatch names the blank network a command teaches when given no controller.

@@ -55,6 +55,13 @@ def run_batch(
     which builds each Episode when first looked at and gives metrics without building any.
 
     Args:
+        worlds: one robot runs in each (a world with random objects is laid out from its seed).
+        robot: the robot every run drives.
+        controllers: one network for every world, or one per world.
+        seconds: simulated seconds of each run (a world may end its run sooner).
+        seeds: one per world: its random objects and the noise of its sensors.
+        record: keep each episode's logs (poses, readings, outputs, motors), not only its
+            metrics and events.
         fused: True to require the fused kernel, False to step the Simulator, None (default)
             to use the fused kernel whenever `fusable` allows.
     """
@@ -161,7 +168,7 @@ def _stepwise(
     table = metric_args(sim.state.sf, sim.state.si, scene.arrays.wi, ends)
     for i in range(b):
         end = int(ends[i])
-        logs = None
+        logs: tuple[F64, ...] | None = None
         if record:
             logs = (poses[: end + 1, i], readings[:end, i], outputs[:end, i])
             logs += (motors_log[:end, i], resting[:end, i])
@@ -190,4 +197,5 @@ def sense(world: World, robot: Robot, pose: Sequence[float], seed: int = 0) -> F
     concrete = world.populate(np.random.default_rng(check_seed(seed)))
     scene = Scene.from_worlds([concrete])
     where = frame(where.reshape(1, 3))
-    return sense_scene(scene, robot, where, 0.0, scene.targets, scene.targets.on, True)[0]
+    readings: F64 = sense_scene(scene, robot, where, 0.0, scene.targets, scene.targets.on, True)[0]
+    return readings

@@ -6,7 +6,7 @@ import contextlib
 import dataclasses
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -121,7 +121,9 @@ class World:
         targets = [TargetConfig(x=x, y=y, radius=r) for x, y, r in rows[spec.obstacles :]]
         return self._with(obstacles[: spec.obstacles], targets)
 
-    def _with(self, obstacles: list, targets: list[TargetConfig]) -> World:
+    def _with(
+        self, obstacles: Sequence[DiscObstacle | PolygonObstacle], targets: list[TargetConfig]
+    ) -> World:
         """This world with random objects added after its fixed ones."""
         cfg = self.config.model_copy(
             update={
@@ -151,7 +153,9 @@ def load_world(source: str | os.PathLike[str] | Mapping[str, Any] | World) -> Wo
         return source
     if isinstance(source, Mapping):
         return World(load_world_config(source))
-    return World(load_world_config(source), os.fspath(by_name("worlds", source)))
+    found = by_name("worlds", source)  # a path: source is not a mapping here
+    label = MAPPING_SOURCE if isinstance(found, Mapping) else os.fspath(found)
+    return World(load_world_config(source), label)
 
 
 def _is_pcg64(rng: object) -> bool:
@@ -183,10 +187,13 @@ def random_discs(
         raise _too_big(cfg, radius, spec.clearance).at(source, *_which(spec, obj))
     if outcome == placer.NO_ROOM:
         raise PlacementError(_no_room(radius)).at(source, *_which(spec, obj))
-    return out[0]
+    layout: NDArray[np.float64] = out[0]
+    return layout
 
 
-def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, NDArray]:
+def random_discs_of_seeds(
+    cfg: WorldConfig, seeds: list[int]
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """`random_discs` for the generators default_rng(seed) of many seeds, at once.
 
     Returns the layouts (B, n, 3) and whether each seed's fits (B,); a seed's layout is the one
@@ -208,7 +215,9 @@ def random_discs_of_seeds(cfg: WorldConfig, seeds: list[int]) -> tuple[NDArray, 
     return out, fits
 
 
-def _place(cfg: WorldConfig, gens: NDArray, out: NDArray) -> NDArray:
+def _place(
+    cfg: WorldConfig, gens: NDArray[np.uint64], out: NDArray[np.float64]
+) -> NDArray[np.int64]:
     """Run the compiled placer on generators gens (B, 4) into out; its results (B, 2)."""
     spec = cfg.random
     assert spec is not None
@@ -216,10 +225,12 @@ def _place(cfg: WorldConfig, gens: NDArray, out: NDArray) -> NDArray:
     fixed = np.array(taken, dtype=float).reshape(-1, 3)
     segs = np.array(segments, dtype=float).reshape(-1, 4)
     lo, hi = spec.obstacle_radius
-    args = (float(cfg.arena.width), float(cfg.arena.height), fixed, segs, spec.obstacles)
-    args += (float(lo), float(hi), spec.targets, float(spec.target_radius))
+    width, height = float(cfg.arena.width), float(cfg.arena.height)
     result = np.zeros((len(gens), 2), dtype=np.int64)
-    placer.place(gens, *args, float(spec.clearance), MAX_PLACEMENT_TRIES, out, result)
+    placer.place(
+        gens, width, height, fixed, segs, spec.obstacles, float(lo), float(hi), spec.targets,
+        float(spec.target_radius), float(spec.clearance), MAX_PLACEMENT_TRIES, out, result,
+    )  # fmt: skip
     return result
 
 
@@ -238,8 +249,11 @@ def _too_big(cfg: WorldConfig, radius: float, clearance: float) -> PlacementErro
 
 
 def _fixed(cfg: WorldConfig) -> tuple[list[tuple[float, ...]], list[tuple[float, ...]]]:
-    """What random objects must keep clear of: discs (x, y, radius) around the start, the
-    fixed discs, polygons and targets; and the segment obstacles (ax, ay, bx, by)."""
+    """What random objects must keep clear of: discs around fixed things, and segment obstacles.
+
+    The discs (x, y, radius) are around the start, the fixed discs, polygons and targets; the
+    segment obstacles are (ax, ay, bx, by).
+    """
     sx, sy, _ = cfg.start.pose
     taken: list[tuple[float, ...]] = [(sx, sy, START_CLEARANCE_RADIUS)]
     segments: list[tuple[float, ...]] = []
@@ -268,9 +282,9 @@ class _Placer:
         self.source = source
         self.taken, self.segments = _fixed(cfg)
 
-    def place_all(self, spec: RandomConfig) -> tuple[list, list[TargetConfig]]:
+    def place_all(self, spec: RandomConfig) -> tuple[list[Any], list[TargetConfig]]:
         """The random obstacles, then targets; a PlacementError names the one that failed."""
-        placed: list = []
+        placed: list[Any] = []
         for obj in range(spec.obstacles + spec.targets):
             try:
                 placed.append(self.obstacle(spec) if obj < spec.obstacles else self.target(spec))

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -64,8 +65,11 @@ def env_spec(rec: Recording) -> EnvSpec:
 
 
 def rounds(rec: Recording) -> NDArray[np.int64]:
-    """The round of every sample: its ``round`` field (schema 2), else from the header's round
-    length (schema 1 files have no field)."""
+    """The round of every sample.
+
+    Its ``round`` field (schema 2), else from the header's round length (schema 1 files have no
+    field).
+    """
     if rec.header.get("schema_version", 1) >= 2:
         return np.asarray(rec.round, dtype=np.int64)
     seconds = (rec.header.get("notes") or {}).get("rounds")
@@ -91,7 +95,7 @@ def episode_buffers(
         raise ValueError(TOO_SHORT.format(path=path, n=n))
     command_index = np.array([COMMANDS.index(c) if c in COMMANDS else -1 for c in rec.command])
     reward, which = rewards(rec), rounds(rec)
-    buffers = []
+    buffers: list[EpisodeBuffer] = []
     for r in np.unique(which):
         rows = np.flatnonzero(which == r)
         if len(rows) < 2:
@@ -118,7 +122,7 @@ def episode_buffers(
 
 
 def export_minari(
-    recordings: str | os.PathLike[str] | list[str | os.PathLike[str]],
+    recordings: str | os.PathLike[str] | Sequence[str | os.PathLike[str]],
     dataset_id: str,
     root: str | os.PathLike[str] | None = None,
     force: bool = False,
