@@ -3,7 +3,8 @@
 ``make_learner(rule, **settings)`` is how every part of the package (``train``, teaching, replay,
 the command line) gets a learner: the rule name picks the estimator and unit type, the paper's
 defaults (`RULE_DEFAULTS`, §3.2) fill what is not given, and `checks.check_learner_params`
-judges every setting once. The estimators themselves are in `huntgather.teach.estimators`.
+judges every setting once. The estimators themselves are in `huntgather.teach.estimators`
+(their shared machinery in `huntgather.teach.online_layer`).
 """
 
 from __future__ import annotations
