@@ -405,8 +405,9 @@ def teaching_tips(bindings: Bindings) -> list[str]:
         f"({keys('view', 'the view key')}: robot's-eye view).",
         f"Press {keys('new-round', 'the round key')} often: a new round puts the robot "
         "elsewhere; show many situations, not one route.",
-        f"Watch ({keys('watch', 'the watch key')}) and hold {keys('takeover', 'take-over')} "
-        "to take over where the robot goes wrong.",
+        f"After two minutes or so, watch ({keys('watch', 'the watch key')}) and hold "
+        f"{keys('takeover', 'take-over')} to take over where the robot goes wrong: "
+        "corrections teach what driving alone does not.",
         f"A bad moment? {keys('undo', 'The undo key')} takes back the last 3 s.",
         "Letting go of every key teaches nothing: the robot waits.",
     ]
