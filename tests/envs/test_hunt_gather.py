@@ -216,3 +216,11 @@ def test_shaping_adds_only_the_start_distance_minus_the_end_distance_over_an_epi
         for i, env in enumerate(singles):
             assert env.step(actions[i])[1] == shaped[i]
     np.testing.assert_allclose(extra, start - target_distance(vec.sim), atol=1e-12)
+
+
+@pytest.mark.parametrize("field", ["collision_penalty", "shaping"])
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), 1e7, -1e7, "1"])
+def test_reward_terms_are_checked_against_the_limits_table(field, value):
+    with pytest.raises(ValueError, match=rf"^{field}: expected a finite number >= -1e\+06"):
+        HuntGatherEnv(**{field: value})
+    HuntGatherEnv(**{field: 1e6}).close()  # the bound itself is in range

@@ -101,8 +101,8 @@ class HuntGatherEnv(gym.Env):
             )
         check_int("frame_skip", frame_skip, "frame_skip")  # 2.5 is refused, not truncated
         check("seconds", max_seconds, "max_seconds")
-        if not (math.isfinite(collision_penalty) and math.isfinite(shaping)):
-            raise ValueError("collision_penalty and shaping must be finite numbers")
+        check("reward", collision_penalty, "collision_penalty")
+        check("reward", shaping, "shaping")
         self.world: World = load_world(RANDOM_WORLD if world is None else world)
         self.robot: Robot = robot if isinstance(robot, Robot) else load_robot(robot)
         self.action_type, self.frame_skip = action_type, int(frame_skip)
