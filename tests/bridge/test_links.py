@@ -448,3 +448,10 @@ def test_robot_command_drives_a_fake_udp_robot(capsys):
 
 def test_protocol_error_is_a_value_error():
     assert issubclass(ProtocolError, ValueError)
+
+
+@pytest.mark.parametrize("seed", [-1, 2.5, 2**64])
+def test_the_simulated_board_refuses_a_bad_seed_as_everything_else_does(seed):
+    arena = load_world({"arena": {"width": 4.0, "height": 4.0}})
+    with pytest.raises(ValueError, match=r"^seed: expected a whole number >= 0"):
+        SimulatedIO(arena, load_robot(), seed)

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from huntgather.bridge.protocol import SEQ_MODULUS, SensorFrame
-from huntgather.config.limits import check
+from huntgather.config.limits import check, check_seed
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot, check_inputs
 from huntgather.sim.scene import Scene
@@ -72,7 +72,7 @@ class SimulatedIO:
     """
 
     def __init__(self, world: World, robot: Robot, seed: int = 0) -> None:
-        rng = np.random.default_rng(int(seed))
+        rng = np.random.default_rng(check_seed(seed))
         self.world = world.populate(rng)
         self.robot = robot
         self.sim = Simulator(Scene.from_worlds([self.world]), robot, [rng])
