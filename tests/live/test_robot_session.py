@@ -8,6 +8,7 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pygame
@@ -21,9 +22,14 @@ from huntgather.live.render import Renderer, rgb_array
 from huntgather.live.robot_session import RobotSession
 from huntgather.live.window import run_window
 from huntgather.sim.network import Network
+from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
 from huntgather.sim.world import load_world
+from huntgather.teach.commands import targets_from_wheels
 from huntgather.teach.recording import load_recording
+
+ROOT = Path(__file__).resolve().parents[2]
+CORGI = str(ROOT / "robots" / "corgi.yaml")
 
 INPUTS = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
 WORLD = {
@@ -41,11 +47,40 @@ class FakeClock:
         return 1000.0 / 60.0
 
 
-def make(mode: str = "teach", record=None, net: Network | None = None):
+def make(mode: str = "teach", record=None, net: Network | None = None, delay: float = 0.0):
     robot = load_robot()
     io = SimulatedIO(load_world(WORLD), robot, seed=0)
     net = net or Network("linear", list(INPUTS), np.zeros((2, 4)), [0.0, 0.0])
-    return io, RobotSession(io, robot, net, "widrow-hoff", 0.05, record=record, mode=mode)
+    return io, RobotSession(
+        io, robot, net, "widrow-hoff", 0.05, record=record, mode=mode, delay=delay
+    )
+
+
+class StaleEveryThird:
+    """A SimulatedIO whose every third read by the session gives the last frame again.
+
+    `fresh` keeps (time, readings) of every fresh frame handed out, in order; everything else
+    is the SimulatedIO's.
+    """
+
+    def __init__(self, io: SimulatedIO) -> None:
+        self.io = io
+        self.reads = 0
+        self.given = None
+        self.fresh: list[tuple[float, tuple[float, ...]]] = []
+
+    def __getattr__(self, name: str):
+        return getattr(self.io, name)
+
+    def read_frame(self):
+        self.reads += 1
+        if self.given is not None and self.reads % 3 == 0:
+            return self.given
+        frame = self.io.read_frame()
+        if frame is not self.given:
+            self.fresh.append((self.io.clock(), frame.readings))
+            self.given = frame
+        return frame
 
 
 def changed(session: RobotSession, w0: np.ndarray, b0: np.ndarray) -> bool:
@@ -119,6 +154,110 @@ def test_takeover_learns_only_while_held():
     assert s.samples == held
 
 
+@pytest.mark.parametrize(
+    "motors", [None, [[1.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -1.0]]], ids=["2-units", "4-units"]
+)
+def test_graded_wheels_teach_linear_units_the_targets_from_wheels(tmp_path, motors):
+    path = tmp_path / "graded.jsonl"
+    units = 2 if motors is None else 4
+    net = Network("linear", list(INPUTS), np.zeros((units, 4)), np.zeros(units), motors=motors)
+    io, s = make(record=path, net=net)
+    assert s.takes_graded
+    asked = [np.array([0.6, 0.2]), np.array([1.5, -0.3])]  # the second is clipped to 1
+    for wheels in asked:
+        taken = s.samples
+        run_seconds(s, 1.0, wheels)
+        assert s.samples > taken and s.command == "graded"
+        np.testing.assert_array_equal(s.wheels, np.clip(wheels, -1, 1))
+        zeta = targets_from_wheels(net.motors, False, np.clip(wheels, -1, 1))
+        np.testing.assert_allclose(s.targets, zeta)
+        np.testing.assert_allclose(io.motors[0], np.clip(wheels, -1, 1), atol=1e-12)  # driven
+    s.close()
+    rec = load_recording(path)
+    assert len(rec) == s.samples and set(rec.command) == {"graded"}
+    assert rec.wheels is not None
+    for i in range(len(rec)):
+        zeta = targets_from_wheels(net.motors, False, rec.wheels[i])
+        np.testing.assert_array_equal(rec.zeta[i], zeta)
+    np.testing.assert_array_equal(rec.wheels[0], [0.6, 0.2])
+    np.testing.assert_array_equal(rec.wheels[-1], [1.0, -0.3])
+    if motors is None:
+        np.testing.assert_array_equal(rec.zeta[-1], [1.0, -0.3])  # one unit per wheel: the wheels
+
+
+def test_graded_wheels_teach_threshold_units_on_from_half_speed(tmp_path):
+    robot = load_robot(CORGI)
+    net = load_controller("corgi-fig7")  # threshold units, M = [[1, -1, 0, 0], [0, 0, 1, -1]]
+    io = SimulatedIO(load_world(WORLD), robot, seed=1)
+    path = tmp_path / "corgi.jsonl"
+    s = RobotSession(io, robot, net, "perceptron", 0.5, record=path)
+    cases = [  # (wheels, the unit targets: left forward, left back, right forward, right back)
+        ([0.5, 0.5], [1, 0, 1, 0]),
+        ([0.49, 0.49], [0, 0, 0, 0]),
+        ([-0.6, 0.7], [0, 1, 1, 0]),
+        ([-0.5, -1.0], [0, 1, 0, 1]),
+        ([0.3, -0.2], [0, 0, 0, 0]),
+    ]
+    spans = []
+    for wheels, _ in cases:
+        first = s.samples
+        run_seconds(s, 0.5, np.array(wheels))
+        spans.append((first, s.samples))
+        assert s.samples > first
+    s.close()
+    rec = load_recording(path)
+    assert set(rec.command) == {"graded"} and set(np.unique(rec.zeta)) <= {0.0, 1.0}
+    for (wheels, zeta), (a, b) in zip(cases, spans, strict=True):
+        np.testing.assert_array_equal(rec.zeta[a:b], np.tile(zeta, (b - a, 1)))
+        np.testing.assert_array_equal(rec.wheels[a:b], np.tile(wheels, (b - a, 1)))
+
+
+def test_the_delay_pairs_each_target_with_the_readings_k_fresh_ticks_before(tmp_path):
+    robot = load_robot()
+    io = StaleEveryThird(SimulatedIO(load_world(WORLD), robot, seed=0))
+    net = Network("linear", list(INPUTS), np.zeros((2, 4)), [0.0, 0.0])
+    path = tmp_path / "late.jsonl"
+    s = RobotSession(io, robot, net, "least-squares", 1.0, record=path, delay=0.25)
+    k = s.delay_ticks
+    assert k == 2  # 0.25 s at 8 ticks a second
+    ticks = run_seconds(s, 4.0, np.array([0.8, 0.6]))
+    s.close()
+    fresh = io.fresh
+    assert 0 < len(fresh) < ticks  # every third tick had no fresh frame
+    rec = load_recording(path)
+    assert len(rec) == len(fresh) - k and rec.header["notes"]["delay"] == 0.25
+    index = [robot.names.index(n) for n in INPUTS]
+    seen = np.array([np.asarray(r)[index] for _, r in fresh])
+    np.testing.assert_array_equal(rec.x, seen[: len(rec)])  # the readings of k fresh ticks before
+    np.testing.assert_allclose(rec.t, [t for t, _ in fresh[k:]], atol=1e-9)  # at the target's tick
+    assert not np.array_equal(rec.x, seen[k:])  # the robot moved: the delay is seen in the pairs
+
+
+def test_the_delay_starts_again_with_the_session_and_idle_ticks_count_as_seen():
+    _io, s = make(delay=0.25)
+    ticks = run_seconds(s, 1.0, "forward")
+    assert s.samples == ticks - 2  # the first two ticks had nothing seen 0.25 s before
+    s.reset()
+    assert s.advance(0.0, "forward") == 1 and s.samples == 0  # what was seen before is gone
+    held = run_seconds(s, 0.5, None)  # held still, but seeing
+    assert held >= 2 and s.samples == 0
+    idle = s.readings[s.learning.index].copy()  # standing still, it reads the same throughout
+    assert s.advance(s.dt, "forward") == 1 and s.samples == 1  # learned with the idle readings
+    np.testing.assert_array_equal(s.learning.log["x"][0], idle)
+
+
+@pytest.mark.parametrize("delay", [-0.1, 2.5, float("nan")])
+def test_a_delay_out_of_range_is_refused_with_the_limit(tmp_path, delay):
+    path = tmp_path / "r.jsonl"
+    with pytest.raises(ValueError, match="delay") as refused:
+        make(record=path, delay=delay)
+    assert any(
+        limit in str(refused.value)
+        for limit in ("greater than or equal to 0", "less than or equal to 2", "finite number")
+    )
+    assert not path.exists()  # refused before anything was recorded
+
+
 def test_pause_stops_the_motors_and_reset_keeps_the_weights(tmp_path):
     io, s = make(record=tmp_path / "r.jsonl")
     run_seconds(s, 0.5, "forward")
@@ -176,6 +315,29 @@ def test_the_window_teaches_a_robot_through_the_bridge():
     )
     assert stats["sim_seconds"] == pytest.approx(1.0, abs=0.13)
     assert s.samples > 0 and changed(s, w0, b0)
+    assert io.pose[0] > 1.1
+
+
+def test_the_window_drives_a_robot_with_graded_keys_that_ramp_the_wheels():
+    io, s = make()
+    shown: list = []
+    run_window(
+        s,
+        BINDINGS,
+        max_seconds=1.5,
+        clock=FakeClock(),
+        pressed=lambda: {FORWARD},
+        joystick=None,
+        on_frame=lambda n, session, surface: shown.append(session.wheels),
+    )
+    assert BINDINGS.keys == "graded"
+    log = s.learning.log
+    assert s.samples > 8 and set(log["cmd"]) == {"graded"}
+    left = np.array(log["zeta"])[:, 0]
+    assert left[0] < 0.2 and left[-1] > 0.9  # from a crawl to nearly full speed in 1.5 s
+    steps = np.diff(left)
+    assert np.all(steps >= 0) and steps.max() < 0.2  # a little faster each tick: a ramp
+    assert all(w is not None for w in shown[1:]) and shown[-1][0] > 0.9  # the panel's wheels
     assert io.pose[0] > 1.1
 
 

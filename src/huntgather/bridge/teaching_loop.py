@@ -1,15 +1,17 @@
 """Teaching through the bridge: the same online learning, on any RobotIO (simulator or robot).
 
 A command source (a person's keys or joystick, or a script) is asked for a command at every
-control tick; the robot is driven by that command's unit targets through the network's fixed
-motor matrix while the network learns, exactly as in the simulator's `Lesson`. With no command
-the network drives and nothing is learned (watching). On a real robot the pose is unknown, so
-samples carry (0, 0, 0) and the recording's notes say so.
+control tick: a command name, or graded wheel targets (one number in [-1, 1] per motor). The
+robot is driven by the unit targets that stand for it through the network's fixed motor matrix
+while the network learns, exactly as in the simulator's `Lesson`. With no command the network
+drives and nothing is learned (watching). On a real robot the pose is unknown, so samples carry
+(0, 0, 0) and the recording's notes say so.
 """
 
 from __future__ import annotations
 
 import os
+from collections import deque
 from collections.abc import Callable
 from typing import Any
 
@@ -19,13 +21,19 @@ from huntgather.bridge.io import RobotIO
 from huntgather.config.limits import check, check_seed
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
-from huntgather.teach.commands import targets_for
+from huntgather.teach.commands import targets_for, targets_from_wheels
 from huntgather.teach.online import Learning
 from huntgather.teach.settings import TeachingSettings
 
-#: A command source: given the readings and the robot's time, the command to teach, or None.
-CommandSource = Callable[[np.ndarray, float], str | None]
+#: A command source: given the readings and the robot's time, the command to teach (a name or
+#: graded wheel targets), or None.
+CommandSource = Callable[[np.ndarray, float], str | np.ndarray | None]
 _EPS = 1e-9
+
+
+def unit_inputs(network: Network, x: np.ndarray, previous: np.ndarray) -> np.ndarray:
+    """The units' inputs at a tick: the readings, then the previous outputs if recurrent."""
+    return np.concatenate([x, previous]) if network.recurrent else x
 
 
 def teach_tick(
@@ -33,9 +41,10 @@ def teach_tick(
     learning: Learning,
     x: np.ndarray,
     previous: np.ndarray,
-    command: str | None,
+    command: str | np.ndarray | None,
     t: float,
     tag: str | None = "robot",
+    seen: deque[np.ndarray] | None = None,
 ) -> np.ndarray:
     """One control tick on a new frame: drive by the command and learn, or let the network drive.
 
@@ -44,21 +53,38 @@ def teach_tick(
         learning: the learning (its network's shape, command table and samples).
         x: the frame's readings in the network's input order.
         previous: the unit outputs of the last tick (the recurrent inputs).
-        command: the command to teach, or None: the network drives and nothing is learned.
+        command: the command to teach: a command name, or graded wheel targets (one number
+            per motor, clipped to [-1, 1]), turned into unit targets by `targets_from_wheels`
+            and recorded as command "graded" with the wheels beside them; or None: the network
+            drives and nothing is learned.
         t: the sample's time, seconds.
         tag: the sample's tag in the recording.
+        seen: for a reaction delay of k ticks, the inputs of the ticks before (a deque of
+            maxlen k + 1): this tick's inputs are added, and the target is learned with the
+            oldest, what was seen k ticks ago; until k ticks have been seen nothing is learned.
+            None: no delay, the target is learned with this tick's inputs.
 
     Returns:
         The unit outputs driven this tick (the targets of the command, or the network's).
     """
     network = learning.template
-    inputs = np.concatenate([x, previous]) if network.recurrent else x
+    inputs = unit_inputs(network, x, previous)
+    if seen is not None:
+        seen.append(inputs)
     if command is None:
         out = learning.unit_outputs(inputs)
     else:
-        out = targets_for(learning.table, command)
-        pose = np.asarray(io.pose, dtype=float) if hasattr(io, "pose") else np.zeros(3)
-        learning.learn(t, pose, inputs, command, out, tag=tag)
+        wheels = None
+        if isinstance(command, str):
+            out = targets_for(learning.table, command)
+        else:
+            wheels = np.clip(np.asarray(command, dtype=float), -1.0, 1.0)
+            out = targets_from_wheels(network.motors, network.threshold, wheels)
+            command = "graded"
+        if seen is None or len(seen) == seen.maxlen:
+            shown = inputs if seen is None else seen[0]
+            pose = np.asarray(io.pose, dtype=float) if hasattr(io, "pose") else np.zeros(3)
+            learning.learn(t, pose, shown, command, out, tag=tag, wheels=wheels)
     left, right = network.motors @ out
     io.write_motors(float(left), float(right))
     return out

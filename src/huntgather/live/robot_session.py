@@ -3,8 +3,13 @@
 `RobotSession` offers what the window and the renderer read from a `LiveSession`, but moves a
 robot through the bridge: every control tick (``rate_hz`` a second, on the robot's clock) is
 exactly a tick of `huntgather.bridge.teaching_loop.teach_loop` (`teach_tick`), with the command
-taken from the keys held. There is no map: `world` and `sim` are None, and the renderer draws a
-robot-centred view of the readings instead.
+taken from the keys held or the stick: a command name or, as in the simulated window, graded
+wheel targets (one number in [-1, 1] per motor), recorded as command "graded". There is no map:
+`world` and `sim` are None, and the renderer draws a robot-centred view of the readings instead.
+
+A reaction delay (``delay`` seconds, as the simulated lesson's) is counted in control ticks:
+each target is learned with the readings of round(delay * rate_hz) ticks before it. Only ticks
+with a fresh frame count as seen.
 
 Modes, as in the simulator's live session:
     teach: the command drives and teaches; with no command the motors are stopped and nothing
@@ -17,6 +22,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections import deque
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +30,7 @@ from numpy.typing import NDArray
 
 from huntgather.bridge.io import RobotIO
 from huntgather.bridge.protocol import SensorFrame
-from huntgather.bridge.teaching_loop import teach_tick
+from huntgather.bridge.teaching_loop import teach_tick, unit_inputs
 from huntgather.config.limits import check
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
@@ -46,6 +52,9 @@ class RobotSession(ModeSwitch):
     The io is not closed by `close`: whoever opened it owns it.
     """
 
+    #: The window may drive it with graded wheel targets as well as commands.
+    takes_graded = True
+
     def __init__(
         self,
         io: RobotIO,
@@ -58,13 +67,18 @@ class RobotSession(ModeSwitch):
         record: str | os.PathLike[str] | None = None,
         mode: str = "teach",
         seed: int = 0,
+        delay: float = 0.0,
     ) -> None:
         check("rate", rate_hz, "rate_hz")
         record_to = self._begin(mode, record)
         self.io, self.robot, self.rule, self.eta, self.seed = io, robot, rule, eta, seed
         self.rate_hz, self.dt = float(rate_hz), 1.0 / float(rate_hz)
+        self.delay = delay  # checked by the TeachingSettings the learning is built with
         self._has_pose = hasattr(io, "pose")
         self.learning = self._new_learning(network, record_to, init)
+        #: Ticks between what the person saw and what they did (their reaction time): each
+        #: target is learned with the inputs of that many ticks (with fresh frames) before it.
+        self.delay_ticks = round(self.delay * self.rate_hz)
         self.world = None
         self.sim = None
         self.gathered = 0
@@ -81,11 +95,12 @@ class RobotSession(ModeSwitch):
             "driver": "live-robot",
             "pose": "simulated" if self._has_pose else "unknown (zeros)",
             "rate_hz": self.rate_hz,
+            **({"delay": self.delay} if self.delay else {}),
         }
         return Learning(
             self.robot,
             network,
-            TeachingSettings(rule=self.rule, eta=self.eta, init=init),
+            TeachingSettings(rule=self.rule, eta=self.eta, init=init, delay=self.delay),
             np.random.default_rng(self.seed),
             record,
             seed=self.seed,
@@ -101,6 +116,8 @@ class RobotSession(ModeSwitch):
         self._previous = np.zeros(self.learning.template.n_units)
         self._outputs = np.zeros(self.learning.template.n_units)
         self._path_from = len(self._poses()) - 1 if self._has_pose else 0
+        # What was seen before the start does not count (the robot may have been moved).
+        self._seen: deque[F64] = deque(maxlen=self.delay_ticks + 1)
 
     # ------------------------------------------------------------------ what is shown
     @property
@@ -134,8 +151,11 @@ class RobotSession(ModeSwitch):
     def _stop(self) -> None:
         self.io.write_motors(0.0, 0.0)
 
-    def tick(self, command: str | None, takeover: bool = False) -> bool:
-        """One control tick now, as `teach_loop`'s; returns whether it learned."""
+    def tick(self, command: str | F64 | None, takeover: bool = False) -> bool:
+        """One control tick now, as `teach_loop`'s; returns whether it learned.
+
+        The command is a command name, graded wheel targets (one per motor, in [-1, 1]) or None.
+        """
         self.takeover = bool(takeover)
         if self.mode == "watch" and not (self.takeover and command is not None):
             command, tag = None, None
@@ -146,23 +166,32 @@ class RobotSession(ModeSwitch):
         if frame is not None and fresh:
             self._last = frame
             self._readings = np.asarray(frame.readings, dtype=float)
-        self.command = command
+        if command is None or isinstance(command, str):
+            self.command, self.wheels = command, None
+        else:
+            self.command, self.wheels = "graded", np.clip(np.asarray(command, float), -1, 1)
+        x = self._readings[self.learning.index]
         if self.mode == "teach" and command is None:
             self._stop()  # idle time teaches nothing: the robot is held still
+            if fresh:  # ... but what the person sees meanwhile counts, for the reaction delay
+                self._seen.append(unit_inputs(self.learning.template, x, self._previous))
             self._previous = self._outputs = np.zeros(self.learning.template.n_units)
             return False
         if not fresh:
             return False  # nothing new to act on: a real link's watchdog stops the motors
-        x = self._readings[self.learning.index]
         n = len(self.learning)
-        out = teach_tick(self.io, self.learning, x, self._previous, command, self.time, tag)
+        out = teach_tick(
+            self.io, self.learning, x, self._previous, command, self.time, tag, self._seen
+        )
         self._previous = self._outputs = out
         learned = len(self.learning) > n
         if learned:
             self._note_error()
         return learned
 
-    def advance(self, real_seconds: float, command: str | None, takeover: bool = False) -> int:
+    def advance(
+        self, real_seconds: float, command: str | F64 | None, takeover: bool = False
+    ) -> int:
         """Run the control ticks that fall due in the next real_seconds; returns ticks run.
 
         The simulator (`SimulatedIO`) steps to each tick; a real link sleeps until it, so a
@@ -192,7 +221,7 @@ class RobotSession(ModeSwitch):
         self.paused = not self.paused
         if self.paused:
             self._stop()
-            self.command = None
+            self.command, self.wheels = None, None
         else:  # ticks go on from now: none are run for the time spent paused
             now = self.io.clock()
             self._n = max(self._n, math.ceil((now - self._t0) / self.dt - _EPS))
