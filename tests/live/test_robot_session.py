@@ -26,7 +26,9 @@ from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
 from huntgather.sim.world import load_world
 from huntgather.teach.commands import targets_from_wheels
+from huntgather.teach.defaults import WINDOW_LESSON
 from huntgather.teach.recording import load_recording
+from huntgather.teach.rules import RULES, rule_for_units
 
 ROOT = Path(__file__).resolve().parents[2]
 CORGI = str(ROOT / "robots" / "corgi.yaml")
@@ -383,10 +385,15 @@ def _free_udp_port() -> int:
         return s.getsockname()[1]
 
 
-def test_robot_teach_opens_the_window_over_udp_and_records(tmp_path, capsys, monkeypatch):
+def _teach_over_udp(tmp_path, monkeypatch, capsys, *options: str):
+    """Run `robot --teach` over UDP against a fake board for 0.75 s of driving forward.
+
+    Returns (exit code, stdout, stderr, recording path, the argv without the recording).
+    """
     import huntgather.live.window as window
 
-    n_sensors = load_robot().n_sensors
+    robot = CORGI if "--robot" in options else None
+    n_sensors = load_robot(robot).n_sensors
     board = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     board.bind(("127.0.0.1", 0))
     local = _free_udp_port()
@@ -410,19 +417,65 @@ def test_robot_teach_opens_the_window_over_udp_and_records(tmp_path, capsys, mon
     thread.start()
     record = tmp_path / "robot.jsonl"
     address = f"127.0.0.1:{board.getsockname()[1]}"
-    argv = ["robot", "--udp", address, "--local-port", str(local), "--teach"]
+    argv = ["robot", "--udp", address, "--local-port", str(local), "--teach", *options]
     try:
         with pytest.raises(SystemExit) as exit_:
-            main([*argv, "--record", str(record), "--eta", "0.05"])
+            main([*argv, "--record", str(record)])
     finally:
         stop.set()
         thread.join(timeout=2)
         board.close()
     out, err = capsys.readouterr()
-    assert int(exit_.value.code or 0) == 0, err
+    return int(exit_.value.code or 0), out, err, record, argv
+
+
+def test_robot_teach_opens_the_window_over_udp_and_records(tmp_path, capsys, monkeypatch):
+    code, out, err, record, argv = _teach_over_udp(tmp_path, monkeypatch, capsys, "--eta", "0.05")
+    assert code == 0, err
     assert "samples" in out and str(record) in out
     rec = load_recording(record)
     assert len(rec) > 0 and rec.header["notes"]["pose"] == "unknown (zeros)"
+    # paper-fig2's linear units: the window's lesson rule, the delay counted in ticks, graded keys
+    assert rec.header["rule"] == WINDOW_LESSON["rule"] == "least-squares"
+    assert rec.header["notes"]["delay"] == WINDOW_LESSON["delay"]
+    assert set(rec.command) == {"graded"} and rec.zeta[0, 0] < rec.zeta[-1, 0]
     with pytest.raises(SystemExit) as exit_:
         main([*argv, "--mode", "drive"])
     assert exit_.value.code == 2 and capsys.readouterr().err.startswith("error: --mode")
+
+
+def test_robot_teach_picks_perceptron_for_a_threshold_controller(tmp_path, capsys, monkeypatch):
+    options = ("--robot", CORGI, "--controller", "corgi-fig7", "--delay", "0")
+    code, _out, err, record, argv = _teach_over_udp(tmp_path, monkeypatch, capsys, *options)
+    assert code == 0, err
+    rec = load_recording(record)
+    assert rec.header["rule"] == "perceptron" and rec.header["eta"] == 0.5
+    assert "delay" not in rec.header["notes"] and len(rec) > 0
+    assert set(np.unique(rec.zeta)) <= {0.0, 1.0}
+    # a rule that cannot train threshold units is refused in one line, before any window opens
+    with pytest.raises(SystemExit) as exit_:
+        main([*argv, "--rule", "least-squares", "--no-record"])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert exit_.value.code == 2 and len(lines) == 1
+    assert (
+        lines[0] == "error: --rule least-squares trains linear units; the controller has threshold"
+    )
+
+
+def test_robot_teach_refuses_a_delay_out_of_range_with_the_limits_message(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["robot", "--udp", "127.0.0.1:9", "--teach", "--delay", "3", "--no-record"])
+    err = capsys.readouterr().err.strip()
+    assert exit_.value.code == 2
+    assert err == "error: --delay: expected a finite number >= 0 and <= 2 (s), got 3"
+
+
+def test_the_default_rule_fits_the_controllers_units():
+    assert rule_for_units("linear") == WINDOW_LESSON["rule"] == "least-squares"
+    assert rule_for_units("threshold") == "perceptron"
+    assert rule_for_units(load_controller("paper-fig2").units) == "least-squares"
+    assert rule_for_units(load_controller("corgi-fig7").units) == "perceptron"
+    for units in ("linear", "threshold"):
+        assert RULES[rule_for_units(units)][0] == units  # the rule trains those units
+    with pytest.raises(ValueError, match="unknown unit type 'binary'"):
+        rule_for_units("binary")

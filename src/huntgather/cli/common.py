@@ -68,6 +68,13 @@ RecordOption = Annotated[
     typer.Option("--record", help="Recording to write; default ./teaching-<UTC time>.jsonl."),
 ]
 NoRecordOption = Annotated[bool, typer.Option("--no-record", help="Do not write a recording.")]
+DelayOption = Annotated[
+    float,
+    typer.Option(
+        "--delay",
+        help="Your reaction time, s: each target is learned with what you saw this long before it.",
+    ),
+]
 JobsOption = Annotated[
     int, typer.Option("--jobs", help="Worker processes (joblib, loky backend); 1: this one.")
 ]

@@ -9,6 +9,7 @@ import typer
 
 from huntgather.cli.common import (
     BindingsOption,
+    DelayOption,
     EtaOption,
     NoRecordOption,
     RecordOption,
@@ -93,14 +94,7 @@ def drive_command(
         Path | None,
         typer.Option("--video", help="Record the window to FILE.gif or FILE.mp4 (15 frames/s)."),
     ] = None,
-    delay: Annotated[
-        float,
-        typer.Option(
-            "--delay",
-            help="Your reaction time, s: each target is learned with what you saw this long "
-            "before it.",
-        ),
-    ] = WINDOW_LESSON["delay"],
+    delay: DelayOption = WINDOW_LESSON["delay"],
     rounds: Annotated[
         float,
         typer.Option("--rounds", help="A new round (robot put down elsewhere) every N seconds."),

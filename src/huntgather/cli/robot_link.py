@@ -9,16 +9,17 @@ import typer
 
 from huntgather.cli.common import (
     BindingsOption,
+    DelayOption,
     EtaOption,
     NoRecordOption,
     RecordOption,
     RobotOption,
-    RuleOption,
     _console,
     _fail,
     app,
     teaching_options,
 )
+from huntgather.teach.defaults import WINDOW_LESSON
 
 if TYPE_CHECKING:
     from huntgather.sim.network import Network
@@ -54,8 +55,16 @@ def robot_command(
             "--teach", help="Open the live window and teach the robot with keys or a joystick."
         ),
     ] = False,
-    rule: RuleOption = "widrow-hoff",
+    rule: Annotated[
+        str | None,
+        typer.Option(
+            "--rule",
+            help="With --teach: widrow-hoff or least-squares (linear units), perceptron "
+            "(threshold units); default: least-squares or perceptron, by the controller's units.",
+        ),
+    ] = None,
     eta: EtaOption = None,
+    delay: DelayOption = WINDOW_LESSON["delay"],
     bindings: BindingsOption = None,
     record: RecordOption = None,
     no_record: NoRecordOption = False,
@@ -68,8 +77,10 @@ def robot_command(
 ) -> None:
     """Drive a real robot with a network over the line protocol (docs/protocol.md).
 
-    With --teach, open the live window over the link and teach the robot as `drive` teaches the
-    simulated one (the controller's weights are the start; --seconds does not apply).
+    With --teach, open the live window over the link and teach the robot as
+    `drive` teaches the simulated one, graded keys and stick included; the
+    controller's weights are the start and --seconds does not apply. The rule
+    fits the controller's units unless given; --delay counts in control ticks.
     """
     from huntgather.bridge import drive_loop
     from huntgather.sim.presets import load_controller
@@ -94,6 +105,7 @@ def robot_command(
             rate_hz,
             rule,
             eta,
+            delay,
             bindings,
             record,
             no_record,
@@ -144,19 +156,24 @@ def _teach_robot(
     local_port: int,
     key: bytes | None,
     rate_hz: float,
-    rule: str,
+    rule: str | None,
     eta: float | None,
+    delay: float,
     bindings: Path | None,
     record: Path | None,
     no_record: bool,
     mode: str,
 ) -> None:
-    """`robot --teach`: the live window over the link, with a RobotSession."""
+    """`robot --teach`: the live window over the link, with a RobotSession.
+
+    Without --rule the rule is the one that fits the controller's units (`rule_for_units`).
+    """
     from huntgather.live.render import Renderer
     from huntgather.live.robot_session import RobotSession
     from huntgather.live.window import NoDisplay, open_window, pygame_quit, run_window
-    from huntgather.teach.rules import RULES
+    from huntgather.teach.rules import RULES, rule_for_units
 
+    rule = rule_for_units(net.units) if rule is None else rule
     rule, mode, eta, record, keys = teaching_options(rule, mode, eta, record, no_record, bindings)
     if RULES[rule][0] != net.units:
         raise ValueError(
@@ -176,7 +193,7 @@ def _teach_robot(
             if record is not None:
                 record.parent.mkdir(parents=True, exist_ok=True)
             session = RobotSession(
-                link, r, net, rule, eta, rate_hz=rate_hz, record=record, mode=mode
+                link, r, net, rule, eta, rate_hz=rate_hz, record=record, mode=mode, delay=delay
             )
         except BaseException:
             pygame_quit()

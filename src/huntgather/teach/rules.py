@@ -17,17 +17,20 @@ from numpy.typing import ArrayLike
 
 from huntgather.sim.network import Network
 from huntgather.teach.checks import check_eta, check_learner_params
+from huntgather.teach.defaults import WINDOW_LESSON
 from huntgather.teach.estimators import Perceptron, WidrowHoff
 from huntgather.teach.least_squares import RecursiveLeastSquares
 
 __all__ = [
     "RULES",
     "RULE_DEFAULTS",
+    "UNIT_RULES",
     "Perceptron",
     "WidrowHoff",
     "check_eta",
     "check_rule",
     "make_learner",
+    "rule_for_units",
     "train",
 ]
 
@@ -48,6 +51,22 @@ RULE_DEFAULTS: dict[str, dict[str, Any]] = {
     # headers) only so that every rule has one.
     "least-squares": {"init": "zero", "eta": 1.0},
 }
+
+
+#: The rule a person teaches each unit type with unless they name one: the window's lesson rule
+#: (least squares) for linear units; the Perceptron rule, the paper's, for threshold units.
+UNIT_RULES: dict[str, str] = {"linear": WINDOW_LESSON["rule"], "threshold": "perceptron"}
+
+
+def rule_for_units(units: str) -> str:
+    """The rule to teach units of this type ("linear" or "threshold") with when none is named.
+
+    Raises:
+        ValueError: an unknown unit type.
+    """
+    if units not in UNIT_RULES:
+        raise ValueError(f"unknown unit type {units!r}; known: {', '.join(UNIT_RULES)}")
+    return UNIT_RULES[units]
 
 
 def check_rule(rule: Any) -> str:
