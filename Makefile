@@ -21,6 +21,7 @@ $(BIN)/.installed: pyproject.toml
 setup: $(BIN)/.installed
 
 demo: setup
+	$(BIN)/huntgather compile
 	MPLBACKEND=Agg $(BIN)/huntgather reproduce all --out $(OUT)
 
 test: setup

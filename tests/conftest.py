@@ -20,6 +20,17 @@ settings.register_profile("dev", max_examples=60, deadline=None)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Empty the compiled-kernel cache if a kernel source changed since it was compiled.
+
+    A developer who edits a kernel and runs the tests would otherwise get the old kernels it
+    inlines from the cache (`huntgather compile` does the same upkeep).
+    """
+    from huntgather.kernels import drop_stale_cache
+
+    drop_stale_cache()
+
+
 @pytest.fixture
 def cli(capsys):
     """Run the console entry point in-process; returns exit code, stdout and stderr."""

@@ -17,6 +17,7 @@ import numpy as np
 from numba.core import event
 
 from huntgather.evaluate.evaluation import evaluate_controller, random_world
+from huntgather.kernels import drop_stale_cache
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import DT, Robot, integrate, load_robot
 from huntgather.sim.runner import run, run_batch
@@ -115,8 +116,11 @@ def warm_up(robot: Robot | None = None, note: Callable[[Part], None] | None = No
     """Compile (or load from the cache) every part of the engine, in order.
 
     robot: the robot to compile for (default: the paper's; the kernels' types do not depend on
-    it). note: called with each part before it is warmed (a progress display).
+    it). note: called with each part before it is warmed (a progress display). First the
+    on-disk cache is emptied if any kernel source changed since it was compiled
+    (`kernels.drop_stale_cache`): a cached kernel inlines the ones it calls.
     """
+    drop_stale_cache()
     robot = load_robot() if robot is None else robot
     out = []
     for part in PARTS:

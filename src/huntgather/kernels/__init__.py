@@ -18,10 +18,10 @@
 
 Kernels are compiled on first use and cached on disk next to these files (numba `cache=True`);
 later processes load them in well under a second. Numba checks a cached kernel against its own
-source file only, not against the kernels it calls, so when this package is first imported (the
-engine's first use, or `huntgather compile`; `import huntgather` does not load it) the cache is
-emptied whenever any kernel source differs from the one it was compiled from
-(`_drop_stale_cache`).
+source file only, not against the kernels it calls, so `drop_stale_cache` empties the cache
+whenever any kernel source differs from the one it was compiled from. Importing this package
+does nothing of the kind: `huntgather compile` (which `make setup` and `make demo` run) and the
+test suite's start call it, so the upkeep happens where the kernels may have changed.
 All kernels run in float64 without fast-math, so results do not depend on the machine's
 vector width, and a batch gives every robot exactly what it would get alone.
 """
@@ -38,33 +38,44 @@ import numba
 
 from huntgather.kernels.threads import set_threads, threads
 
-__all__ = ["compiled_on_disk", "on_disk", "set_threads", "threads"]
+__all__ = ["compiled_on_disk", "drop_stale_cache", "on_disk", "set_threads", "threads"]
 
 
-def _drop_stale_cache() -> None:
+def drop_stale_cache(cache: Path | None = None, sources: Path | None = None) -> bool:
     """Empty the on-disk kernel cache if it was compiled from other kernel sources.
 
     A kernel inlines the kernels it calls, so a cached one goes stale when any of them changes,
-    which numba alone would not notice. The cache directory is the one numba uses for this
-    package; failures (a read-only install) leave the cache alone.
+    which numba alone would not notice. A stamp in the cache (the digest of numba's version and
+    every kernel source) says what the cache was compiled from.
+
+    Args:
+        cache: the cache directory; None: the one numba uses for this package (found through
+            numba's cache machinery, which is not a public interface).
+        sources: the folder of the kernel sources; None: this package's.
+
+    Returns:
+        Whether the cache was emptied. Failures (a read-only install, another numba) leave the
+        cache alone and return False.
     """
     try:
-        from numba.core.caching import FunctionCache
+        if cache is None:
+            from numba.core.caching import FunctionCache
 
-        cache = Path(FunctionCache(set_threads)._cache_path)
-        here = Path(__file__).resolve().parent
+            cache = Path(FunctionCache(set_threads)._cache_path)
+        here = Path(__file__).resolve().parent if sources is None else sources
         digest = hashlib.sha256(numba.__version__.encode())
         for path in sorted(here.glob("*.py")):
             digest.update(path.name.encode() + path.read_bytes())
         stamp = cache / "huntgather-kernels.sha256"
         if stamp.is_file() and stamp.read_text() == digest.hexdigest():
-            return
+            return False
         for old in itertools.chain(cache.glob("*.nbi"), cache.glob("*.nbc")):
             old.unlink(missing_ok=True)
         cache.mkdir(parents=True, exist_ok=True)
         stamp.write_text(digest.hexdigest())
+        return True
     except Exception:  # a cache that cannot be checked is left as it is
-        return
+        return False
 
 
 def on_disk(dispatcher: Any) -> bool:
@@ -96,6 +107,3 @@ def compiled_on_disk(fused: bool = True, stepwise: bool = False) -> bool | None:
         return all(on_disk(loop) for loop in loops)
     except Exception:  # numba's cache layout is not a public interface
         return None
-
-
-_drop_stale_cache()
