@@ -7,9 +7,10 @@ import json
 import numpy as np
 import pytest
 
-from huntgather.experiments import teaching
+from huntgather.experiments import bridge_lessons, teaching
 from huntgather.experiments.families import FAMILIES, rates, world_of
 from huntgather.experiments.people import FPS
+from huntgather.experiments.seat import SchemeState, view_of
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
 from huntgather.live.window import run_window
@@ -99,7 +100,7 @@ def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind, 
     def spy(*args, **kw):
         made.append(real(*args, **kw))
         if kind == "graded-keys":
-            seat.person.scheme = teaching.SchemeState(made[-1])
+            seat.person.scheme = SchemeState(made[-1])
         return made[-1]
 
     window_module.DriveInput = spy
@@ -118,20 +119,74 @@ def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind, 
         assert any(json.loads(line).get("tag") == "takeover" for line in b[1:])
 
 
+@pytest.mark.parametrize("kind", ["graded-keys", "gamepad", "plain-keys"])
+def test_a_headless_robot_link_lesson_records_what_the_window_loop_records(tmp_path, kind):
+    """robot --teach's session over the simulated board: headless lesson = the window's."""
+    seconds, seed, lesson = 4.0, 3, bridge_lessons.ROBOT_LESSON
+    io, headless = bridge_lessons.new_bridge_session(seed, lesson, tmp_path / "headless.jsonl")
+    bridge_lessons.drive_bridge_lesson(io, headless, kind, seed, seconds)
+    headless.close()
+
+    io, windowed = bridge_lessons.new_bridge_session(seed, lesson, tmp_path / "window.jsonl")
+    room = bridge_lessons.BoardRoom(io, windowed)
+    from huntgather.live import window as window_module
+
+    made, real, held = [], window_module.DriveInput, {"keys": frozenset(), "axes": None}
+
+    def spy(*args, **kw):
+        made.append(real(*args, **kw))
+        held["person"] = bridge_lessons.bridge_person(kind, seed, io, made[-1])
+        return made[-1]
+
+    def pressed() -> set[str]:
+        out = held["person"].frame(view_of(room))
+        if kind == "gamepad":
+            held["axes"] = (float(out[0]), float(out[1]))
+            return set()
+        return set(out)
+
+    class BoardStick(Stick):
+        def get_axis(self, i: int) -> float:
+            return (held["axes"] or (0.0, 0.0))[self.axis[i]]
+
+        def get_button(self, i: int) -> bool:
+            return False
+
+    window_module.DriveInput = spy
+    try:
+        run_window(
+            windowed, default_bindings(), max_seconds=seconds, clock=FrameClock(),
+            pressed=pressed, joystick=BoardStick(None) if kind == "gamepad" else None,
+            keys="plain" if kind == "plain-keys" else "graded",
+        )  # fmt: skip
+    finally:
+        window_module.DriveInput = real
+    assert len(made) == 1
+    a, b = _samples(tmp_path / "headless.jsonl"), _samples(tmp_path / "window.jsonl")
+    assert len(a) > 10 and a == b
+    header = json.loads(a[0])
+    assert header["rule"] == "least-squares" and header["notes"]["delay"] == 0.25
+    if kind != "plain-keys":
+        assert all(json.loads(line)["cmd"] == "graded" for line in a[1:] if '"cmd"' in line)
+
+
 def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
     s = teaching.Settings(
         people=("graded-keys",), lessons=1, seconds=4.0, worlds=3, paper_lessons=1,
         score_every=2.0, score_arenas=2, jobs=1, correct_lessons=1, correct_after=2.0,
-        correcting_people=("gamepad",),
+        correcting_people=("gamepad",), robot_lessons=1, robot_people=("graded-keys",),
     )  # fmt: skip
     section = teaching.run(tmp_path, None, s)
     m = section.metrics
-    for key in ("window/graded-keys", "paper/graded-keys", f"{teaching.CORRECTING}/gamepad"):
+    keys = ["window/graded-keys", "paper/graded-keys", f"{teaching.CORRECTING}/gamepad"]
+    keys += [f"{teaching.ROBOT}/graded-keys", f"{teaching.ROBOT_BEFORE}/plain-keys"]
+    for key in keys:
         (entry,) = m[key]
         assert entry["samples"] > 0
         for which in ("final", "best"):
             assert set(FAMILIES) <= set(entry[which]) and len(entry[which]["weights"]) == 2
     assert "| window | graded-keys | 1 |" in section.body
+    assert f"| {teaching.ROBOT} | graded-keys | 1 |" in section.body
 
 
 def test_every_family_is_laid_out_and_paper_fig2_hunts_there():

@@ -32,8 +32,10 @@ from huntgather.evaluate.evaluation import FLOOR, random_world
 from huntgather.evaluate.intervals import confidence_interval
 from huntgather.experiments.analysis import BALL_GAP, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
+from huntgather.experiments.bridge_lessons import ROBOT_LESSON, ROBOT_LESSON_BEFORE, bridge_lesson
 from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates
-from huntgather.experiments.people import FPS, PEOPLE, Person
+from huntgather.experiments.people import FPS
+from huntgather.experiments.seat import Seat
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
 from huntgather.live.score import LiveScore
@@ -56,6 +58,11 @@ FRAME_MS = 1000.0 / FPS
 PAPER_LESSON = {"rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0}
 #: The label of the lessons that demonstrate, then correct.
 CORRECTING = "window, then correcting"
+#: The labels of the lessons through the robot link, with its defaults and with its old ones.
+ROBOT = "robot --teach"
+ROBOT_BEFORE = "robot --teach, before graded input"
+#: The lessons of each robot-link label.
+ROBOT_LESSONS = {ROBOT: ROBOT_LESSON, ROBOT_BEFORE: ROBOT_LESSON_BEFORE}
 
 
 @dataclass(frozen=True)
@@ -77,86 +84,13 @@ class Settings:
     correct_lessons: int = 5
     correct_after: float = 120.0
     correcting_people: tuple[str, ...] = ("graded-keys", "gamepad")
+    #: Lessons through the robot link (`robot --teach`'s session, 8 ticks a second, no rounds)
+    #: with its defaults, per person, and with what it did before graded input (plain keys).
+    robot_lessons: int = 3
+    robot_people: tuple[str, ...] = ("plain-keys", "graded-keys", "gamepad")
+    robot_before_people: tuple[str, ...] = ("plain-keys",)
     #: Processes the lessons are spread over (each lesson is a function of its seed alone).
     jobs: int = 2
-
-
-class SchemeState:
-    """The window's graded keys as the person reads them off the screen (s and d)."""
-
-    def __init__(self, drive: DriveInput) -> None:
-        self._keys = drive.keys
-
-    @property
-    def s(self) -> float:
-        """The speed setting."""
-        return self._keys.speed
-
-    @property
-    def d(self) -> float:
-        """The turn setting."""
-        return self._keys.turn
-
-
-def view_of(session: LiveSession) -> dict[str, Any]:
-    """What a person sees in the window at this moment: the robot, the balls, the readings."""
-    sim = session.sim
-    x, y = sim.targets.positions(sim.time, sim.scene.width, sim.scene.height)
-    ids = np.flatnonzero(sim.present[0])
-    return {
-        "pose": sim.pose[0].copy(),
-        "in_contact": bool(sim.in_contact[0]),
-        "speed": float(np.abs(sim.wheels[0]).mean()),
-        "balls": np.stack([np.asarray(x)[0, ids], np.asarray(y)[0, ids]], 1),
-        "ball_ids": ids,
-        "ball_r": float(np.asarray(sim.targets.r)[0, 0]),
-        "readings": np.asarray(session.readings).copy(),
-    }
-
-
-class Seat:
-    """A scripted person at the window: each frame, a look at the view and what they hold."""
-
-    def __init__(
-        self,
-        kind: str,
-        seed: int,
-        session: LiveSession,
-        drive: DriveInput,
-        correct_after: float | None = None,
-    ) -> None:
-        self.kind, self.session, self.correct_after = kind, session, correct_after
-        self.takeover = False
-        self.person: Person = PEOPLE[kind](seed)
-        if kind == "graded-keys":
-            self.person.scheme = SchemeState(drive)
-        self.person.reset(session.world.config)
-        self.round = session.round
-        self.keys: frozenset[str] = frozenset()
-        self.axes: tuple[float, float] | None = None
-
-    def look(self) -> None:
-        """Decide this frame's keys (or stick) from the view now."""
-        if self.session.round != self.round:
-            self.round = self.session.round
-            self.person.new_round()
-        session = self.session
-        if (
-            self.correct_after is not None
-            and session.mode == "teach"
-            and session.time >= self.correct_after - 1e-9
-        ):
-            session.set_mode("watch")  # the W key: from now on the network drives
-        view = view_of(session)
-        out = self.person.frame(view)
-        if session.mode == "watch":
-            net = session.network
-            wheels = np.clip(net.motor_values(session.network_outputs), -1.0, 1.0)
-            self.takeover = self.person.take_over(view, wheels)
-        if self.kind == "gamepad":
-            self.keys, self.axes = frozenset(), (float(out[0]), float(out[1]))
-        else:
-            self.keys, self.axes = frozenset(out), None
 
 
 def new_session(seed: int, lesson: dict[str, Any] | None = None, **kw: Any) -> LiveSession:
@@ -259,6 +193,8 @@ def run(
         ("window", None, s.lessons, s.people, None),
         (CORRECTING, None, s.correct_lessons, s.correcting_people, s.correct_after),
         ("paper", PAPER_LESSON, s.paper_lessons, s.people, None),
+        (ROBOT, ROBOT_LESSON, s.robot_lessons, s.robot_people, None),
+        (ROBOT_BEFORE, ROBOT_LESSON_BEFORE, s.robot_lessons, s.robot_before_people, None),
     ]
     tasks = [
         (label, lesson, kind, seed, after)
@@ -268,8 +204,10 @@ def run(
     ]
     say(f"teaching: {len(tasks)} lessons of {s.seconds:g} s, {s.jobs} at a time")
     lessons = Parallel(n_jobs=s.jobs)(
-        delayed(_lesson)(kind, seed, s, lesson, after)
-        for _label, lesson, kind, seed, after in tasks
+        delayed(bridge_lesson)(kind, seed, s.seconds, ROBOT_LESSONS[label])
+        if label in ROBOT_LESSONS
+        else delayed(_lesson)(kind, seed, s, lesson, after)
+        for label, lesson, kind, seed, after in tasks
     )
     taught_by = {(t[0], t[2], t[3]): out for t, out in zip(tasks, lessons, strict=True)}
     rows = []
@@ -345,7 +283,12 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             f"'{CORRECTING}': the person demonstrates for {s.correct_after:g} s, then turns "
             "the window to watch mode and holds the take-over key where the network's wheels "
             "differ from theirs by more than 0.5, where it bumps, or where it rolls on through a "
-            "ball; the network learns from the demonstration and the take-overs.",
+            "ball; the network learns from the demonstration and the take-overs. "
+            f"'{ROBOT}': the same people teach `robot --teach`'s session over the simulated "
+            f"robot board, {ROBOT_LESSON['rate_hz']:g} control ticks a second and no rounds, "
+            f"with its defaults ({ROBOT_LESSON['rule']}, graded input, a "
+            f"{ROBOT_LESSON['delay']:g} s delay); '{ROBOT_BEFORE}': with what it did before "
+            "(Widrow-Hoff at η 0.01, plain keys, no delay).",
             "",
             table(headers, rows, "ll" + "r" * (len(headers) - 2)),
             "",
