@@ -12,7 +12,9 @@ against paper-fig2 on the same unseen worlds of three families (`families`), pai
 0.05 a minute. The same lessons at the paper's settings (Widrow-Hoff at η 0.01 from small random
 weights, every step, no reaction delay) stand beside them, and lessons that demonstrate for two
 minutes and then correct: the window in watch mode, the person taking over where the network
-goes wrong (`people.Person.take_over`), as the window's "how to teach" card suggests.
+goes wrong (`people.Person.take_over`), as the window's "how to teach" card suggests. And the
+same people teach a real robot's session, `robot --teach` over the simulated robot board
+(`bridge_lessons`), with its defaults and with what it did before it took graded input.
 
 The lessons run headless for speed; `tests/experiments/test_teaching_study.py` checks that a
 lesson through the real window loop, under a fixed-step clock, records the same samples.

@@ -275,8 +275,7 @@ def teach(
         progress: called with the number of samples learned so far after each one (a
             progress bar).
     """
-    if samples < 0:
-        raise ValueError(f"samples must be >= 0, got {samples}")
+    check("samples", samples, "samples")
     if rounds is not None:
         check("seconds", rounds, "rounds")
     lesson = Lesson(
