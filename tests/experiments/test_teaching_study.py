@@ -50,6 +50,26 @@ class Stick:
         return self.seat.takeover  # button 0 is the take-over button
 
 
+def _window_lesson(monkeypatch, session, on_made, seconds: float, **kw) -> None:
+    """Run session through the real window loop under the frame clock for seconds.
+
+    The window builds its own DriveInput; on_made gets it, so that the person can read that
+    one's state.
+    """
+    from huntgather.live import window as window_module
+
+    made, real = [], window_module.DriveInput
+
+    def spy(*args, **kwargs):
+        made.append(real(*args, **kwargs))
+        on_made(made[-1])
+        return made[-1]
+
+    monkeypatch.setattr(window_module, "DriveInput", spy)
+    run_window(session, default_bindings(), max_seconds=seconds, clock=FrameClock(), **kw)
+    assert len(made) == 1
+
+
 def _samples(path) -> list[str]:
     lines = path.read_text().splitlines()
     header = json.loads(lines[0])
@@ -67,7 +87,9 @@ def _samples(path) -> list[str]:
         ("gamepad", 1.0),
     ],
 )
-def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind, correct_after):
+def test_a_headless_lesson_records_what_the_window_loop_records(
+    tmp_path, monkeypatch, kind, correct_after
+):
     seconds, seed = 3.0, 4
     headless = teaching.new_session(seed, record=tmp_path / "headless.jsonl")
     teaching.drive_lesson(headless, kind, seed, seconds, correct_after=correct_after)
@@ -91,27 +113,14 @@ def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind, 
     def on_frame(n, session, surface):
         return None
 
-    # The window builds its own DriveInput; the person must read that one's state.
-    from huntgather.live import window as window_module
-
-    made = []
-    real = window_module.DriveInput
-
-    def spy(*args, **kw):
-        made.append(real(*args, **kw))
+    def on_made(drive: DriveInput) -> None:  # the person reads the window's own graded keys
         if kind == "graded-keys":
-            seat.person.scheme = SchemeState(made[-1])
-        return made[-1]
+            seat.person.scheme = SchemeState(drive)
 
-    window_module.DriveInput = spy
-    try:
-        run_window(
-            windowed, default_bindings(), max_seconds=seconds, clock=FrameClock(),
-            pressed=pressed, joystick=stick, on_frame=on_frame, **renderer_keys,
-        )  # fmt: skip
-    finally:
-        window_module.DriveInput = real
-    assert len(made) == 1
+    _window_lesson(
+        monkeypatch, windowed, on_made, seconds,
+        pressed=pressed, joystick=stick, on_frame=on_frame, **renderer_keys,
+    )  # fmt: skip
     a, b = _samples(tmp_path / "headless.jsonl"), _samples(tmp_path / "window.jsonl")
     assert len(a) > 100 and a == b
     if correct_after is not None:  # it did turn to correcting, and took over
@@ -120,7 +129,9 @@ def test_a_headless_lesson_records_what_the_window_loop_records(tmp_path, kind, 
 
 
 @pytest.mark.parametrize("kind", ["graded-keys", "gamepad", "plain-keys"])
-def test_a_headless_robot_link_lesson_records_what_the_window_loop_records(tmp_path, kind):
+def test_a_headless_robot_link_lesson_records_what_the_window_loop_records(
+    tmp_path, monkeypatch, kind
+):
     """robot --teach's session over the simulated board: headless lesson = the window's."""
     seconds, seed, lesson = 4.0, 3, bridge_lessons.ROBOT_LESSON
     io, headless = bridge_lessons.new_bridge_session(seed, lesson, tmp_path / "headless.jsonl")
@@ -129,14 +140,10 @@ def test_a_headless_robot_link_lesson_records_what_the_window_loop_records(tmp_p
 
     io, windowed = bridge_lessons.new_bridge_session(seed, lesson, tmp_path / "window.jsonl")
     room = bridge_lessons.BoardRoom(io, windowed)
-    from huntgather.live import window as window_module
+    held: dict = {"axes": None}
 
-    made, real, held = [], window_module.DriveInput, {"keys": frozenset(), "axes": None}
-
-    def spy(*args, **kw):
-        made.append(real(*args, **kw))
-        held["person"] = bridge_lessons.bridge_person(kind, seed, io, made[-1])
-        return made[-1]
+    def on_made(drive: DriveInput) -> None:
+        held["person"] = bridge_lessons.bridge_person(kind, seed, io, drive)
 
     def pressed() -> set[str]:
         out = held["person"].frame(view_of(room))
@@ -152,16 +159,11 @@ def test_a_headless_robot_link_lesson_records_what_the_window_loop_records(tmp_p
         def get_button(self, i: int) -> bool:
             return False
 
-    window_module.DriveInput = spy
-    try:
-        run_window(
-            windowed, default_bindings(), max_seconds=seconds, clock=FrameClock(),
-            pressed=pressed, joystick=BoardStick(None) if kind == "gamepad" else None,
-            keys="plain" if kind == "plain-keys" else "graded",
-        )  # fmt: skip
-    finally:
-        window_module.DriveInput = real
-    assert len(made) == 1
+    _window_lesson(
+        monkeypatch, windowed, on_made, seconds,
+        pressed=pressed, joystick=BoardStick(None) if kind == "gamepad" else None,
+        keys="plain" if kind == "plain-keys" else "graded",
+    )  # fmt: skip
     a, b = _samples(tmp_path / "headless.jsonl"), _samples(tmp_path / "window.jsonl")
     assert len(a) > 10 and a == b
     header = json.loads(a[0])
