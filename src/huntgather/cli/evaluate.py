@@ -26,6 +26,7 @@ from huntgather.cli.common import (
 )
 from huntgather.cli.option_limits import ForceOption, evaluation_bytes, fresh_output
 from huntgather.config.limits import check_memory
+from huntgather.evaluate.arena import RANDOM_OBSTACLES, RANDOM_TARGETS
 
 if TYPE_CHECKING:
     from huntgather.evaluate.comparison import Comparison
@@ -111,8 +112,12 @@ def eval_command(
     seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds each.")] = 60.0,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the first world.")] = 0,
     robot: RobotOption = None,
-    density: Annotated[int, typer.Option("--density", help="Random obstacles per world.")] = 6,
-    targets: Annotated[int, typer.Option("--targets", help="Random targets per world.")] = 4,
+    density: Annotated[
+        int, typer.Option("--density", help="Random obstacles per world.")
+    ] = RANDOM_OBSTACLES,
+    targets: Annotated[
+        int, typer.Option("--targets", help="Random targets per world.")
+    ] = RANDOM_TARGETS,
     json_path: JsonOption = None,
     plots: Annotated[
         Path | None,

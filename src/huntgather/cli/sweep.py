@@ -22,6 +22,7 @@ from huntgather.cli.common import (
 )
 from huntgather.cli.option_limits import ForceOption, evaluation_bytes, fresh_output
 from huntgather.config.limits import check, check_memory
+from huntgather.evaluate.arena import RANDOM_TARGETS
 
 
 def _cell(s: dict, name: str) -> str:
@@ -57,7 +58,9 @@ def sweep_command(
     seeds: Annotated[int, typer.Option("--seeds", help="Seeds (worlds) per grid point.")] = 20,
     seed: Annotated[int, typer.Option("--seed", help="The first seed.")] = 0,
     seconds: Annotated[float, typer.Option("--seconds", help="Simulated seconds each.")] = 60.0,
-    targets: Annotated[int, typer.Option("--targets", help="Random targets per world.")] = 4,
+    targets: Annotated[
+        int, typer.Option("--targets", help="Random targets per world.")
+    ] = RANDOM_TARGETS,
     robot: RobotOption = None,
     jobs: Annotated[
         int | None,

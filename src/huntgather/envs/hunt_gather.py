@@ -31,6 +31,7 @@ from gymnasium.envs.registration import EnvSpec
 from numpy.typing import NDArray
 
 from huntgather.config.limits import check, check_array, check_int, check_seed
+from huntgather.evaluate.arena import RANDOM_OBSTACLES, RANDOM_TARGETS
 from huntgather.sim.network import Network
 from huntgather.sim.robot import DT, Robot, load_robot
 from huntgather.sim.scene import Scene
@@ -40,13 +41,13 @@ from huntgather.sim.world import World, load_world
 if TYPE_CHECKING:
     from huntgather.envs.view import ArenaView
 
-#: The default world: a 4 m x 4 m walled arena with 6 obstacles and 4 targets placed per episode
-#: (4 targets, as `huntgather eval` places by default).
+#: The default world: a 4 m x 4 m walled arena with the random obstacles and targets that
+#: `huntgather eval` places by default (`evaluate.arena`: 6 and 4), placed per episode.
 RANDOM_WORLD = {
     "name": "random",
     "arena": {"width": 4.0, "height": 4.0},
     "start": {"x": 0.5, "y": 0.5, "heading_deg": 45},
-    "random": {"obstacles": 6, "targets": 4},
+    "random": {"obstacles": RANDOM_OBSTACLES, "targets": RANDOM_TARGETS},
 }
 ACTION_TYPES = ("motors", "units")
 #: Reward lost for each collision started, unless the environment is given another.

@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from huntgather.evaluate.arena import RANDOM_OBSTACLES, RANDOM_TARGETS
 from huntgather.evaluate.evaluation import (
     EVALUATION_SCHEMA_VERSION,
     Evaluation,
@@ -101,8 +102,8 @@ def compare_controllers(
     worlds: int,
     seconds: float,
     seed: int = 0,
-    obstacles: int = 6,
-    targets: int = 4,
+    obstacles: int = RANDOM_OBSTACLES,
+    targets: int = RANDOM_TARGETS,
     jobs: int = 1,
     level: float = 0.95,
     progress: Callable[[int], None] | None = None,

@@ -22,6 +22,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from huntgather.config.limits import check, check_int, check_seed
+from huntgather.evaluate.arena import RANDOM_OBSTACLES, RANDOM_TARGETS
 from huntgather.evaluate.intervals import confidence_interval, t_quantile, wilson_interval
 from huntgather.sim.episode import Episode
 from huntgather.sim.network import Network
@@ -298,8 +299,8 @@ def evaluate_controller(
     worlds: int,
     seconds: float,
     seed: int = 0,
-    obstacles: int = 6,
-    targets: int = 4,
+    obstacles: int = RANDOM_OBSTACLES,
+    targets: int = RANDOM_TARGETS,
     jobs: int = 1,
     chunk: int = 1024,
     level: float = 0.95,

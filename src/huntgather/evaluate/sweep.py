@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from huntgather.config.limits import check, check_int, check_seed
+from huntgather.evaluate.arena import RANDOM_TARGETS
 from huntgather.evaluate.evaluation import (
     MetricSummary,
     chunks,
@@ -216,7 +217,7 @@ def run_sweep(
     ranges: Sequence[float | None],
     seeds: Sequence[int],
     seconds: float,
-    targets: int = 4,
+    targets: int = RANDOM_TARGETS,
     jobs: int | None = None,
     scheduler: str | Client | None = None,
     chunk: int = 64,
