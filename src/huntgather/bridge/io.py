@@ -21,6 +21,7 @@ from huntgather.sim.robot import Robot, check_inputs
 from huntgather.sim.scene import Scene
 from huntgather.sim.simulator import Simulator
 from huntgather.sim.world import World
+from huntgather.teach.defaults import ROBOT_RATE_HZ
 
 F64 = NDArray[np.float64]
 _EPS = 1e-9
@@ -140,7 +141,7 @@ def drive_loop(
     io: RobotIO,
     network: Network,
     seconds: float,
-    rate_hz: float = 8.0,
+    rate_hz: float = ROBOT_RATE_HZ,
     names: Sequence[str] | None = None,
 ) -> dict[str, object]:
     """Drive a robot with a network at a fixed rate for `seconds` of the robot's clock.

@@ -22,6 +22,7 @@ from huntgather.config.limits import check, check_seed
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import targets_for, targets_from_wheels
+from huntgather.teach.defaults import ROBOT_RATE_HZ
 from huntgather.teach.online import Learning
 from huntgather.teach.settings import TeachingSettings
 
@@ -98,7 +99,7 @@ def teach_loop(
     eta: float,
     commands: CommandSource,
     seconds: float,
-    rate_hz: float = 8.0,
+    rate_hz: float = ROBOT_RATE_HZ,
     init: str = "network",
     record: str | os.PathLike[str] | None = None,
     seed: int = 0,

@@ -19,7 +19,7 @@ from huntgather.cli.common import (
     app,
     teaching_options,
 )
-from huntgather.teach.defaults import WINDOW_LESSON
+from huntgather.teach.defaults import ROBOT_RATE_HZ, WINDOW_LESSON
 
 if TYPE_CHECKING:
     from huntgather.sim.network import Network
@@ -40,7 +40,9 @@ def robot_command(
     ] = "paper-fig2",
     robot: RobotOption = None,
     seconds: Annotated[float, typer.Option("--seconds", help="Seconds to drive.")] = 60.0,
-    rate_hz: Annotated[float, typer.Option("--rate-hz", help="Control ticks per second.")] = 8.0,
+    rate_hz: Annotated[
+        float, typer.Option("--rate-hz", help="Control ticks per second.")
+    ] = ROBOT_RATE_HZ,
     baud: Annotated[int, typer.Option("--baud", help="Serial baud rate.")] = 115200,
     local_port: Annotated[
         int, typer.Option("--local-port", help="Local UDP port to listen on; 0: any.")

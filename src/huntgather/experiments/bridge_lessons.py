@@ -28,7 +28,7 @@ from huntgather.sim.presets import INPUTS
 from huntgather.sim.robot import load_robot
 from huntgather.sim.simulator import Simulator
 from huntgather.sim.world import World
-from huntgather.teach.defaults import WINDOW_LESSON
+from huntgather.teach.defaults import ROBOT_RATE_HZ, WINDOW_LESSON
 from huntgather.teach.rules import RULE_DEFAULTS, rule_for_units
 
 #: `robot --teach`'s lesson for linear units when no option is given: the rule that fits them,
@@ -37,11 +37,11 @@ ROBOT_LESSON: dict[str, Any] = {
     "rule": rule_for_units("linear"),
     "eta": RULE_DEFAULTS[rule_for_units("linear")]["eta"],
     "delay": WINDOW_LESSON["delay"],
-    "rate_hz": 8.0,
+    "rate_hz": ROBOT_RATE_HZ,
 }
 #: What `robot --teach` did before it took graded input: Widrow-Hoff at the paper's η, no delay.
 ROBOT_LESSON_BEFORE: dict[str, Any] = {
-    **ROBOT_LESSON, "rule": "widrow-hoff", "eta": 0.01, "delay": 0.0,
+    **ROBOT_LESSON, "rule": "widrow-hoff", "eta": RULE_DEFAULTS["widrow-hoff"]["eta"], "delay": 0.0,
 }  # fmt: skip
 
 

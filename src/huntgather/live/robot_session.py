@@ -35,6 +35,7 @@ from huntgather.config.limits import check
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import Robot
+from huntgather.teach.defaults import ROBOT_RATE_HZ
 from huntgather.teach.online import Learning
 from huntgather.teach.settings import TeachingSettings
 
@@ -62,7 +63,7 @@ class RobotSession(ModeSwitch):
         network: Network,
         rule: str,
         eta: float,
-        rate_hz: float = 8.0,
+        rate_hz: float = ROBOT_RATE_HZ,
         init: str = "network",
         record: str | os.PathLike[str] | None = None,
         mode: str = "teach",

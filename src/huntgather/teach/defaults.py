@@ -8,7 +8,7 @@ person's reaction time), and a new round every 30 simulated seconds. The teachin
 
 from __future__ import annotations
 
-__all__ = ["WINDOW_LESSON"]
+__all__ = ["ROBOT_RATE_HZ", "WINDOW_LESSON"]
 
 WINDOW_LESSON: dict = {
     "rule": "least-squares",
@@ -17,3 +17,7 @@ WINDOW_LESSON: dict = {
     "delay": 0.25,
     "rounds": 30.0,
 }
+
+#: Control ticks a second of a robot driven or taught through the bridge unless told otherwise
+#: (`huntgather robot --rate-hz`): what a small board's link and motors keep up with.
+ROBOT_RATE_HZ = 8.0
