@@ -18,7 +18,7 @@ import numpy as np
 
 from huntgather.bridge.io import SimulatedIO
 from huntgather.evaluate.evaluation import random_world
-from huntgather.experiments.people import FPS, PEOPLE, Person
+from huntgather.experiments.people import FRAME, PEOPLE, Person
 from huntgather.experiments.seat import SchemeState, view_of
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
@@ -103,12 +103,12 @@ def drive_bridge_lesson(
 ) -> None:
     """Run a lesson through the session headless, frame by frame, as `run_window` would.
 
-    Each frame (FPS a second): the person looks and holds, the drive input turns that into the
-    drive, the session runs the control ticks that fall due.
+    Each frame (`people.FRAME` seconds): the person looks and holds, the drive input turns that
+    into the drive, the session runs the control ticks that fall due.
     """
     drive = DriveInput(default_bindings(), "plain" if kind == "plain-keys" else "graded")
     person = bridge_person(kind, seed, io, drive)
-    room, dt = BoardRoom(io, session), 1.0 / FPS
+    room, dt = BoardRoom(io, session), FRAME
     elapsed = 0.0
     while elapsed < seconds - 1e-9:
         out = person.frame(view_of(room))

@@ -36,7 +36,7 @@ from huntgather.experiments.analysis import BALL_GAP, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.bridge_lessons import ROBOT_LESSON, ROBOT_LESSON_BEFORE, bridge_lesson
 from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates
-from huntgather.experiments.people import FPS
+from huntgather.experiments.people import FRAME
 from huntgather.experiments.seat import Seat
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
@@ -55,7 +55,6 @@ PAPER = (
     "after only a short period of training."
 )
 #: A frame of the window's fixed-step clock, in milliseconds (what clock.tick returns).
-FRAME_MS = 1000.0 / FPS
 #: The paper's settings for linear units (§3.2), for the comparison rows.
 PAPER_LESSON = {"rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0}
 #: The label of the lessons that demonstrate, then correct.
@@ -112,14 +111,14 @@ def drive_lesson(
 ) -> None:
     """Run a lesson headless, frame by frame, as `live.window.run_window` would.
 
-    Each frame, under a clock that ticks FRAME_MS a frame: look, hold, drive input, advance.
+    Each frame, under a clock that ticks FRAME seconds a frame: look, hold, drive input, advance.
     With correct_after, the person demonstrates for that many simulated seconds, then turns
     the window to watch mode and takes over where the network goes wrong (`Person.take_over`).
     """
     keys = "plain" if kind == "plain-keys" else "graded"
     drive = DriveInput(default_bindings(), keys)
     seat = Seat(kind, seed, session, drive, correct_after)
-    elapsed, dt = 0.0, FRAME_MS / 1000.0
+    elapsed, dt = 0.0, FRAME
     while elapsed < seconds - 1e-9:
         seat.look()
         command = drive.update(seat.keys, dt, seat.axes)
