@@ -189,6 +189,18 @@ def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
             assert set(FAMILIES) <= set(entry[which]) and len(entry[which]["weights"]) == 2
     assert "| window | graded-keys | 1 |" in section.body
     assert f"| {teaching.ROBOT} | graded-keys | 1 |" in section.body
+    # the row of samples counted alike is exactly the same lesson taught at obstacle weight 0
+    (alike,) = m[f"{teaching.ALIKE}/graded-keys"]
+    assert "best" not in alike and f"| {teaching.ALIKE} | graded-keys | 1 |" in section.body
+    unweighted = teaching._lesson("graded-keys", 1, s, {"obstacle_weight": 0.0})["final"]
+    assert alike["final"]["weights"] == unweighted.weights.tolist()
+    assert alike["final"]["bias"] == unweighted.bias.tolist()
+    assert alike["final"]["weights"] != entry_weights(m, "window/graded-keys")
+
+
+def entry_weights(metrics, key):
+    (entry,) = metrics[key]
+    return entry["final"]["weights"]
 
 
 def test_every_family_is_laid_out_and_paper_fig2_hunts_there():

@@ -438,6 +438,7 @@ def test_robot_teach_opens_the_window_over_udp_and_records(tmp_path, capsys, mon
     # paper-fig2's linear units: the window's lesson rule, the delay counted in ticks, graded keys
     assert rec.header["rule"] == WINDOW_LESSON["rule"] == "least-squares"
     assert rec.header["notes"]["delay"] == WINDOW_LESSON["delay"]
+    assert rec.header["notes"]["learning"]["obstacle_weight"] == WINDOW_LESSON["obstacle_weight"]
     assert set(rec.command) == {"graded"} and rec.zeta[0, 0] < rec.zeta[-1, 0]
     with pytest.raises(SystemExit) as exit_:
         main([*argv, "--mode", "drive"])
@@ -451,6 +452,7 @@ def test_robot_teach_picks_perceptron_for_a_threshold_controller(tmp_path, capsy
     rec = load_recording(record)
     assert rec.header["rule"] == "perceptron" and rec.header["eta"] == 0.5
     assert "delay" not in rec.header["notes"] and len(rec) > 0
+    assert "obstacle_weight" not in rec.header["notes"]["learning"]  # least squares only
     assert set(np.unique(rec.zeta)) <= {0.0, 1.0}
     # a rule that cannot train threshold units is refused in one line, before any window opens
     with pytest.raises(SystemExit) as exit_:

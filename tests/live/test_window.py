@@ -19,7 +19,7 @@ from huntgather.cli import main
 from huntgather.live.controls import default_bindings
 from huntgather.live.palette import FOG_SHADE, NETWORK_PATH, PATH_COLOUR, TARGET_COLOUR
 from huntgather.live.render import DEFAULT_VIEW, ROBOT_COLOUR, Renderer, rgb_array
-from huntgather.live.session import LiveSession
+from huntgather.live.session import WINDOW_LESSON, LiveSession
 from huntgather.live.window import STICK_FAULT, STICK_LOST, VIDEO_EVERY, run_window
 from huntgather.plots.video import VideoWriter
 from huntgather.sim.network import Network
@@ -282,6 +282,31 @@ def test_drive_command_runs_headless_and_records(tmp_path, capsys):
     assert code == 2 and len(err.strip().splitlines()) == 1
     code, _, err = _main(["drive", "--record", str(record)], capsys)
     assert code == 2 and "already exists" in err
+
+
+def test_drive_learns_with_the_obstacle_weight_by_default_and_checks_it(tmp_path, capsys):
+    record = tmp_path / "drive.jsonl"
+    code, _, err = _main(["drive", "--max-seconds", "0.1", "--record", str(record)], capsys)
+    assert code == 0, err
+    learning = load_recording(record).header["notes"]["learning"]
+    assert learning["obstacle_weight"] == WINDOW_LESSON["obstacle_weight"] == 30.0
+    for argv, message in [
+        (["--obstacle-weight", "-1"], "error: --obstacle-weight: expected a finite number >= 0"),
+        (["--obstacle-weight", "nan"], "error: --obstacle-weight: expected a finite number >= 0"),
+        (
+            ["--rule", "widrow-hoff", "--obstacle-weight", "5"],
+            "error: --obstacle-weight is a least-squares option; --rule widrow-hoff has none",
+        ),
+    ]:
+        code, _, err = _main(["drive", "--no-record", *argv], capsys)
+        lines = err.strip().splitlines()
+        assert code == 2 and len(lines) == 1 and lines[0].startswith(message), err
+    # another rule learns without it unless told
+    record = tmp_path / "wh.jsonl"
+    argv = ["drive", "--max-seconds", "0.1", "--rule", "widrow-hoff", "--record", str(record)]
+    code, _, err = _main(argv, capsys)
+    assert code == 0, err
+    assert "obstacle_weight" not in load_recording(record).header["notes"]["learning"]
 
 
 # ------------------------------------------------------------------ graded and new controls

@@ -93,3 +93,54 @@ def test_threshold_networks_are_refused_and_nan_data_too():
         RecursiveLeastSquares.from_network(hg.load_controller("paper-fig4b"))
     with pytest.raises(ValueError, match="finite"):
         RecursiveLeastSquares().partial_fit(np.full((1, 4), np.nan), np.zeros((1, 2)))
+
+
+def weighted_ridge(x, z, s, delta):
+    """The direct solution with sample weights s: argmin sum_k s_k |z_k - W x1_k|^2 + |W|^2 / delta
+    from zero weights, all inputs present."""
+    a = np.hstack([x, np.ones((len(x), 1))])
+    lhs = (a * s[:, None]).T @ a + np.eye(a.shape[1]) / delta
+    sol = np.linalg.solve(lhs, (a * s[:, None]).T @ z)
+    return sol[:-1].T, sol[-1]
+
+
+@settings(max_examples=25)
+@given(n=st.integers(1, 60), seed=st.integers(0, 2**32 - 1))
+def test_sample_weights_give_the_weighted_ridge_solution(n, seed):
+    rng = np.random.default_rng(seed)
+    x, z = rng.uniform(0, 1, (n, 4)), rng.uniform(-1, 1, (n, 2))
+    s = rng.uniform(0.05, 40.0, n)
+    learner = RecursiveLeastSquares(delta=10.0)
+    for k in range(n):
+        learner.partial_fit(x[k : k + 1], z[k : k + 1], sample_weight=s[k : k + 1])
+    w, b = weighted_ridge(x, z, s, 10.0)
+    np.testing.assert_allclose(learner.coef_, w, atol=1e-8)
+    np.testing.assert_allclose(learner.intercept_, b, atol=1e-8)
+
+
+def test_sample_weights_agree_with_scikit_learns_weighted_linear_regression():
+    from sklearn.linear_model import LinearRegression
+
+    rng = np.random.default_rng(7)
+    x = rng.uniform(0, 1, (300, 4))
+    z = np.c_[x @ [0.5, -1.0, 0.2, 0.0] + 0.3, x @ [-0.2, 0.1, -1.0, 0.4] + 0.9]
+    z += rng.normal(0, 0.2, z.shape)
+    s = 1.0 + 30.0 * x[:, :2].max(axis=1)
+    ours = RecursiveLeastSquares(delta=1e8).fit(x, z, sample_weight=s)
+    theirs = LinearRegression().fit(x, z, sample_weight=s)
+    np.testing.assert_allclose(ours.coef_, theirs.coef_, atol=1e-6)
+    np.testing.assert_allclose(ours.intercept_, theirs.intercept_, atol=1e-6)
+    plain = LinearRegression().fit(x, z)
+    assert np.abs(plain.coef_ - theirs.coef_).max() > 1e-3  # the weights do change the fit
+
+
+def test_weights_of_one_are_the_unweighted_updates_bit_for_bit_and_bad_ones_are_refused():
+    rng = np.random.default_rng(3)
+    x, z = rng.uniform(0, 1, (50, 4)), rng.uniform(-1, 1, (50, 2))
+    plain = RecursiveLeastSquares().fit(x, z)
+    ones = RecursiveLeastSquares().fit(x, z, sample_weight=np.ones(50))
+    np.testing.assert_array_equal(plain.coef_, ones.coef_)
+    np.testing.assert_array_equal(plain.p_, ones.p_)
+    for bad in (np.zeros(50), np.full(50, np.nan), np.ones(49), -np.ones(50)):
+        with pytest.raises(ValueError, match="sample_weight must be 50 finite numbers > 0"):
+            RecursiveLeastSquares().fit(x, z, sample_weight=bad)

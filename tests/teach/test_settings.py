@@ -80,3 +80,56 @@ def test_replay_reproduces_a_session_with_options_bit_for_bit(tmp_path, changes)
     np.testing.assert_array_equal(again.weights, session.weights)
     plain = _lesson(TeachingSettings.for_rule("widrow-hoff", eta=0.05), 200)
     assert not np.array_equal(plain.network.weights, session.network.weights)
+
+
+def test_obstacle_weight_is_a_least_squares_option_in_its_range():
+    ls = TeachingSettings(rule="least-squares", eta=1.0, obstacle_weight=30.0)
+    assert ls.learning["obstacle_weight"] == 30.0
+    assert "obstacle_weight" not in TeachingSettings(rule="least-squares", eta=1.0).learning
+    with pytest.raises(ValueError, match="obstacle_weight is a least-squares option"):
+        TeachingSettings.for_rule("widrow-hoff", obstacle_weight=5.0)
+    for bad in (-1.0, 1001.0, float("nan")):
+        with pytest.raises(ValueError, match="obstacle_weight"):
+            TeachingSettings(rule="least-squares", eta=1.0, obstacle_weight=bad)
+
+
+def test_a_sample_counts_more_the_closer_an_obstacle_and_replay_keeps_it(tmp_path):
+    settings = TeachingSettings(rule="least-squares", eta=1.0, init="zero", obstacle_weight=30.0)
+    session = _lesson(settings, 400, record=tmp_path / "r.jsonl")
+    # the lesson's weights are the weighted least-squares fit of its samples (delta 100 prior)
+    a = np.hstack([session.x, np.ones((len(session.x), 1))])
+    s = 1.0 + 30.0 * session.x[:, :2].max(axis=1)
+    lhs = (a * s[:, None]).T @ a + np.eye(5) / 100.0
+    sol = np.linalg.solve(lhs, (a * s[:, None]).T @ session.zeta)
+    np.testing.assert_allclose(session.network.weights, sol[:-1].T, atol=1e-8)
+    np.testing.assert_allclose(session.network.bias, sol[-1], atol=1e-8)
+    again = replay(load_recording(tmp_path / "r.jsonl"))
+    np.testing.assert_array_equal(again.network.weights, session.network.weights)
+    np.testing.assert_array_equal(again.network.bias, session.network.bias)
+    plain = _lesson(TeachingSettings(rule="least-squares", eta=1.0, init="zero"), 400)
+    assert not np.allclose(plain.network.weights, session.network.weights, atol=1e-3)
+
+
+def test_undo_with_the_obstacle_weight_puts_the_weights_back_exactly():
+    settings = TeachingSettings(rule="least-squares", eta=1.0, init="zero", obstacle_weight=30.0)
+    learning = _learning(settings)
+    rng = np.random.default_rng(5)
+    x, z = rng.uniform(0, 1, (120, 4)), rng.uniform(-1, 1, (120, 2))
+    for k in range(120):
+        learning.learn(0.01 * k, np.zeros(3), x[k], "graded", z[k])
+    at_80 = (learning.weights[80].copy(), learning.bias[80].copy())
+    assert learning.undo(80, 1.2) == 40
+    np.testing.assert_array_equal(learning.learner.coef_, at_80[0])
+    np.testing.assert_array_equal(learning.learner.intercept_, at_80[1])
+    # and the weighting mattered: the unweighted fit of the same 80 samples is another
+    plain = _learning(TeachingSettings(rule="least-squares", eta=1.0, init="zero"))
+    for k in range(80):
+        plain.learn(0.01 * k, np.zeros(3), x[k], "graded", z[k])
+    assert not np.allclose(plain.learner.coef_, at_80[0], atol=1e-3)
+
+
+def _learning(settings: TeachingSettings):
+    from huntgather.teach.online import Learning
+
+    net = hg.Network("linear", INPUTS, np.zeros((2, 4)), np.zeros(2))
+    return Learning(hg.load_robot(), net, settings, np.random.default_rng(0))

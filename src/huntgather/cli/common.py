@@ -22,6 +22,8 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from huntgather.teach.defaults import WINDOW_LESSON, obstacle_weight_for
+
 if TYPE_CHECKING:
     from huntgather.live.controls import Bindings
     from huntgather.sim.network import Network
@@ -73,6 +75,14 @@ DelayOption = Annotated[
     typer.Option(
         "--delay",
         help="Your reaction time, s: each target is learned with what you saw this long before it.",
+    ),
+]
+ObstacleWeightOption = Annotated[
+    float | None,
+    typer.Option(
+        "--obstacle-weight",
+        help="Least squares: each sample counts 1 + this x its highest obstacle reading; "
+        f"default {WINDOW_LESSON['obstacle_weight']:g} (0: all count the same).",
     ),
 ]
 JobsOption = Annotated[
@@ -144,6 +154,18 @@ class TeachingOptions(NamedTuple):
     eta: float
     record: Path | None  # None: --no-record
     keys: Bindings
+
+
+def obstacle_weight_option(rule: str, given: float | None) -> float:
+    """`--obstacle-weight` for a rule: the rule's default unless given.
+
+    Only least squares has one: a weight given with another rule is refused in one line.
+    """
+    if given is None:
+        return obstacle_weight_for(rule)
+    if given and rule != "least-squares":
+        raise ValueError(f"--obstacle-weight is a least-squares option; --rule {rule} has none")
+    return given
 
 
 def teaching_options(

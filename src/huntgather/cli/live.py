@@ -12,6 +12,7 @@ from huntgather.cli.common import (
     DelayOption,
     EtaOption,
     NoRecordOption,
+    ObstacleWeightOption,
     RecordOption,
     RobotOption,
     RuleOption,
@@ -20,6 +21,7 @@ from huntgather.cli.common import (
     _fail,
     app,
     compile_notice,
+    obstacle_weight_option,
     teaching_options,
 )
 from huntgather.teach.defaults import WINDOW_LESSON
@@ -95,6 +97,7 @@ def drive_command(
         typer.Option("--video", help="Record the window to FILE.gif or FILE.mp4 (15 frames/s)."),
     ] = None,
     delay: DelayOption = WINDOW_LESSON["delay"],
+    obstacle_weight: ObstacleWeightOption = None,
     rounds: Annotated[
         float,
         typer.Option("--rounds", help="A new round (robot put down elsewhere) every N seconds."),
@@ -126,6 +129,7 @@ def drive_command(
     from huntgather.teach.scripted import blank_network
 
     rule, mode, eta, record, bound = teaching_options(rule, mode, eta, record, no_record, bindings)
+    obstacle_weight = obstacle_weight_option(rule, obstacle_weight)
     keys = _choice("--keys", keys, KEY_SCHEMES) if keys is not None else bound.keys
     view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
     if init is not None:
@@ -156,6 +160,7 @@ def drive_command(
         session = LiveSession(
             w, r, net, rule, eta, seed=seed, init=init, record=record, mode=mode, delay=delay,
             rounds=None if no_rounds else rounds, score=score, learn_hz=learn_hz,
+            obstacle_weight=obstacle_weight,
         )  # fmt: skip
     except BaseException:
         pygame_quit()

@@ -37,6 +37,7 @@ OPTION_LIMITS: dict[str, str] = {
     "--try-seconds": "seconds",
     "--rounds": "seconds",
     "--delay": "delay",
+    "--obstacle-weight": "obstacle_weight",
     "--seed": "seed",
     "--density": "random_objects",
     "--targets": "random_objects",

@@ -12,11 +12,13 @@ from huntgather.cli.common import (
     DelayOption,
     EtaOption,
     NoRecordOption,
+    ObstacleWeightOption,
     RecordOption,
     RobotOption,
     _console,
     _fail,
     app,
+    obstacle_weight_option,
     teaching_options,
 )
 from huntgather.teach.defaults import ROBOT_RATE_HZ, WINDOW_LESSON
@@ -67,6 +69,7 @@ def robot_command(
     ] = None,
     eta: EtaOption = None,
     delay: DelayOption = WINDOW_LESSON["delay"],
+    obstacle_weight: ObstacleWeightOption = None,
     bindings: BindingsOption = None,
     record: RecordOption = None,
     no_record: NoRecordOption = False,
@@ -108,6 +111,7 @@ def robot_command(
             rule,
             eta,
             delay,
+            obstacle_weight,
             bindings,
             record,
             no_record,
@@ -161,6 +165,7 @@ def _teach_robot(
     rule: str | None,
     eta: float | None,
     delay: float,
+    obstacle_weight: float | None,
     bindings: Path | None,
     record: Path | None,
     no_record: bool,
@@ -168,7 +173,8 @@ def _teach_robot(
 ) -> None:
     """`robot --teach`: the live window over the link, with a RobotSession.
 
-    Without --rule the rule is the one that fits the controller's units (`rule_for_units`).
+    Without --rule the rule is the one that fits the controller's units (`rule_for_units`);
+    without --obstacle-weight, the rule's (`obstacle_weight_for`).
     """
     from huntgather.live.render import Renderer
     from huntgather.live.robot_session import RobotSession
@@ -181,6 +187,7 @@ def _teach_robot(
         raise ValueError(
             f"--rule {rule} trains {RULES[rule][0]} units; the controller has {net.units}"
         )
+    weight = obstacle_weight_option(rule, obstacle_weight)
     try:
         open_window(Renderer.DEFAULT_SIZE, title="huntgather robot")
     except NoDisplay as exc:
@@ -195,8 +202,9 @@ def _teach_robot(
             if record is not None:
                 record.parent.mkdir(parents=True, exist_ok=True)
             session = RobotSession(
-                link, r, net, rule, eta, rate_hz=rate_hz, record=record, mode=mode, delay=delay
-            )
+                link, r, net, rule, eta, rate_hz=rate_hz, record=record, mode=mode, delay=delay,
+                obstacle_weight=weight,
+            )  # fmt: skip
         except BaseException:
             pygame_quit()
             raise

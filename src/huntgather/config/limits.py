@@ -105,6 +105,9 @@ LIMITS: dict[str, Limit] = {
     "weight": _real(-1e6, 1e6, "", "weights, biases, motor matrix entries and unit targets"),
     "eta": _real(0.0, 1000.0, "", "learning rate", open_low=True),
     "delay": _real(0.0, 2.0, "s", "a teacher's reaction delay"),
+    "obstacle_weight": _real(
+        0.0, 1000.0, "", "how much more a least-squares sample counts beside an obstacle"
+    ),
     "reward": _real(-1e6, 1e6, "", "reward terms of the environments: collision penalty, shaping"),
     # Counts.
     "sensors": _count(1, 64, "sensors per robot"),

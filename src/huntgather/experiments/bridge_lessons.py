@@ -28,7 +28,7 @@ from huntgather.sim.presets import INPUTS
 from huntgather.sim.robot import load_robot
 from huntgather.sim.simulator import Simulator
 from huntgather.sim.world import World
-from huntgather.teach.defaults import ROBOT_RATE_HZ, WINDOW_LESSON
+from huntgather.teach.defaults import ROBOT_RATE_HZ, WINDOW_LESSON, obstacle_weight_for
 from huntgather.teach.rules import RULE_DEFAULTS, rule_for_units
 
 #: `robot --teach`'s lesson for linear units when no option is given: the rule that fits them,
@@ -37,11 +37,13 @@ ROBOT_LESSON: dict[str, Any] = {
     "rule": rule_for_units("linear"),
     "eta": RULE_DEFAULTS[rule_for_units("linear")]["eta"],
     "delay": WINDOW_LESSON["delay"],
+    "obstacle_weight": obstacle_weight_for(rule_for_units("linear")),
     "rate_hz": ROBOT_RATE_HZ,
 }
 #: What `robot --teach` did before it took graded input: Widrow-Hoff at the paper's η, no delay.
 ROBOT_LESSON_BEFORE: dict[str, Any] = {
     **ROBOT_LESSON, "rule": "widrow-hoff", "eta": RULE_DEFAULTS["widrow-hoff"]["eta"], "delay": 0.0,
+    "obstacle_weight": 0.0,
 }  # fmt: skip
 
 
@@ -83,6 +85,7 @@ def new_bridge_session(
         lesson["eta"],
         rate_hz=lesson["rate_hz"],
         delay=lesson["delay"],
+        obstacle_weight=lesson["obstacle_weight"],
         seed=seed,
         record=record,
     )

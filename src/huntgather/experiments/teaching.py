@@ -14,7 +14,9 @@ weights, every step, no reaction delay) stand beside them, and lessons that demo
 minutes and then correct: the window in watch mode, the person taking over where the network
 goes wrong (`people.Person.take_over`), as the window's "how to teach" card suggests. And the
 same people teach a real robot's session, `robot --teach` over the simulated robot board
-(`bridge_lessons`), with its defaults and with what it did before it took graded input.
+(`bridge_lessons`), with its defaults and with what it did before it took graded input. The
+window's lessons are also re-learned with every sample counting the same (obstacle weight 0),
+which is exactly what they teach at that setting, since the robot moves as the person drives.
 
 The lessons run headless for speed; `tests/experiments/test_teaching_study.py` checks that a
 lesson through the real window loop, under a fixed-step clock, records the same samples.
@@ -45,6 +47,7 @@ from huntgather.live.session import WINDOW_LESSON, LiveSession
 from huntgather.sim.network import Network
 from huntgather.sim.presets import INPUTS, load_controller
 from huntgather.sim.robot import load_robot
+from huntgather.teach.online import Learning
 
 KEY = "teaching"
 COST = 240
@@ -56,9 +59,13 @@ PAPER = (
 )
 #: A frame of the window's fixed-step clock, in milliseconds (what clock.tick returns).
 #: The paper's settings for linear units (§3.2), for the comparison rows.
-PAPER_LESSON = {"rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0}
+PAPER_LESSON = {
+    "rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0, "obstacle_weight": 0.0,
+}  # fmt: skip
 #: The label of the lessons that demonstrate, then correct.
 CORRECTING = "window, then correcting"
+#: The window's lessons with every sample counting the same (`obstacle_weight` 0).
+ALIKE = "window, samples counted alike"
 #: The labels of the lessons through the robot link, with its defaults and with its old ones.
 ROBOT = "robot --teach"
 ROBOT_BEFORE = "robot --teach, before graded input"
@@ -154,9 +161,11 @@ def _lesson(
     session.close()
     best = score.best_network or session.network
     minutes = session.time / 60.0
+    alike = None if correct_after is not None else counted_alike(session.learning)
     return {
         "final": session.network,
         "best": best,
+        "alike": alike,
         "samples": session.samples,
         # how the person drove while teaching, for the table
         "person": {
@@ -164,6 +173,19 @@ def _lesson(
             "collisions": session.collisions / minutes,
         },
     }
+
+
+def counted_alike(learning: Learning) -> Network:
+    """The network the lesson gives with every sample counting the same (obstacle_weight 0).
+
+    While the person demonstrates, the robot moves as they drive, whatever the weights, so the
+    same samples re-learned unweighted are exactly that lesson's final weights.
+    """
+    settings = learning.settings.model_copy(update={"obstacle_weight": 0.0})
+    learner = settings.learner(learning.template)
+    if len(learning):
+        learner.partial_fit(np.array(learning.log["x"]), np.array(learning.log["zeta"]))
+    return learner.to_network(learning.template, name=f"{learning.template.name}-alike")
 
 
 def _judge(r: np.ndarray, ref: np.ndarray) -> dict[str, Any]:
@@ -211,6 +233,11 @@ def run(
         for label, lesson, kind, seed, after in tasks
     )
     taught_by = {(t[0], t[2], t[3]): out for t, out in zip(tasks, lessons, strict=True)}
+    for kind in s.people:  # the window's lessons again, every sample counting the same
+        for seed in range(1, s.lessons + 1):
+            taught = taught_by[("window", kind, seed)]
+            taught_by[(ALIKE, kind, seed)] = {**taught, "final": taught["alike"], "best": None}
+    plans.insert(1, (ALIKE, None, s.lessons, s.people, None))
     rows = []
     for label, _lesson_settings, count, people, _after in plans:
         for kind in people:
@@ -222,6 +249,8 @@ def run(
                 }  # fmt: skip
                 for which in ("final", "best"):
                     net = taught[which]
+                    if net is None:  # re-learned: no live score kept a best
+                        continue
                     entry[which] = {
                         "weights": net.weights.tolist(),
                         "bias": net.bias.tolist(),
@@ -252,7 +281,8 @@ def _row(label, kind, per, families, ref) -> list[str]:
     at_ball = np.median([np.abs(e["final"]["wheels_at_a_ball"]).max() for e in per])
     cells.append(f"{at_ball:.2f}")
     cells.append(str(sum(e["final"]["good_everywhere"] for e in per)))
-    cells.append(str(sum(e["best"]["good_everywhere"] for e in per)))
+    kept = [e["best"]["good_everywhere"] for e in per if "best" in e]
+    cells.append(str(sum(kept)) if kept else "—")
     return cells
 
 
@@ -285,6 +315,10 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             "the window to watch mode and holds the take-over key where the network's wheels "
             "differ from theirs by more than 0.5, where it bumps, or where it rolls on through a "
             "ball; the network learns from the demonstration and the take-overs. "
+            f"The window counts each sample 1 + {WINDOW_LESSON['obstacle_weight']:g} x its "
+            f"highest obstacle reading; '{ALIKE}': the window's lessons with every sample "
+            "counting the same (their samples re-learned unweighted, which is exactly those "
+            "lessons at obstacle weight 0, since the robot moves as the person drives). "
             f"'{ROBOT}': the same people teach `robot --teach`'s session over the simulated "
             f"robot board, {ROBOT_LESSON['rate_hz']:g} control ticks a second and no rounds, "
             f"with its defaults ({ROBOT_LESSON['rule']}, graded input, a "

@@ -43,12 +43,13 @@ def fit_batch(w, b, x, z, mask, eta, rule, errors):
 
 
 @njit(cache=True)
-def rls_fit(coef, intercept, p, mask, x, z, lam, errors):
+def rls_fit(coef, intercept, p, mask, x, z, lam, weight, errors):
     """Recursive least squares over x (T, I) and z (T, U), sample by sample, in place.
 
     coef (U, I) and intercept (U,) are each unit's weights; p (U, I + 1, I + 1) its inverse
     correlation matrix over its present inputs and the bias (mask (U, I)); lam the forgetting
-    factor; errors (T, U) receives zeta - V before each update.
+    factor; weight (T,) how much each sample counts (> 0; a sample of weight s counts as s
+    samples of weight 1); errors (T, U) receives zeta - V before each update.
     """
     n_samples, n_inputs = x.shape
     n_units = z.shape[1]
@@ -64,7 +65,7 @@ def rls_fit(coef, intercept, p, mask, x, z, lam, errors):
             xu[n_inputs] = 1.0
             err = z[t, u] - act
             errors[t, u] = err
-            denom = lam
+            denom = lam / weight[t]
             for i in range(m):
                 s = 0.0
                 for j in range(m):

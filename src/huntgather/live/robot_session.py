@@ -69,12 +69,14 @@ class RobotSession(ModeSwitch):
         mode: str = "teach",
         seed: int = 0,
         delay: float = 0.0,
+        obstacle_weight: float = 0.0,
     ) -> None:
         check("rate", rate_hz, "rate_hz")
         record_to = self._begin(mode, record)
         self.io, self.robot, self.rule, self.eta, self.seed = io, robot, rule, eta, seed
         self.rate_hz, self.dt = float(rate_hz), 1.0 / float(rate_hz)
-        self.delay = delay  # checked by the TeachingSettings the learning is built with
+        # both checked by the TeachingSettings the learning is built with
+        self.delay, self.obstacle_weight = delay, obstacle_weight
         self._has_pose = hasattr(io, "pose")
         self.learning = self._new_learning(network, record_to, init)
         #: Ticks between what the person saw and what they did (their reaction time): each
@@ -101,7 +103,13 @@ class RobotSession(ModeSwitch):
         return Learning(
             self.robot,
             network,
-            TeachingSettings(rule=self.rule, eta=self.eta, init=init, delay=self.delay),
+            TeachingSettings(
+                rule=self.rule,
+                eta=self.eta,
+                init=init,
+                delay=self.delay,
+                obstacle_weight=self.obstacle_weight,
+            ),
             np.random.default_rng(self.seed),
             record,
             seed=self.seed,

@@ -214,9 +214,10 @@ class LiveSession(ModeSwitch):
         score: LiveScore | bool = False,
         delay: float = 0.0,
         learn_hz: float | None = None,
+        obstacle_weight: float = 0.0,
     ) -> None:
         record_to = self._begin(mode, record)
-        self.delay, self.learn_hz = delay, learn_hz
+        self.delay, self.learn_hz, self.obstacle_weight = delay, learn_hz, obstacle_weight
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
         self.learning: Lesson = self._new_learning(network, record_to, init)
         if rounds is not None:
@@ -456,7 +457,12 @@ class LiveSession(ModeSwitch):
             self.robot,
             network,
             TeachingSettings(
-                rule=self.rule, eta=self.eta, init=init, delay=self.delay, learn_hz=self.learn_hz
+                rule=self.rule,
+                eta=self.eta,
+                init=init,
+                delay=self.delay,
+                learn_hz=self.learn_hz,
+                obstacle_weight=self.obstacle_weight,
             ),
             self.seed,
             record,

@@ -12,6 +12,8 @@ solution
     W_n = argmin_W  sum_k |zeta_k - W x_k|^2 + |W - W_0|^2 / delta,
 
 with x the inputs followed by a constant 1 (the bias), which the tests check against numpy.
+Samples may count unequally (`partial_fit`'s sample_weight s_k multiplies each square), as in
+a weighted least-squares fit.
 Absent connections (the mask) stay exactly 0.
 """
 
@@ -105,12 +107,16 @@ class RecursiveLeastSquares:
         self.n_updates_ = 0
         self.errors_: F64 = np.zeros((0, n_units))
 
-    def partial_fit(self, X: ArrayLike, Z: ArrayLike) -> Self:
+    def partial_fit(
+        self, X: ArrayLike, Z: ArrayLike, sample_weight: ArrayLike | None = None
+    ) -> Self:
         """Update on each (x, zeta) pair in order; weights are made on first use.
 
         Args:
             X: (n_samples, inputs) unit inputs.
             Z: (n_samples, units) targets zeta.
+            sample_weight: (n_samples,) how much each sample counts in the squares summed,
+                finite and > 0 (scikit-learn's name); default 1 each.
         """
         self._check_params()
         x = np.asarray(X, dtype=float)
@@ -119,23 +125,34 @@ class RecursiveLeastSquares:
             raise ValueError(f"X and Z must be (samples, inputs) and (samples, units): {x.shape}")
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
             raise ValueError("X and Z must hold finite numbers")
+        weight = np.ones(len(x)) if sample_weight is None else np.asarray(sample_weight, float)
+        if weight.shape != (len(x),) or not np.all(np.isfinite(weight) & (weight > 0)):
+            raise ValueError(f"sample_weight must be {len(x)} finite numbers > 0")
         if not hasattr(self, "coef_"):
             self._initialise(z.shape[1], x.shape[1])
         if x.shape[1] != self.coef_.shape[1] or z.shape[1] != self.coef_.shape[0]:
             raise ValueError(f"X must have {self.coef_.shape[1]} columns, Z {len(self.coef_)}")
         errors = np.empty_like(z)
         rls_fit(
-            self.coef_, self.intercept_, self.p_, self.mask_, x, z, float(self.forgetting), errors
+            self.coef_,
+            self.intercept_,
+            self.p_,
+            self.mask_,
+            x,
+            z,
+            float(self.forgetting),
+            weight,
+            errors,
         )
         self.n_updates_ += len(x)
         self.errors_ = np.concatenate([self.errors_, errors])
         return self
 
-    def fit(self, X: ArrayLike, Z: ArrayLike) -> Self:
+    def fit(self, X: ArrayLike, Z: ArrayLike, sample_weight: ArrayLike | None = None) -> Self:
         """Start again from the initial weights and take one pass over the data."""
         for attr in ("coef_", "intercept_", "mask_", "p_", "n_updates_", "errors_"):
             self.__dict__.pop(attr, None)
-        return self.partial_fit(X, Z)
+        return self.partial_fit(X, Z, sample_weight)
 
     def predict(self, X: ArrayLike) -> F64:
         """Unit outputs V = W x + theta, (n_samples, units)."""

@@ -9,6 +9,7 @@ recording as it happens.
 from __future__ import annotations
 
 import os
+from typing import cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,8 +17,9 @@ from numpy.typing import NDArray
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 from huntgather.teach.commands import command_table
+from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.recording import RecordingWriter, make_header
-from huntgather.teach.settings import TeachingSettings
+from huntgather.teach.settings import TeachingSettings, obstacle_columns, obstacle_weights
 
 F64 = NDArray[np.float64]
 INITS = ("zero", "random", "network")  # where the weights start: see TeachingSettings.init
@@ -54,6 +56,10 @@ class Learning:
         self._rng = rng
         self.table = command_table(robot, network.n_units)
         self.index = np.array([robot.names.index(n) for n in network.inputs])
+        kinds = {sensor.name: sensor.kind for sensor in robot.config.sensors}
+        #: The input columns whose readings make a sample count more (`obstacle_weight`).
+        self.obstacles = obstacle_columns(kinds, input_names(network))
+        self._weighted = bool(settings.obstacle_weight and self.obstacles)
         self.initial = self.learner.to_network(network, name=network.name)
         self.log: dict[str, list] = {k: [] for k in ("t", "pose", "x", "cmd", "zeta", "v")}
         self.weights, self.bias = [self.initial.weights.copy()], [self.initial.bias.copy()]
@@ -109,7 +115,7 @@ class Learning:
         person gave (None for a plain command), recorded beside the unit targets zeta; extra,
         more fields to record (e.g. the counts a dataset's rewards come from).
         """
-        self.learner.partial_fit(inputs[None], zeta[None])
+        self._fit(inputs[None], zeta[None])
         v = zeta - self.learner.errors_[-1]
         w, b = self.learner.coef_.copy(), self.learner.intercept_.copy()
         for key, value in zip(self.log, (t, pose, inputs, command, zeta, v), strict=True):
@@ -135,6 +141,14 @@ class Learning:
                 }
             )
 
+    def _fit(self, x: F64, zeta: F64) -> None:
+        """Show the learner samples in order, each counting as the settings say."""
+        if self._weighted:  # a least-squares option (TeachingSettings checks)
+            weight = obstacle_weights(self.settings.obstacle_weight, x, self.obstacles)
+            cast(RecursiveLeastSquares, self.learner).partial_fit(x, zeta, sample_weight=weight)
+        else:
+            self.learner.partial_fit(x, zeta)
+
     def undo(self, to: int, t: float) -> int:
         """Drop the samples from index ``to`` on and put the weights back to before them.
 
@@ -153,7 +167,7 @@ class Learning:
         start = self.settings.model_copy(update={"init": "network"})
         self.learner = start.learner(self.initial, self._rng)
         if to:
-            self.learner.partial_fit(np.array(self.log["x"]), np.array(self.log["zeta"]))
+            self._fit(np.array(self.log["x"]), np.array(self.log["zeta"]))
         if self.writer is not None:
             self.writer.undo(to, t)
         return dropped

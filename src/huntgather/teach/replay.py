@@ -9,14 +9,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import NDArray
 
+from huntgather.config.limits import check
 from huntgather.sim.network import Network
+from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.recording import Recording
 from huntgather.teach.rules import RULES, check_eta, check_rule, make_learner
-from huntgather.teach.settings import OPTIONS
+from huntgather.teach.settings import OPTIONS, obstacle_columns, obstacle_weights
 
 __all__ = ["Replay", "check_alike", "replay", "template"]
 
@@ -116,7 +119,8 @@ def replay(
             time; the session itself made one.
 
     The (first) recording's learning options (average, pocket, learning_rate, power_t; its
-    notes["learning"]) are used too, so that the recorded rule and η give the recorded weights.
+    notes["learning"]) are used too, so that the recorded rule and η give the recorded weights;
+    so is its obstacle_weight when the rule is least squares (the one rule that has it).
     """
     recordings = [recording] if isinstance(recording, Recording) else list(recording)
     check_alike(recordings)
@@ -137,8 +141,14 @@ def replay(
     x = np.concatenate([rec.x for rec in recordings]) if len(recordings) > 1 else recording.x
     z = np.concatenate([rec.zeta for rec in recordings]) if len(recordings) > 1 else recording.zeta
     xs, zs = np.tile(x, (passes, 1)), np.tile(z, (passes, 1))
-    for x, z in zip(xs, zs, strict=True):
-        learner.partial_fit(x[None], z[None])
+    counts = _sample_weights(recording, rule, recorded, xs)
+    for k, (x, z) in enumerate(zip(xs, zs, strict=True)):
+        if counts is not None:  # least squares only (_sample_weights)
+            cast(RecursiveLeastSquares, learner).partial_fit(
+                x[None], z[None], sample_weight=counts[k : k + 1]
+            )
+        else:
+            learner.partial_fit(x[None], z[None])
         weights.append(learner.coef_.copy())
         bias.append(learner.intercept_.copy())
     return Replay(
@@ -147,3 +157,17 @@ def replay(
         weights=np.array(weights),
         bias=np.array(bias),
     )
+
+
+def _sample_weights(recording: Recording, rule: str, recorded: dict, x: F64) -> F64 | None:
+    """How much each sample counts in re-learning: the recorded obstacle_weight.
+
+    Least squares only (the one rule that has it); None when every sample counts the same.
+    """
+    if rule != "least-squares" or not recorded.get("obstacle_weight"):
+        return None
+    weight = check("obstacle_weight", recorded["obstacle_weight"], "notes.learning.obstacle_weight")
+    robot = recording.header.get("robot") or {}
+    sensors = [s for s in robot.get("sensors") or [] if isinstance(s, dict)]
+    kinds = {str(s.get("name")): str(s.get("kind")) for s in sensors}
+    return obstacle_weights(weight, x, obstacle_columns(kinds, recording.header["inputs"]))

@@ -8,9 +8,11 @@ a session with averaging or a decaying rate bit for bit.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal, Self
 
 import numpy as np
+from numpy.typing import NDArray
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from huntgather.config.limits import LIMITS
@@ -22,6 +24,8 @@ from huntgather.teach.rules import RULE_DEFAULTS, check_rule, make_learner
 
 #: The longest reaction delay a lesson takes, seconds (the limits table's).
 MAX_DELAY = LIMITS["delay"].high
+#: The largest obstacle weight a lesson takes (the limits table's).
+MAX_OBSTACLE_WEIGHT = LIMITS["obstacle_weight"].high
 #: Where the weights start: zero, small random (from the session's seed) or the network's.
 Init = Literal["zero", "random", "network"]
 #: The options a recording's header keeps (under notes["learning"]) besides rule and eta.
@@ -45,6 +49,10 @@ class TeachingSettings(BaseModel):
             step); a finite number > 0.
         delay: the teacher's reaction time, seconds (0 to MAX_DELAY): each target is learned
             with the inputs the teacher saw that long before it.
+        obstacle_weight: least squares only: each sample counts 1 + obstacle_weight x the
+            highest obstacle reading it was learned with (0: all count the same). What a person
+            does beside an obstacle decides whether the robot bumps; in the open almost any
+            drive will do, so those samples count less (`obstacle_weights`).
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
@@ -59,6 +67,7 @@ class TeachingSettings(BaseModel):
     power_t: float = 0.25
     learn_hz: float | None = Field(default=None, allow_inf_nan=False, gt=0)
     delay: float = Field(default=0.0, allow_inf_nan=False, ge=0.0, le=MAX_DELAY)
+    obstacle_weight: float = Field(default=0.0, allow_inf_nan=False, ge=0.0, le=MAX_OBSTACLE_WEIGHT)
 
     @model_validator(mode="after")
     def _check(self) -> Self:
@@ -67,6 +76,10 @@ class TeachingSettings(BaseModel):
         check_learner_params({**params, "init": "zero" if self.init == "network" else self.init})
         if self.pocket and not self.rule.startswith("perceptron"):
             raise ValueError("pocket is a Perceptron option; rule 'widrow-hoff' has none")
+        if self.obstacle_weight and self.rule != "least-squares":
+            raise ValueError(
+                f"obstacle_weight is a least-squares option; rule {self.rule!r} has none"
+            )
         return self
 
     @classmethod
@@ -78,7 +91,7 @@ class TeachingSettings(BaseModel):
         """The estimator parameters these settings give (init "network" stays a name)."""
         if self.rule == "least-squares":
             return {"eta": self.eta, "init": self.init, "init_scale": self.init_scale}
-        params = self.model_dump(exclude={"rule", "learn_hz", "delay"})
+        params = self.model_dump(exclude={"rule", "learn_hz", "delay", "obstacle_weight"})
         if not self.rule.startswith("perceptron"):
             params.pop("pocket")
         return params
@@ -86,10 +99,34 @@ class TeachingSettings(BaseModel):
     @property
     def learning(self) -> dict[str, Any]:
         """What a recording keeps of the options besides rule, η and the initial weights."""
-        return {key: getattr(self, key) for key in OPTIONS} | {"init": self.init}
+        kept = {key: getattr(self, key) for key in OPTIONS} | {"init": self.init}
+        return kept | ({"obstacle_weight": self.obstacle_weight} if self.obstacle_weight else {})
 
     def learner(
         self, network: Network, rng: np.random.Generator | None = None
     ) -> WidrowHoff | Perceptron | RecursiveLeastSquares:
         """The learner for network: weights created, from rng when init is "random"."""
         return make_learner(self.rule, network, random_state=rng, **self.learner_params())
+
+
+def obstacle_columns(kinds: Mapping[str, str], inputs: Sequence[str]) -> list[int]:
+    """Which of a learner's input columns are obstacle readings.
+
+    Args:
+        kinds: each sensor's kind ("obstacle" or "target") by its name.
+        inputs: the columns' names (sensors, then a recurrent layer's previous outputs).
+    """
+    return [i for i, name in enumerate(inputs) if kinds.get(name) == "obstacle"]
+
+
+def obstacle_weights(
+    weight: float, x: NDArray[np.float64], columns: Sequence[int]
+) -> NDArray[np.float64] | None:
+    """How much each sample of x (samples, inputs) counts: 1 + weight x its top obstacle reading.
+
+    None when every sample counts the same (weight 0, or no obstacle columns).
+    """
+    if not weight or not len(columns):
+        return None
+    near: NDArray[np.float64] = np.max(x[:, list(columns)], axis=1)
+    return 1.0 + weight * near
