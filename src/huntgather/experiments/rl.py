@@ -19,6 +19,7 @@ try:
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.vec_env import VecEnv
 except ImportError as exc:  # pragma: no cover - depends on the install
     raise ImportError("PPO needs stable-baselines3: pip install 'huntgather[rl]'") from exc
@@ -142,6 +143,9 @@ def train_ppo(
         device="cpu",
         verbose=0,
     )
+    # A logger that writes nowhere: the default one makes an empty SB3-<time> folder in the
+    # temporary directory on every run.
+    model.set_logger(Logger(folder=None, output_formats=[]))
     model.learn(
         timesteps, callback=_Checkpoints(checkpoint_every, lambda n: on_checkpoint(model, n))
     )
