@@ -37,7 +37,6 @@ from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import Robot
 from huntgather.teach.defaults import ROBOT_RATE_HZ
 from huntgather.teach.online import Learning
-from huntgather.teach.settings import TeachingSettings
 
 from .session import MAX_CATCH_UP, TAKEOVER_TAG, ModeSwitch
 
@@ -103,13 +102,7 @@ class RobotSession(ModeSwitch):
         return Learning(
             self.robot,
             network,
-            TeachingSettings(
-                rule=self.rule,
-                eta=self.eta,
-                init=init,
-                delay=self.delay,
-                obstacle_weight=self.obstacle_weight,
-            ),
+            self._settings(init),
             np.random.default_rng(self.seed),
             record,
             seed=self.seed,

@@ -83,6 +83,21 @@ class ModeSwitch(ABC):
     """
 
     learning: Learning
+    rule: str
+    eta: float
+    delay: float
+    obstacle_weight: float
+
+    def _settings(self, init: str, learn_hz: float | None = None) -> TeachingSettings:
+        """How the session learns: its rule, η, reaction delay and obstacle weight, from init."""
+        return TeachingSettings(
+            rule=self.rule,
+            eta=self.eta,
+            init=init,
+            delay=self.delay,
+            learn_hz=learn_hz,
+            obstacle_weight=self.obstacle_weight,
+        )
 
     def _begin(self, mode: str, record: str | os.PathLike[str] | None) -> Path | None:
         """Set the state every session starts in; returns where its first run is recorded."""
@@ -456,14 +471,7 @@ class LiveSession(ModeSwitch):
             self._world,
             self.robot,
             network,
-            TeachingSettings(
-                rule=self.rule,
-                eta=self.eta,
-                init=init,
-                delay=self.delay,
-                learn_hz=self.learn_hz,
-                obstacle_weight=self.obstacle_weight,
-            ),
+            self._settings(init, self.learn_hz),
             self.seed,
             record,
             notes=_NOTES,
