@@ -400,7 +400,9 @@ def teaching_tips(bindings: Bindings) -> list[str]:
     stop = _keys_of(bindings.drive, "stop") or "the stop key"
     tips = [
         f"Drive toward a ball and stop on it (hold {stop}) until it is gathered.",
-        "Turn away from obstacles before you touch them.",
+        "Slow down as soon as you see a ball, the nearer the slower: the robot can copy "
+        "a steady slow-down, not a late brake.",
+        "Turn away from obstacles before you touch them: what you do near them counts most.",
         "Steer by what the beams show: the robot senses nothing else "
         f"({keys('view', 'the view key')}: robot's-eye view).",
         f"Press {keys('new-round', 'the round key')} often: a new round puts the robot "
