@@ -177,6 +177,7 @@ def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
         people=("graded-keys",), lessons=1, seconds=4.0, worlds=3, paper_lessons=1,
         score_every=2.0, score_arenas=2, jobs=1, correct_lessons=1, correct_after=2.0,
         correcting_people=("gamepad",), robot_lessons=1, robot_people=("graded-keys",),
+        coached_lessons=1, coached_people=("coached-gamepad",),
     )  # fmt: skip
     section = teaching.run(tmp_path, None, s)
     m = section.metrics
@@ -196,6 +197,33 @@ def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
     assert alike["final"]["weights"] == unweighted.weights.tolist()
     assert alike["final"]["bias"] == unweighted.bias.tolist()
     assert alike["final"]["weights"] != entry_weights(m, "window/graded-keys")
+    # the coached person's lesson and its alike row
+    assert entry_weights(m, f"{teaching.COACHED}/coached-gamepad")
+    assert f"| {teaching.COACHED_ALIKE} | coached-gamepad | 1 |" in section.body
+
+
+def test_a_coached_person_slows_for_a_ball_from_farther_and_is_otherwise_the_same():
+    from huntgather.experiments.people import PEOPLE
+
+    plain, coached = PEOPLE["graded-keys"](4), PEOPLE["coached-graded-keys"](4)
+    assert (plain.APPROACH, coached.APPROACH) == (0.35, 0.9)
+    assert plain.side == coached.side  # the same seed draws the same person
+    session = teaching.new_session(2, score=False)
+    for person in (plain, coached):
+        person.reset(session.world.config)
+    # a ball 0.6 m ahead of the front, nothing else in view: the coached person is slower
+    robot = session.robot
+    reach = robot.config.body_offset + robot.config.body_radius
+    pose = session.sim.pose[0]
+    ahead = pose[:2] + (reach + 0.6) * np.array([np.cos(pose[2]), np.sin(pose[2])])
+    view = {
+        "pose": pose.copy(), "in_contact": False, "speed": 0.3,
+        "balls": ahead[None], "ball_ids": np.array([0]), "ball_r": 0.04,
+        "readings": np.array([0.0, 0.0, 0.4, 0.4]),
+    }  # fmt: skip
+    fwd = [person.intent(dict(view))[0] for person in (plain, coached)]
+    assert fwd[0] == 1.0  # full speed until 0.45 m
+    assert fwd[1] == pytest.approx((0.6 - 0.10) / 0.9)  # already slowing
 
 
 def entry_weights(metrics, key):

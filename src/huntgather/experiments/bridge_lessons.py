@@ -18,7 +18,14 @@ import numpy as np
 
 from huntgather.bridge.io import SimulatedIO
 from huntgather.evaluate.evaluation import random_world
-from huntgather.experiments.people import FRAME, PEOPLE, Person
+from huntgather.experiments.people import (
+    FRAME,
+    PEOPLE,
+    GamepadPerson,
+    GradedKeysPerson,
+    Person,
+    keyboard_of,
+)
 from huntgather.experiments.seat import SchemeState, view_of
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
@@ -95,7 +102,7 @@ def new_bridge_session(
 def bridge_person(kind: str, seed: int, io: SimulatedIO, drive: DriveInput) -> Person:
     """Person `kind` of seed, beside the board's robot, reading `drive`'s graded keys."""
     person = PEOPLE[kind](seed)
-    if kind == "graded-keys":
+    if isinstance(person, GradedKeysPerson):
         person.scheme = SchemeState(drive)
     person.reset(io.world.config)
     return person
@@ -109,14 +116,15 @@ def drive_bridge_lesson(
     Each frame (`people.FRAME` seconds): the person looks and holds, the drive input turns that
     into the drive, the session runs the control ticks that fall due.
     """
-    drive = DriveInput(default_bindings(), "plain" if kind == "plain-keys" else "graded")
+    drive = DriveInput(default_bindings(), keyboard_of(kind))
     person = bridge_person(kind, seed, io, drive)
     room, dt = BoardRoom(io, session), FRAME
     elapsed = 0.0
     while elapsed < seconds - 1e-9:
         out = person.frame(view_of(room))
-        keys: frozenset[str] = frozenset() if kind == "gamepad" else frozenset(out)
-        axes = (float(out[0]), float(out[1])) if kind == "gamepad" else None
+        stick = isinstance(person, GamepadPerson)
+        keys: frozenset[str] = frozenset() if stick else frozenset(out)
+        axes = (float(out[0]), float(out[1])) if stick else None
         command = drive.update(keys, dt, axes)
         elapsed += session.advance(min(dt, seconds - elapsed), command) * session.dt
 

@@ -51,6 +51,13 @@ network gives, shown in the panel. They take over when the two differ by more th
 either wheel, when the robot bumps, or when it rolls on (a wheel above 0.1) where they would
 rest at a ball; they hold on for at least 1 s and let go once the two agree within 0.25. The
 decision reaches the take-over key with the same 0.2 s reaction delay as every other.
+
+Coached (`CoachedGradedKeysPerson`, `CoachedGamepadPerson`, added after the study had measured
+why taught robots roll on through balls, and frozen before any lesson used them): the same
+people following the window's how-to-teach card, "slow down as soon as you see a ball, the
+nearer the slower". They start slowing 0.9 m before the resting gap instead of 0.35 m
+(APPROACH), so fwd* = clip((gap - 0.10) / 0.9, 0, 1) * max(0, cos theta)^2; nothing else
+differs, and each keeps the uncoached person's seed, side and slips.
 """
 
 from __future__ import annotations
@@ -75,10 +82,13 @@ __all__ = [
     "FPS",
     "KEYS",
     "PEOPLE",
+    "CoachedGamepadPerson",
+    "CoachedGradedKeysPerson",
     "GamepadPerson",
     "GradedKeysPerson",
     "Person",
     "PlainKeysPerson",
+    "keyboard_of",
 ]
 
 FPS = 60
@@ -145,6 +155,8 @@ class Person:
         return self.queue.pop(0)
 
     _last_fwd = 0.0
+    #: How far before the resting gap (0.10 m) the person starts slowing for a ball, m.
+    APPROACH = 0.35
     #: Correcting: whether they hold the take-over key, for how long, and the delayed decisions.
     holding, held_for = False, 0.0
     takes: list | None = None
@@ -254,7 +266,7 @@ class Person:
         turn = max(-1.0, min(1.0, theta / 0.6))
         if not have and theta == 0.0:
             turn = self.wander
-        fwd = min(1.0, max(0.0, (gap - 0.10) / 0.35)) * max(0.0, math.cos(theta)) ** 2
+        fwd = min(1.0, max(0.0, (gap - 0.10) / self.APPROACH)) * max(0.0, math.cos(theta)) ** 2
         if abs(theta) > 1.0:
             fwd = 0.0
         ahead = float(free[len(CANDIDATES) // 2])
@@ -372,4 +384,27 @@ class GamepadPerson(Person):
         return tuple(float(v) for v in self.rng.uniform(-1, 1, 2))
 
 
-PEOPLE = {"plain-keys": PlainKeysPerson, "graded-keys": GradedKeysPerson, "gamepad": GamepadPerson}
+class CoachedGradedKeysPerson(GradedKeysPerson):
+    """(d) The graded-keys person slowing for a ball from as far as it shows (the card's advice)."""
+
+    APPROACH = 0.9
+
+
+class CoachedGamepadPerson(GamepadPerson):
+    """(e) The gamepad person slowing for a ball from as far as it shows (the card's advice)."""
+
+    APPROACH = 0.9
+
+
+PEOPLE: dict[str, type[Person]] = {
+    "plain-keys": PlainKeysPerson,
+    "graded-keys": GradedKeysPerson,
+    "gamepad": GamepadPerson,
+    "coached-graded-keys": CoachedGradedKeysPerson,
+    "coached-gamepad": CoachedGamepadPerson,
+}
+
+
+def keyboard_of(kind: str) -> str:
+    """The window's keyboard scheme a kind of person works: "plain" or "graded"."""
+    return "plain" if issubclass(PEOPLE[kind], PlainKeysPerson) else "graded"

@@ -12,7 +12,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from huntgather.experiments.people import PEOPLE, Person
+from huntgather.experiments.people import PEOPLE, GamepadPerson, GradedKeysPerson, Person
 from huntgather.live.graded import DriveInput
 from huntgather.live.session import LiveSession
 from huntgather.sim.simulator import Simulator
@@ -79,7 +79,7 @@ class Seat:
         self.kind, self.session, self.correct_after = kind, session, correct_after
         self.takeover = False
         self.person: Person = PEOPLE[kind](seed)
-        if kind == "graded-keys":
+        if isinstance(self.person, GradedKeysPerson):
             self.person.scheme = SchemeState(drive)
         self.person.reset(session.world.config)
         self.round = session.round
@@ -104,7 +104,7 @@ class Seat:
             net = session.network
             wheels = np.clip(net.motor_values(session.network_outputs), -1.0, 1.0)
             self.takeover = self.person.take_over(view, wheels)
-        if self.kind == "gamepad":
+        if isinstance(self.person, GamepadPerson):
             self.keys, self.axes = frozenset(), (float(out[0]), float(out[1]))
         else:
             self.keys, self.axes = frozenset(out), None

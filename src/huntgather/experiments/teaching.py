@@ -38,7 +38,7 @@ from huntgather.experiments.analysis import BALL_GAP, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.bridge_lessons import ROBOT_LESSON, ROBOT_LESSON_BEFORE, bridge_lesson
 from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates
-from huntgather.experiments.people import FRAME
+from huntgather.experiments.people import FRAME, keyboard_of
 from huntgather.experiments.seat import Seat
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
@@ -66,6 +66,9 @@ PAPER_LESSON = {
 CORRECTING = "window, then correcting"
 #: The window's lessons with every sample counting the same (`obstacle_weight` 0).
 ALIKE = "window, samples counted alike"
+#: The lessons of the coached people (`people.CoachedGradedKeysPerson`...), and theirs alike.
+COACHED = "window, coached"
+COACHED_ALIKE = "window, coached, samples counted alike"
 #: The labels of the lessons through the robot link, with its defaults and with its old ones.
 ROBOT = "robot --teach"
 ROBOT_BEFORE = "robot --teach, before graded input"
@@ -97,6 +100,10 @@ class Settings:
     robot_lessons: int = 3
     robot_people: tuple[str, ...] = ("plain-keys", "graded-keys", "gamepad")
     robot_before_people: tuple[str, ...] = ("plain-keys",)
+    #: Lessons of the coached people, who follow the how-to-teach card and slow down for a
+    #: ball from as far as it shows, per person.
+    coached_lessons: int = 5
+    coached_people: tuple[str, ...] = ("coached-graded-keys", "coached-gamepad")
     #: Processes the lessons are spread over (each lesson is a function of its seed alone).
     jobs: int = 2
 
@@ -122,8 +129,7 @@ def drive_lesson(
     With correct_after, the person demonstrates for that many simulated seconds, then turns
     the window to watch mode and takes over where the network goes wrong (`Person.take_over`).
     """
-    keys = "plain" if kind == "plain-keys" else "graded"
-    drive = DriveInput(default_bindings(), keys)
+    drive = DriveInput(default_bindings(), keyboard_of(kind))
     seat = Seat(kind, seed, session, drive, correct_after)
     elapsed, dt = 0.0, FRAME
     while elapsed < seconds - 1e-9:
@@ -214,6 +220,7 @@ def run(
     # (label, lesson settings, lessons per person, people, seconds before correcting)
     plans = [
         ("window", None, s.lessons, s.people, None),
+        (COACHED, None, s.coached_lessons, s.coached_people, None),
         (CORRECTING, None, s.correct_lessons, s.correcting_people, s.correct_after),
         ("paper", PAPER_LESSON, s.paper_lessons, s.people, None),
         (ROBOT, ROBOT_LESSON, s.robot_lessons, s.robot_people, None),
@@ -233,11 +240,17 @@ def run(
         for label, lesson, kind, seed, after in tasks
     )
     taught_by = {(t[0], t[2], t[3]): out for t, out in zip(tasks, lessons, strict=True)}
-    for kind in s.people:  # the window's lessons again, every sample counting the same
-        for seed in range(1, s.lessons + 1):
-            taught = taught_by[("window", kind, seed)]
-            taught_by[(ALIKE, kind, seed)] = {**taught, "final": taught["alike"], "best": None}
-    plans.insert(1, (ALIKE, None, s.lessons, s.people, None))
+    # the demonstrations again, every sample counting the same (each row after its own)
+    for label, alike, count, people in [
+        ("window", ALIKE, s.lessons, s.people),
+        (COACHED, COACHED_ALIKE, s.coached_lessons, s.coached_people),
+    ]:
+        for kind in people:
+            for seed in range(1, count + 1):
+                taught = taught_by[(label, kind, seed)]
+                taught_by[(alike, kind, seed)] = {**taught, "final": taught["alike"], "best": None}
+        at = [plan[0] for plan in plans].index(label) + 1
+        plans.insert(at, (alike, None, count, people, None))
     rows = []
     for label, _lesson_settings, count, people, _after in plans:
         for kind in people:
@@ -319,6 +332,9 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             f"highest obstacle reading; '{ALIKE}': the window's lessons with every sample "
             "counting the same (their samples re-learned unweighted, which is exactly those "
             "lessons at obstacle weight 0, since the robot moves as the person drives). "
+            f"'{COACHED}': the graded-keys and gamepad people following the how-to-teach "
+            "card, slowing for a ball from 1 m away (0.9 m before they rest) instead of from "
+            "0.45 m, and otherwise the same people with the same seeds. "
             f"'{ROBOT}': the same people teach `robot --teach`'s session over the simulated "
             f"robot board, {ROBOT_LESSON['rate_hz']:g} control ticks a second and no rounds, "
             f"with its defaults ({ROBOT_LESSON['rule']}, graded input, a "
