@@ -187,6 +187,8 @@ def counted_alike(learning: Learning) -> Network:
     While the person demonstrates, the robot moves as they drive, whatever the weights, so the
     same samples re-learned unweighted are exactly that lesson's final weights.
     """
+    if not learning.settings.obstacle_weight:  # already so: nothing to learn again
+        return learning.network
     settings = learning.settings.model_copy(update={"obstacle_weight": 0.0})
     learner = settings.learner(learning.template)
     if len(learning):
