@@ -7,10 +7,10 @@ import json
 import numpy as np
 import pytest
 
-from huntgather.experiments import bridge_lessons, teaching
-from huntgather.experiments.families import FAMILIES, rates, world_of
+from huntgather.experiments import bridge_lessons, teaching, window_lessons
+from huntgather.experiments.families import FAMILIES, rates, rates_of, world_of
 from huntgather.experiments.people import FPS
-from huntgather.experiments.seat import SchemeState, view_of
+from huntgather.experiments.seat import SchemeState, Seat, view_of
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
 from huntgather.live.window import run_window
@@ -28,7 +28,7 @@ class FrameClock:
 class Stick:
     """A gamepad whose axes are what the scripted person holds this frame."""
 
-    def __init__(self, seat: teaching.Seat) -> None:
+    def __init__(self, seat: Seat) -> None:
         self.seat = seat
         js = default_bindings().joystick
         self.axis = {js.turn_axis: 0, js.forward_axis: 1}
@@ -91,13 +91,13 @@ def test_a_headless_lesson_records_what_the_window_loop_records(
     tmp_path, monkeypatch, kind, correct_after
 ):
     seconds, seed = 3.0, 4
-    headless = teaching.new_session(seed, record=tmp_path / "headless.jsonl")
-    teaching.drive_lesson(headless, kind, seed, seconds, correct_after=correct_after)
+    headless = window_lessons.new_session(seed, record=tmp_path / "headless.jsonl")
+    window_lessons.drive_lesson(headless, kind, seed, seconds, correct_after=correct_after)
     headless.close()
 
-    windowed = teaching.new_session(seed, record=tmp_path / "window.jsonl")
+    windowed = window_lessons.new_session(seed, record=tmp_path / "window.jsonl")
     keys = "plain" if kind == "plain-keys" else "graded"
-    seat = teaching.Seat(kind, seed, windowed, DriveInput(default_bindings(), keys), correct_after)
+    seat = Seat(kind, seed, windowed, DriveInput(default_bindings(), keys), correct_after)
     if kind == "graded-keys":  # the person reads the window's own graded keys
         seat.person.scheme = None
 
@@ -193,7 +193,9 @@ def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
     # the row of samples counted alike is exactly the same lesson taught at obstacle weight 0
     (alike,) = m[f"{teaching.ALIKE}/graded-keys"]
     assert "best" not in alike and f"| {teaching.ALIKE} | graded-keys | 1 |" in section.body
-    unweighted = teaching._lesson("graded-keys", 1, s, {"obstacle_weight": 0.0})["final"]
+    unweighted = window_lessons.window_lesson("graded-keys", 1, s, {"obstacle_weight": 0.0})[
+        "final"
+    ]
     assert alike["final"]["weights"] == unweighted.weights.tolist()
     assert alike["final"]["bias"] == unweighted.bias.tolist()
     assert alike["final"]["weights"] != entry_weights(m, "window/graded-keys")
@@ -208,7 +210,7 @@ def test_a_coached_person_slows_for_a_ball_from_farther_and_is_otherwise_the_sam
     plain, coached = PEOPLE["graded-keys"](4), PEOPLE["coached-graded-keys"](4)
     assert (plain.APPROACH, coached.APPROACH) == (0.35, 0.9)
     assert plain.side == coached.side  # the same seed draws the same person
-    session = teaching.new_session(2, score=False)
+    session = window_lessons.new_session(2, score=False)
     for person in (plain, coached):
         person.reset(session.world.config)
     # a ball 0.6 m ahead of the front, nothing else in view: the coached person is slower
@@ -238,3 +240,34 @@ def test_every_family_is_laid_out_and_paper_fig2_hunts_there():
         assert r.shape == (4, 2) and np.isfinite(r).all()
     with pytest.raises(ValueError, match="unknown family"):
         world_of("moon", 1)
+
+
+@pytest.mark.parametrize("kind", ["graded-keys", "gamepad"])
+def test_a_lesson_and_its_correcting_twin_run_together_are_each_as_run_alone(kind):
+    s = teaching.Settings(seconds=4.0, score_every=1.0, score_arenas=2)
+    both = window_lessons.lesson_and_correcting(kind, 3, s, correct_after=2.0)
+    alone = (
+        window_lessons.window_lesson(kind, 3, s),
+        window_lessons.window_lesson(kind, 3, s, correct_after=2.0),
+    )
+    for together, by_itself in zip(both, alone, strict=True):
+        assert (
+            together["samples"] == by_itself["samples"]
+            and together["person"] == by_itself["person"]
+        )
+        for which in ("final", "best"):
+            assert np.array_equal(together[which].weights, by_itself[which].weights)
+            assert np.array_equal(together[which].bias, by_itself[which].bias)
+    assert both[1]["alike"] is None and both[0]["alike"] is not None
+    # the twin did correct: it is not the demonstrating lesson
+    assert not np.array_equal(both[0]["final"].weights, both[1]["final"].weights)
+
+
+def test_networks_evaluated_together_score_as_each_alone():
+    robot, seeds = load_robot(), range(100_000, 100_003)
+    nets = [load_controller("paper-fig2"), load_controller("paper-fig4b")]
+    for family in FAMILIES:
+        together = rates_of(nets, robot, family, seeds, seconds=10.0)
+        alone = [rates(net, robot, family, seeds, seconds=10.0) for net in nets]
+        assert together.shape == (2, 3, 2)
+        assert np.array_equal(together, np.array(alone), equal_nan=True)

@@ -179,29 +179,50 @@ def _placeable(world: World, seed: int) -> bool:
 
 
 def run_seeds(
-    world: World, robot: Robot, controller: Network, seconds: float, seeds: Sequence[int]
+    world: World,
+    robot: Robot,
+    controller: Network | Sequence[Network],
+    seconds: float,
+    seeds: Sequence[int],
 ) -> list[dict[str, Any]]:
     """One row per seed: its episode metrics, or ``placed: False`` if its objects do not fit.
 
     A crowded arena cannot always be laid out (rejection sampling gives up); such a seed is kept
-    as a row without metrics rather than ending the whole evaluation.
+    as a row without metrics rather than ending the whole evaluation. Given several controllers,
+    each runs on every seed, all in one batch (which changes no episode): the rows are the first
+    controller's seeds, then the second's, and so on.
     """
     seeds = [check_seed(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
+    nets = [controller] if isinstance(controller, Network) else list(controller)
     spec = world.config.random
     if spec is not None and not spec.polygons and fusable([world], robot):
-        return _run_layouts(world, robot, controller, seconds, seeds)
+        return _run_layouts(world, robot, nets, seconds, seeds)
     try:
-        episodes = run_batch([world] * len(seeds), robot, controller, seconds, seeds, record=False)
+        episodes = run_batch(
+            [world] * len(seeds) * len(nets), robot, _each(nets, seeds), seconds,
+            seeds * len(nets), record=False,
+        )  # fmt: skip
     except PlacementError:
         placed = [s for s in seeds if _placeable(world, s)]
-        found = run_batch([world] * len(placed), robot, controller, seconds, placed, record=False)
-        by_seed = dict(zip(placed, found, strict=True))
-        return [_row(s, by_seed.get(s)) for s in seeds]
-    return [_row(s, e) for s, e in zip(seeds, episodes, strict=True)]
+        found = run_batch(
+            [world] * len(placed) * len(nets), robot, _each(nets, placed), seconds,
+            placed * len(nets), record=False,
+        )  # fmt: skip
+        n, rows = len(placed), []
+        for k in range(len(nets)):
+            by_seed = dict(zip(placed, [found[i] for i in range(k * n, (k + 1) * n)], strict=True))
+            rows += [_row(s, by_seed.get(s)) for s in seeds]
+        return rows
+    return [_row(s, e) for s, e in zip(seeds * len(nets), episodes, strict=True)]
+
+
+def _each(nets: list[Network], seeds: Sequence[int]) -> list[Network]:
+    """Each controller once for every seed, in order: the controllers of a batch of them."""
+    return [net for net in nets for _ in seeds]
 
 
 def _run_layouts(
-    world: World, robot: Robot, controller: Network, seconds: float, seeds: list[int]
+    world: World, robot: Robot, nets: list[Network], seconds: float, seeds: list[int]
 ) -> list[dict[str, Any]]:
     """`run_seeds` for a world of random discs, without World or Episode objects.
 
@@ -211,10 +232,15 @@ def _run_layouts(
     layouts, fits = random_discs_of_seeds(world.config, seeds)
     ok = [s for s, f in zip(seeds, fits.tolist(), strict=True) if f]
     if not ok:
-        return [_row(s, None) for s in seeds]
-    episodes = run_layouts(world, layouts[fits], robot, controller, seconds, ok)
-    found = dict(zip(ok, episodes.metrics_list(), strict=True))
-    return [{"seed": s, "placed": s in found, "metrics": found.get(s)} for s in seeds]
+        return [_row(s, None) for _ in nets for s in seeds]
+    placed = np.concatenate([layouts[fits]] * len(nets))
+    episodes = run_layouts(world, placed, robot, _each(nets, ok), seconds, ok * len(nets))
+    metrics = episodes.metrics_list()
+    rows = []
+    for k in range(len(nets)):
+        found = dict(zip(ok, metrics[k * len(ok) : (k + 1) * len(ok)], strict=True))
+        rows += [{"seed": s, "placed": s in found, "metrics": found.get(s)} for s in seeds]
+    return rows
 
 
 def with_threads(threads: int, fn: Callable[..., T], *args: Any) -> T:

@@ -24,11 +24,13 @@ from huntgather.sim.robot import Robot
 from huntgather.sim.runner import run_batch
 from huntgather.sim.world import World, load_world
 
-__all__ = ["FAMILIES", "TEST_SEEDS", "rates", "world_of"]
+__all__ = ["FAMILIES", "TEST_SEEDS", "rates", "rates_of", "world_of"]
 
 FAMILIES = ("discs4", "polys4", "large7")
 #: The first test world's seed.
 TEST_SEEDS = 100_000
+#: Networks run together in one batch by `rates_of`.
+BATCH = 24
 LARGE = {"name": "large7", "arena": {"width": 7.0, "height": 7.0}}
 
 
@@ -71,16 +73,40 @@ def rates(
 
     NaN where a world's objects did not fit.
     """
-    if family == "polys4":
-        worlds = [_polys_world(s) for s in seeds]
-        episodes = run_batch(worlds, robot, net, seconds, list(seeds), record=False)
-        rows = [{"metrics": e.metrics} for e in episodes]
-    else:
-        rows = run_seeds(world_of(family, 0), robot, net, seconds, seeds)
-    out = [
-        (r["metrics"]["gathered_per_minute"], r["metrics"]["collisions_per_minute"])
-        if r.get("metrics")
-        else (math.nan, math.nan)
-        for r in rows
-    ]
-    return np.array(out, dtype=float).reshape(-1, 2)
+    return rates_of([net], robot, family, seeds, seconds)[0]
+
+
+def rates_of(
+    nets: Sequence[Network],
+    robot: Robot,
+    family: str,
+    seeds: Sequence[int],
+    seconds: float = 60.0,
+) -> NDArray[np.float64]:
+    """`rates` of every network on the same worlds, (len(nets), len(seeds), 2).
+
+    The networks run together, BATCH of them at a time, each world laid out once: an episode is
+    the same whichever others share its batch, so this is `rates` of each, only sooner.
+    """
+    seeds = list(seeds)
+    if family == "polys4":  # laid out once here, not once per network
+        worlds = [_polys_world(s).populate(np.random.default_rng(s)) for s in seeds]
+    out = np.full((len(nets), len(seeds), 2), math.nan)
+    for start in range(0, len(nets), BATCH):
+        part = list(nets[start : start + BATCH])
+        if family == "polys4":
+            each = [net for net in part for _ in seeds]
+            episodes = run_batch(
+                worlds * len(part), robot, each, seconds, seeds * len(part), record=False
+            )
+            rows = [{"metrics": e.metrics} for e in episodes]
+        else:
+            rows = run_seeds(world_of(family, 0), robot, part, seconds, seeds)
+        got = [
+            (r["metrics"]["gathered_per_minute"], r["metrics"]["collisions_per_minute"])
+            if r.get("metrics")
+            else (math.nan, math.nan)
+            for r in rows
+        ]
+        out[start : start + len(part)] = np.array(got, dtype=float).reshape(len(part), -1, 2)
+    return out

@@ -18,13 +18,15 @@ same people teach a real robot's session, `robot --teach` over the simulated rob
 window's lessons are also re-learned with every sample counting the same (obstacle weight 0),
 which is exactly what they teach at that setting, since the robot moves as the person drives.
 
-The lessons run headless for speed; `tests/experiments/test_teaching_study.py` checks that a
-lesson through the real window loop, under a fixed-step clock, records the same samples.
+The lessons run headless for speed (`window_lessons`); `tests/experiments/test_teaching_study.py`
+checks that a lesson through the real window loop, under a fixed-step clock, records the same
+samples. A lesson that corrects shares its first minutes with the demonstrating lesson of the
+same person and seed, and is run on from a copy of it; every taught network is then tested in
+one batch of the engine per family, each world laid out once.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -32,22 +34,17 @@ from typing import Any
 import numpy as np
 from joblib import Parallel, delayed
 
-from huntgather.evaluate.evaluation import FLOOR, random_world
+from huntgather.evaluate.evaluation import FLOOR
 from huntgather.evaluate.intervals import confidence_interval
 from huntgather.experiments.analysis import BALL_GAP, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.bridge_lessons import ROBOT_LESSON, ROBOT_LESSON_BEFORE, bridge_lesson
-from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates
-from huntgather.experiments.people import FRAME, keyboard_of
-from huntgather.experiments.seat import Seat
-from huntgather.live.controls import default_bindings
-from huntgather.live.graded import DriveInput
-from huntgather.live.score import LiveScore
-from huntgather.live.session import WINDOW_LESSON, LiveSession
+from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates, rates_of
+from huntgather.experiments.window_lessons import lesson_and_correcting, window_lesson
+from huntgather.live.session import WINDOW_LESSON
 from huntgather.sim.network import Network
-from huntgather.sim.presets import INPUTS, load_controller
+from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
-from huntgather.teach.online import Learning
 
 KEY = "teaching"
 COST = 240
@@ -57,7 +54,6 @@ PAPER = (
     "sensor-actuator pairs and trains the network. [...] The useful hunting behaviour emerged "
     "after only a short period of training."
 )
-#: A frame of the window's fixed-step clock, in milliseconds (what clock.tick returns).
 #: The paper's settings for linear units (§3.2), for the comparison rows.
 PAPER_LESSON = {
     "rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0, "obstacle_weight": 0.0,
@@ -108,92 +104,26 @@ class Settings:
     jobs: int = 2
 
 
-def new_session(seed: int, lesson: dict[str, Any] | None = None, **kw: Any) -> LiveSession:
-    """A window session in a random 4 m teaching arena laid out by seed, from zero weights."""
-    settings = {**WINDOW_LESSON, **(lesson or {})}
-    blank = Network("linear", INPUTS, np.zeros((2, 4)), [0.0, 0.0], name=f"taught-{seed}")
-    return LiveSession(random_world(6, 4), load_robot(), blank, seed=seed, **settings, **kw)
-
-
-def drive_lesson(
-    session: LiveSession,
-    kind: str,
-    seed: int,
-    seconds: float,
-    on_frame: Callable[[LiveSession], None] | None = None,
-    correct_after: float | None = None,
-) -> None:
-    """Run a lesson headless, frame by frame, as `live.window.run_window` would.
-
-    Each frame, under a clock that ticks FRAME seconds a frame: look, hold, drive input, advance.
-    With correct_after, the person demonstrates for that many simulated seconds, then turns
-    the window to watch mode and takes over where the network goes wrong (`Person.take_over`).
-    """
-    drive = DriveInput(default_bindings(), keyboard_of(kind))
-    seat = Seat(kind, seed, session, drive, correct_after)
-    elapsed, dt = 0.0, FRAME
-    while elapsed < seconds - 1e-9:
-        seat.look()
-        command = drive.update(seat.keys, dt, seat.axes)
-        # the window cuts its last frame to the time left, as here
-        step = min(dt, seconds - elapsed)
-        elapsed += session.advance(step, command, seat.takeover) * session.sim.dt
-        if on_frame is not None:
-            on_frame(session)
-
-
-def _lesson(
-    kind: str,
-    seed: int,
+def _task(
     s: Settings,
+    label: str,
     lesson: dict[str, Any] | None,
-    correct_after: float | None = None,
-) -> dict[str, Any]:
-    robot = load_robot()
-    score = LiveScore(
-        robot, load_controller("paper-fig2"), arenas=s.score_arenas, every=s.score_every
-    )
-    session = new_session(seed, lesson, score=False)
-    marks = {"next": s.score_every}
-
-    def scored(sess: LiveSession) -> None:  # the live score, on simulated time
-        if sess.time >= marks["next"]:
-            marks["next"] += s.score_every
-            score._started = -float("inf")
-            score.offer(sess.network, sess.samples)
-            score.wait()
-
-    drive_lesson(session, kind, seed, s.seconds, scored, correct_after)
-    session.close()
-    best = score.best_network or session.network
-    minutes = session.time / 60.0
-    alike = None if correct_after is not None else counted_alike(session.learning)
-    return {
-        "final": session.network,
-        "best": best,
-        "alike": alike,
-        "samples": session.samples,
-        # how the person drove while teaching, for the table
-        "person": {
-            "gathered": session.gathered / minutes,
-            "collisions": session.collisions / minutes,
-        },
-    }
+    kind: str,
+    seed: int,
+    after: float | None,
+    forks: set[tuple[str, int]],
+) -> tuple[dict[str, Any], ...]:
+    """The lessons of one task: one, or a window lesson and its correcting twin."""
+    if label in ROBOT_LESSONS:
+        return (bridge_lesson(kind, seed, s.seconds, ROBOT_LESSONS[label]),)
+    if label == "window" and (kind, seed) in forks:
+        return lesson_and_correcting(kind, seed, s, s.correct_after)
+    return (window_lesson(kind, seed, s, lesson, after),)
 
 
-def counted_alike(learning: Learning) -> Network:
-    """The network the lesson gives with every sample counting the same (obstacle_weight 0).
-
-    While the person demonstrates, the robot moves as they drive, whatever the weights, so the
-    same samples re-learned unweighted are exactly that lesson's final weights.
-    """
-    if not learning.settings.obstacle_weight:  # already so: nothing to learn again
-        return learning.network
-    settings = learning.settings.model_copy(update={"obstacle_weight": 0.0})
-    learner = settings.learner(learning.template)
-    if len(learning):
-        learner.partial_fit(np.array(learning.log["x"]), np.array(learning.log["zeta"]))
-    return learner.to_network(learning.template, name=f"{learning.template.name}-alike")
+def _key(net: Network) -> bytes:
+    """What a taught network does: its weights and biases (every lesson's units are alike)."""
+    return net.weights.tobytes() + net.bias.tobytes()
 
 
 def _judge(r: np.ndarray, ref: np.ndarray) -> dict[str, Any]:
@@ -228,20 +158,28 @@ def run(
         (ROBOT, ROBOT_LESSON, s.robot_lessons, s.robot_people, None),
         (ROBOT_BEFORE, ROBOT_LESSON_BEFORE, s.robot_lessons, s.robot_before_people, None),
     ]
+    # A lesson that corrects is its demonstrating lesson's start and then more: the two run
+    # together (`window_lessons.lesson_and_correcting`) wherever both are planned.
+    forks = {
+        (kind, seed)
+        for kind in s.correcting_people
+        for seed in range(1, s.correct_lessons + 1)
+        if kind in s.people and seed <= s.lessons
+    }
     tasks = [
         (label, lesson, kind, seed, after)
         for label, lesson, count, people, after in plans
         for kind in people
         for seed in range(1, count + 1)
+        if not (label == CORRECTING and (kind, seed) in forks)
     ]
     say(f"teaching: {len(tasks)} lessons of {s.seconds:g} s, {s.jobs} at a time")
-    lessons = Parallel(n_jobs=s.jobs)(
-        delayed(bridge_lesson)(kind, seed, s.seconds, ROBOT_LESSONS[label])
-        if label in ROBOT_LESSONS
-        else delayed(_lesson)(kind, seed, s, lesson, after)
-        for label, lesson, kind, seed, after in tasks
-    )
-    taught_by = {(t[0], t[2], t[3]): out for t, out in zip(tasks, lessons, strict=True)}
+    lessons = Parallel(n_jobs=s.jobs)(delayed(_task)(s, *task, forks) for task in tasks)
+    taught_by = {}
+    for (label, _lesson, kind, seed, _after), out in zip(tasks, lessons, strict=True):
+        taught_by[(label, kind, seed)] = out[0]
+        if len(out) > 1:
+            taught_by[(CORRECTING, kind, seed)] = out[1]
     # the demonstrations again, every sample counting the same (each row after its own)
     for label, alike, count, people in [
         ("window", ALIKE, s.lessons, s.people),
@@ -253,6 +191,28 @@ def run(
                 taught_by[(alike, kind, seed)] = {**taught, "final": taught["alike"], "best": None}
         at = [plan[0] for plan in plans].index(label) + 1
         plans.insert(at, (alike, None, count, people, None))
+    # every taught network (final, and the best the live score kept) on the test worlds at once
+    tested = [
+        (label, kind, seed, which)
+        for label, _settings, count, people, _after in plans
+        for kind in people
+        for seed in range(1, count + 1)
+        for which in ("final", "best")
+        if taught_by[(label, kind, seed)][which] is not None  # re-learned: no best kept
+    ]
+    # a network kept twice (a best that is the final, a lesson re-learned as it was) runs once
+    unique: dict[bytes, tuple[int, Network]] = {}
+    index = []
+    for key in tested:
+        net = taught_by[key[:3]][key[3]]
+        index.append(unique.setdefault(_key(net), (len(unique), net))[0])
+    nets = [net for _, net in unique.values()]
+    say(f"teaching: {len(nets)} taught networks on {s.worlds} worlds of each family")
+    per_family = {f: rates_of(nets, robot, f, seeds) for f in s.families}
+    judged = {
+        key: {f: _judge(per_family[f][index[i]], ref[f]) for f in s.families}
+        for i, key in enumerate(tested)
+    }
     rows = []
     for label, _lesson_settings, count, people, _after in plans:
         for kind in people:
@@ -264,13 +224,13 @@ def run(
                 }  # fmt: skip
                 for which in ("final", "best"):
                     net = taught[which]
-                    if net is None:  # re-learned: no live score kept a best
+                    if net is None:
                         continue
                     entry[which] = {
                         "weights": net.weights.tolist(),
                         "bias": net.bias.tolist(),
                         "wheels_at_a_ball": wheels_at_a_ball(net, robot).tolist(),
-                        **{f: _judge(rates(net, robot, f, seeds), ref[f]) for f in s.families},
+                        **judged[(label, kind, seed, which)],
                     }
                     entry[which]["good_everywhere"] = all(
                         entry[which][f]["good"] for f in s.families
@@ -357,4 +317,4 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
     )
 
 
-__all__ = ["KEY", "TITLE", "Settings", "drive_lesson", "new_session", "run"]
+__all__ = ["KEY", "TITLE", "Settings", "run"]

@@ -108,7 +108,7 @@ def run_layouts(
     world: World,
     placed: NDArray[np.float64],
     robot: Robot,
-    controller: Network,
+    controller: Network | Sequence[Network],
     seconds: float,
     seeds: Sequence[int],
 ) -> LazyEpisodes:
@@ -116,10 +116,13 @@ def run_layouts(
 
     placed (B, n, 3) holds each seed's random discs, then targets (world.random_discs); the
     episodes are those run_batch gives for the same seeds, without recording, but no World
-    object is made until an episode is looked at. The robot must be fusable.
+    object is made until an episode is looked at. The robot must be fusable. controller is one
+    network for every layout, or one per layout.
     """
     scene = Scene.from_layouts(world, placed)
-    nets = [controller] * len(seeds)
+    nets = [controller] * len(seeds) if isinstance(controller, Network) else list(controller)
+    if len(nets) != len(seeds):
+        raise ValueError(f"one controller per layout is needed: {len(nets)} for {len(seeds)}")
     return fused_episodes(
         scene, lambda i: world.with_discs(placed[i]), robot, nets, round(seconds / DT), seeds,
         False,
