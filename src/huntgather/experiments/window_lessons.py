@@ -46,9 +46,20 @@ __all__ = [
 class LessonSettings(Protocol):
     """What a lesson takes from the study's settings (`teaching.Settings`)."""
 
-    seconds: float
-    score_every: float
-    score_arenas: int
+    @property
+    def seconds(self) -> float:
+        """Simulated seconds of a lesson."""
+        ...
+
+    @property
+    def score_every(self) -> float:
+        """Simulated seconds between live scores."""
+        ...
+
+    @property
+    def score_arenas(self) -> int:
+        """Arenas of each live score."""
+        ...
 
 
 def new_session(seed: int, lesson: dict[str, Any] | None = None, **kw: Any) -> LiveSession:
