@@ -253,3 +253,30 @@ def test_random_state_as_scikit_learn_takes_it_or_a_generator():
     gen = WidrowHoff(eta=1e-300, init="random", random_state=np.random.default_rng(5))
     expected = np.random.default_rng(5).uniform(-0.05, 0.05, (N_UNITS, N_IN))
     np.testing.assert_array_equal(gen.fit(x, z).coef_, expected)
+
+
+@pytest.mark.parametrize("rule", ["widrow-hoff", "perceptron", "least-squares"])
+def test_errors_kept_one_sample_at_a_time_are_those_of_one_pass(rule):
+    """Every learner's errors_ grows by appending; it equals one pass's errors, row for row."""
+    from huntgather.teach.rules import make_learner
+
+    g = np.random.default_rng(3)
+    x, z = g.uniform(0, 1, (300, 4)), (g.uniform(0, 1, (300, 2)) > 0.5).astype(float)
+    one_by_one, at_once = (make_learner(rule, None, init="zero") for _ in range(2))
+    seen = []
+    for k in range(len(x)):
+        one_by_one.partial_fit(x[k : k + 1], z[k : k + 1])
+        seen.append(one_by_one.errors_)
+    at_once.partial_fit(x, z)
+    assert np.array_equal(one_by_one.errors_, at_once.errors_)
+    # what was handed out earlier is not changed by later updates
+    assert all(np.array_equal(s, at_once.errors_[: len(s)]) for s in seen)
+
+
+def test_an_error_trace_grows_past_its_first_buffer():
+    from huntgather.teach.online_layer import ErrorTrace
+
+    trace, rows = ErrorTrace(2), np.arange(400.0).reshape(200, 2)
+    for k in range(0, 200, 7):
+        out = trace.add(rows[k : k + 7])
+    assert np.array_equal(out, rows)

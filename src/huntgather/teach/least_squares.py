@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from huntgather.kernels.learning import rls_fit
 from huntgather.sim.network import Network
+from huntgather.teach.online_layer import ErrorTrace
 
 __all__ = ["RecursiveLeastSquares"]
 
@@ -105,7 +106,8 @@ class RecursiveLeastSquares:
         # One P per unit, over its inputs and the bias; absent inputs are never seen by it.
         self.p_ = np.repeat(np.eye(n_inputs + 1)[None] * float(self.delta), n_units, axis=0)
         self.n_updates_ = 0
-        self.errors_: F64 = np.zeros((0, n_units))
+        self._trace = ErrorTrace(n_units)
+        self.errors_: F64 = self._trace.add(np.zeros((0, n_units)))
 
     def partial_fit(
         self, X: ArrayLike, Z: ArrayLike, sample_weight: ArrayLike | None = None
@@ -145,12 +147,12 @@ class RecursiveLeastSquares:
             errors,
         )
         self.n_updates_ += len(x)
-        self.errors_ = np.concatenate([self.errors_, errors])
+        self.errors_ = self._trace.add(errors)
         return self
 
     def fit(self, X: ArrayLike, Z: ArrayLike, sample_weight: ArrayLike | None = None) -> Self:
         """Start again from the initial weights and take one pass over the data."""
-        for attr in ("coef_", "intercept_", "mask_", "p_", "n_updates_", "errors_"):
+        for attr in ("coef_", "intercept_", "mask_", "p_", "n_updates_", "errors_", "_trace"):
             self.__dict__.pop(attr, None)
         return self.partial_fit(X, Z, sample_weight)
 

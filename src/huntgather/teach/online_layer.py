@@ -18,9 +18,33 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from huntgather.sim.network import Network, heaviside
 from huntgather.teach.checks import check_learner_params
 
-__all__ = ["OnlineLayer"]
+__all__ = ["ErrorTrace", "OnlineLayer"]
 
 F64 = NDArray[np.float64]
+
+
+class ErrorTrace:
+    """The errors ζ - V of every update so far, in a buffer that grows by doubling.
+
+    A learner updated one sample at a time would otherwise copy its whole history of errors at
+    every update (a lesson's 30,000 steps cost seconds that way); `add` returns the rows so far
+    as a view, which later additions never change.
+    """
+
+    def __init__(self, n_units: int) -> None:
+        self._rows: F64 = np.zeros((64, n_units))
+        self._n = 0
+
+    def add(self, errors: F64) -> F64:
+        """Append errors (n, units) and return every row so far, (total, units)."""
+        need = self._n + len(errors)
+        if need > len(self._rows):
+            grown = np.zeros((max(need, 2 * len(self._rows)), self._rows.shape[1]))
+            grown[: self._n] = self._rows[: self._n]
+            self._rows = grown
+        self._rows[self._n : need] = errors
+        self._n = need
+        return self._rows[:need]
 
 
 def _generator(random_state: Any) -> np.random.Generator | np.random.RandomState:
@@ -83,7 +107,8 @@ class OnlineLayer(BaseEstimator):
         self._pocket = (self._coef.copy(), self._intercept.copy())
         self._run, self._best_run = np.zeros(n_units, int), np.zeros(n_units, int)
         self.n_updates_ = 0
-        self.errors_: F64 = np.zeros((0, n_units))
+        self._trace = ErrorTrace(n_units)
+        self.errors_: F64 = self._trace.add(np.zeros((0, n_units)))
 
     def _targets(self, z: np.ndarray, first: bool, classes: ArrayLike | None) -> F64:
         """The targets ζ as numbers, (n_samples, units) or (n_samples,)."""
@@ -204,7 +229,7 @@ class OnlineLayer(BaseEstimator):
                 aw, ab = self._average
                 aw += (w - aw) / n
                 ab += (b - ab) / n
-        self.errors_ = np.concatenate([self.errors_, errors])
+        self.errors_ = self._trace.add(errors)
         if self.pocket:
             self.coef_, self.intercept_ = self._pocket
         elif start and self.n_updates_ >= start:
