@@ -48,7 +48,12 @@ def teach_command(
         ),
     ] = None,
     rule: Annotated[
-        str, typer.Option("--rule", help="widrow-hoff (linear units) or perceptron (threshold).")
+        str,
+        typer.Option(
+            "--rule",
+            help="widrow-hoff or least-squares (linear units; least-squares keeps every sample) "
+            "or perceptron (threshold).",
+        ),
     ] = "widrow-hoff",
     eta: Annotated[
         float | None,
