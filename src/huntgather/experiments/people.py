@@ -73,7 +73,7 @@ from huntgather.experiments.robots_eye import (
     REACH,
     SENSOR_DIR,
     RobotsEyeView,
-    free_dirs,
+    free_candidates,
 )
 from huntgather.live.graded import wheels
 
@@ -100,6 +100,8 @@ KEYS = ("up", "down", "left", "right", "space")
 #: Correcting: take over above this wheel difference, let go below TAKE_OFF after TAKE_HOLD s;
 #: a wheel above TAKE_ROLLING where they would rest at a ball is rolling on through it.
 TAKE_ON, TAKE_OFF, TAKE_HOLD, TAKE_ROLLING = 0.5, 0.25, 1.0, 0.1
+#: The candidate headings, and the side each points to (1 left, -1 right, 0 ahead).
+_HEADINGS, _SIGNS = CANDIDATES.tolist(), np.sign(CANDIDATES).tolist()
 
 
 class Person:
@@ -111,6 +113,8 @@ class Person:
     def __init__(self, seed: int) -> None:
         self.rng = np.random.default_rng([seed, 20])
         self.side = 1.0 if self.rng.random() < 0.5 else -1.0
+        #: The side tie-break of each candidate heading's score.
+        self._tie = (0.02 * self.side * np.sign(CANDIDATES)).tolist()
         #: The window's graded keyboard scheme, when this person works one (set by the driver).
         self.scheme: Any = None
 
@@ -228,51 +232,64 @@ class Person:
                 self.mode = "drive"
             self._last_fwd = 0.0
             return 0.0, self.spin, False
-        obst, _obst_side, balls = self.eye.look(v["pose"], v["balls"], v["ball_r"])
+        sight = self.eye.see(v["pose"], v["balls"], v["ball_r"])
         # the ball (only drawn ones)
         gap, goal, have = math.inf, 0.0, False
-        if balls:
-            ids = np.array([int(v["ball_ids"][b[0]]) for b in balls])
-            bx = np.array([b[1] for b in balls])
-            by = np.array([b[2] for b in balls])
-            bear = np.arctan2(by, bx)
-            cost = np.hypot(bx, by) + 0.25 * np.abs(bear)
-            cur = np.flatnonzero(ids == self.ball)
-            best = int(np.argmin(cost))
-            k = best if (not len(cur) or cost[best] < 0.7 * cost[cur[0]]) else int(cur[0])
+        drawn = np.flatnonzero(sight.ball_left | sight.ball_right).tolist()
+        if drawn:
+            ids = v["ball_ids"]
+            bear = np.arctan2(sight.ball_y, sight.ball_x)
+            cost = (np.hypot(sight.ball_x, sight.ball_y) + 0.25 * np.abs(bear)).tolist()
+            cur = [b for b in drawn if ids[b] == self.ball]
+            best = min(drawn, key=cost.__getitem__)
+            k = best if (not cur or cost[best] < 0.7 * cost[cur[0]]) else cur[0]
             self.ball = int(ids[k])
-            _, _, _, inl, inr = balls[k]
             goal = float(bear[k])
-            if inl and inr:
+            if sight.ball_left[k] and sight.ball_right[k]:
                 goal = max(-SENSOR_DIR, min(SENSOR_DIR, goal))  # ahead
-            gap = math.hypot(bx[k] - REACH, by[k])
+            gap = math.hypot(float(sight.ball_x[k]) - REACH, float(sight.ball_y[k]))
             have = True
         else:
             self.ball = -1
         if have and gap < 0.10 and abs(goal) < 0.35:
             self._last_fwd = 0.0
             return 0.0, 0.0, True
-        free = free_dirs(obst, CANDIDATES)
+        free = free_candidates(sight.obst_x, sight.obst_y).tolist()
         need = min(0.45, gap + REACH - 0.1)
-        score = np.cos(CANDIDATES - goal) + 0.02 * self.side * np.sign(CANDIDATES)
-        score = np.where(free >= need, score, score - (2.0 - free))
-        # towards drawn obstacles: penalise in proportion to the nearer bar on that side
-        prox_l, prox_r = bars[0], bars[1]
-        toward = np.where(
-            CANDIDATES > 0, prox_l, np.where(CANDIDATES < 0, prox_r, max(prox_l, prox_r))
-        )
-        score = score - 1.5 * (1.0 - free / RAY_LEN) * toward
-        theta = float(CANDIDATES[int(np.argmax(score))])
+        theta = _HEADINGS[self._heading(free, goal, need, float(bars[0]), float(bars[1]))]
         turn = max(-1.0, min(1.0, theta / 0.6))
         if not have and theta == 0.0:
             turn = self.wander
         fwd = min(1.0, max(0.0, (gap - 0.10) / self.APPROACH)) * max(0.0, math.cos(theta)) ** 2
         if abs(theta) > 1.0:
             fwd = 0.0
-        ahead = float(free[len(CANDIDATES) // 2])
+        ahead = free[len(CANDIDATES) // 2]
         fwd = min(fwd, min(1.0, max(0.0, (ahead - 0.05) / 0.4)))
         self._last_fwd = fwd
         return fwd, turn, False
+
+    def _heading(
+        self, free: list[float], goal: float, need: float, prox_l: float, prox_r: float
+    ) -> int:
+        """The index of the best candidate heading (the first of the best, as np.argmax).
+
+        score = cos(theta - goal) + the side tie-break, minus (2 - free) where free < need, minus
+        1.5 (1 - free) times the obstacle bar on the candidate's side (the higher bar straight
+        ahead). Scored one candidate at a time in floats, which rounds as the arrays would.
+        """
+        cosines = np.cos(CANDIDATES - goal).tolist()
+        ahead = max(prox_l, prox_r)
+        best, top = 0, -math.inf
+        for j, (f, sign) in enumerate(zip(free, _SIGNS, strict=True)):
+            score = cosines[j] + self._tie[j]
+            if f < need:
+                score = score - (2.0 - f)
+            # towards drawn obstacles: penalise in proportion to the nearer bar on that side
+            toward = prox_l if sign > 0 else prox_r if sign < 0 else ahead
+            score = score - 1.5 * (1.0 - f / RAY_LEN) * toward
+            if score > top:
+                best, top = j, score
+        return best
 
     # --- device (subclasses)
     def neutral(self):
