@@ -175,7 +175,7 @@ class Person:
         fwd, turn, rest = self.wanted
         want = np.zeros(2) if rest else wheels(fwd, turn)
         net = np.asarray(network_wheels, dtype=float)
-        differ = float(np.max(np.abs(want - net)))
+        differ = float(np.maximum.reduce(np.abs(want - net)))
         if self.holding:
             self.held_for += FRAME
             if self.held_for >= TAKE_HOLD and differ < TAKE_OFF:
@@ -183,7 +183,7 @@ class Person:
         elif (
             differ > TAKE_ON
             or view["in_contact"]
-            or (rest and float(np.max(np.abs(net))) > TAKE_ROLLING)
+            or (rest and float(np.maximum.reduce(np.abs(net))) > TAKE_ROLLING)
         ):
             self.holding, self.held_for = True, 0.0
         if self.takes is None:
@@ -235,7 +235,7 @@ class Person:
         sight = self.eye.see(v["pose"], v["balls"], v["ball_r"])
         # the ball (only drawn ones)
         gap, goal, have = math.inf, 0.0, False
-        drawn = np.flatnonzero(sight.ball_left | sight.ball_right).tolist()
+        drawn = np.nonzero(sight.ball_left | sight.ball_right)[0].tolist()
         if drawn:
             ids = v["ball_ids"]
             bear = np.arctan2(sight.ball_y, sight.ball_x)
@@ -372,8 +372,8 @@ class GamepadPerson(Person):
 
     def reset(self, world_cfg) -> None:
         """Centre the stick and still the tremor, then get ready as every person does."""
-        self.stick = np.zeros(2)
-        self.tremor = np.zeros(2)
+        self.stick = [0.0, 0.0]
+        self.tremor = [0.0, 0.0]
         super().reset(world_cfg)
 
     def neutral(self):
@@ -381,20 +381,24 @@ class GamepadPerson(Person):
         return (0.0, 0.0)
 
     def device(self, fwd, turn, rest, view):
-        """The stick's (x, y) this frame: the thumb lagging towards the intent, plus tremor."""
+        """The stick's (x, y) this frame: the thumb lagging towards the intent, plus tremor.
+
+        Worked in floats, axis by axis (x, then y): the same roundings as on (2,) arrays.
+        """
         a = FRAME / self.TREMOR_TAU
-        self.tremor += -a * self.tremor + self.TREMOR * math.sqrt(2 * a) * self.rng.standard_normal(
-            2
-        )
+        kick = self.TREMOR * math.sqrt(2 * a)
+        z = self.rng.standard_normal(2).tolist()
+        self.tremor = [t + (-a * t + kick * zt) for t, zt in zip(self.tremor, z, strict=True)]
         if rest:
-            self.stick[:] = 0.0
-            noise = self.tremor * 0.2
+            self.stick = [0.0, 0.0]
+            noise = [t * 0.2 for t in self.tremor]
         else:
-            goal = np.array([-turn, -fwd])
-            self.stick += (goal - self.stick) * (1 - math.exp(-FRAME / self.LAG))
+            lag = 1 - math.exp(-FRAME / self.LAG)
+            goal = (-turn, -fwd)
+            self.stick = [st + (g - st) * lag for st, g in zip(self.stick, goal, strict=True)]
             noise = self.tremor
-        out = np.clip(self.stick + noise, -1.0, 1.0)
-        return (float(out[0]), float(out[1]))
+        x, y = (min(1.0, max(-1.0, st + e)) for st, e in zip(self.stick, noise, strict=True))
+        return (float(x), float(y))
 
     def slip(self):
         """A slip of the thumb: the stick jerks to a uniform random (x, y)."""

@@ -55,15 +55,16 @@ class Sight(NamedTuple):
     #: The drawn obstacle samples (in the order of `RobotsEyeView.obst`).
     obst_x: F64
     obst_y: F64
-    #: Whether each drawn sample lies in the left / right obstacle sector.
-    obst_left: NDArray[np.bool_]
-    obst_right: NDArray[np.bool_]
     #: Every ball's centre, drawn or not.
     ball_x: F64
     ball_y: F64
     #: Whether each ball touches the left / right target sector (drawn if either).
     ball_left: NDArray[np.bool_]
     ball_right: NDArray[np.bool_]
+    #: The samples near the robot in the left / right obstacle sector, and those drawn (either).
+    near_left: NDArray[np.bool_]
+    near_right: NDArray[np.bool_]
+    drawn: NDArray[np.bool_]
 
 
 class RobotsEyeView:
@@ -98,6 +99,8 @@ class RobotsEyeView:
         self._x, self._y = self.obst[:, 0].copy(), self.obst[:, 1].copy()
         #: (i, j) -> the samples (x, y, in order) within SEEN of cell i, j; filled as visited.
         self._cells: dict[tuple[int, int], tuple[F64, F64]] = {}
+        #: The rim points' offsets for the last ball radius seen: (radius, x, y).
+        self._rim: tuple[float, F64, F64] = (math.nan, _RIM_X, _RIM_Y)
 
     def _near(self, x: float, y: float) -> tuple[F64, F64]:
         """The samples (x and y, in order) within SEEN of the cell holding (x, y)."""
@@ -139,14 +142,17 @@ class RobotsEyeView:
         rx, ry = c * dx + s * dy, -s * dx + c * dy
         brx, bry = rx[n:], ry[n:]
         # a ball touches a sector if any point of its disc is inside: test centre + 8 rim points
-        px = np.concatenate((rx[:n], (brx[:, None] + ball_r * _RIM_X).ravel()))
-        py = np.concatenate((ry[:n], (bry[:, None] + ball_r * _RIM_Y).ravel()))
+        if self._rim[0] != ball_r:
+            self._rim = (ball_r, ball_r * _RIM_X, ball_r * _RIM_Y)
+        _, rim_x, rim_y = self._rim
+        px = np.concatenate((rx[:n], (brx[:, None] + rim_x).ravel()))
+        py = np.concatenate((ry[:n], (bry[:, None] + rim_y).ravel()))
         left, right = self._sectors(px, py)
         ol, orr = left[:n], right[:n]
         m = ol | orr
         bl = np.logical_or.reduce(left[n:].reshape(nb, 9), axis=1)
         br = np.logical_or.reduce(right[n:].reshape(nb, 9), axis=1)
-        return Sight(rx[:n][m], ry[:n][m], ol[m], orr[m], brx, bry, bl, br)
+        return Sight(rx[:n][m], ry[:n][m], brx, bry, bl, br, ol, orr, m)
 
     def look(self, pose, balls, ball_r):
         """What the view shows at pose: the drawn obstacle samples and the balls in sight.
@@ -155,7 +161,7 @@ class RobotsEyeView:
         left, -1 right), and for each ball touching a sector (its index, x, y, in_left, in_right).
         """
         sight = self.see(pose, np.asarray(balls, dtype=float).reshape(-1, 2), ball_r)
-        ol, orr = sight.obst_left, sight.obst_right
+        ol, orr = sight.near_left[sight.drawn], sight.near_right[sight.drawn]
         obst = np.column_stack([sight.obst_x, sight.obst_y])
         obst_side = np.where(ol & orr, 0, np.where(ol, 1, -1))
         bl, br = sight.ball_left, sight.ball_right

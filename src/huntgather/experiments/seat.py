@@ -53,12 +53,15 @@ def view_of(session: Room) -> dict[str, Any]:
     """What a person sees in the window at this moment: the robot, the balls, the readings."""
     sim = session.sim
     x, y = sim.targets.positions(sim.time, sim.scene.width, sim.scene.height)
-    ids = np.flatnonzero(sim.present[0])
+    ids = np.nonzero(sim.present[0])[0]
+    balls = np.empty((len(ids), 2))
+    balls[:, 0], balls[:, 1] = np.asarray(x)[0, ids], np.asarray(y)[0, ids]
+    wheels = np.abs(sim.wheels[0])
     return {
         "pose": sim.pose[0].copy(),
         "in_contact": bool(sim.in_contact[0]),
-        "speed": float(np.abs(sim.wheels[0]).mean()),
-        "balls": np.stack([np.asarray(x)[0, ids], np.asarray(y)[0, ids]], 1),
+        "speed": float(np.add.reduce(wheels) / len(wheels)),  # the mean, as sum / n
+        "balls": balls,
         "ball_ids": ids,
         "ball_r": float(np.asarray(sim.targets.r)[0, 0]),
         "readings": np.asarray(session.readings).copy(),
@@ -102,7 +105,7 @@ class Seat:
         out = self.person.frame(view)
         if session.mode == "watch":
             net = session.network
-            wheels = np.clip(net.motor_values(session.network_outputs), -1.0, 1.0)
+            wheels = np.minimum(np.maximum(net.motor_values(session.network_outputs), -1.0), 1.0)
             self.takeover = self.person.take_over(view, wheels)
         if isinstance(self.person, GamepadPerson):
             self.keys, self.axes = frozenset(), (float(out[0]), float(out[1]))
