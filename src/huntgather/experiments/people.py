@@ -235,7 +235,7 @@ class Person:
         sight = self.eye.see(v["pose"], v["balls"], v["ball_r"])
         # the ball (only drawn ones)
         gap, goal, have = math.inf, 0.0, False
-        drawn = np.nonzero(sight.ball_left | sight.ball_right)[0].tolist()
+        drawn = (sight.ball_left | sight.ball_right).nonzero()[0].tolist()
         if drawn:
             ids = v["ball_ids"]
             bear = np.arctan2(sight.ball_y, sight.ball_x)

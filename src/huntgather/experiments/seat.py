@@ -53,7 +53,7 @@ def view_of(session: Room) -> dict[str, Any]:
     """What a person sees in the window at this moment: the robot, the balls, the readings."""
     sim = session.sim
     x, y = sim.targets.positions(sim.time, sim.scene.width, sim.scene.height)
-    ids = np.nonzero(sim.present[0])[0]
+    ids = sim.present[0].nonzero()[0]
     balls = np.empty((len(ids), 2))
     balls[:, 0], balls[:, 1] = np.asarray(x)[0, ids], np.asarray(y)[0, ids]
     wheels = np.abs(sim.wheels[0])
