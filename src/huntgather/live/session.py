@@ -387,7 +387,8 @@ class LiveSession(ModeSwitch):
         if command is None or isinstance(command, str):
             self.command, self.wheels = command, None
         else:
-            self.command, self.wheels = "graded", np.clip(np.asarray(command, float), -1, 1)
+            wheels = np.minimum(np.maximum(np.asarray(command, float), -1.0), 1.0)  # clipped
+            self.command, self.wheels = "graded", wheels
         learned = len(lesson) > n
         if learned:
             self._note_error()

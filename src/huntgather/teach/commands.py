@@ -8,6 +8,7 @@ shows is exactly what the units should have output.
 from __future__ import annotations
 
 import difflib
+import functools
 
 import numpy as np
 from numpy.typing import NDArray
@@ -83,11 +84,23 @@ def targets_from_wheels(
     "reverse" from half speed back.
     """
     m = np.asarray(motors, dtype=float)
-    w = np.clip(np.asarray(wheels, dtype=float), -1.0, 1.0)
+    w = np.minimum(np.maximum(np.asarray(wheels, dtype=float), -1.0), 1.0)  # clipped
     if w.shape != (m.shape[0],):
         raise ValueError(f"wheel targets must be {m.shape[0]} numbers, one per motor")
     if threshold:
         return (m.T @ w >= ON).astype(float)
-    if m.shape[0] == m.shape[1] and np.array_equal(m, np.eye(m.shape[0])):
-        return w.copy()
+    if _one_per_motor(m):
+        return w
     return np.linalg.pinv(m) @ w
+
+
+def _one_per_motor(m: NDArray[np.float64]) -> bool:
+    """Whether the motor matrix is the identity: one unit drives each motor, alone."""
+    return _is_identity(m.shape, m.tobytes())
+
+
+@functools.cache
+def _is_identity(shape: tuple[int, ...], data: bytes) -> bool:
+    """`_one_per_motor` of a matrix by its shape and bytes (asked at every taught step)."""
+    m = np.frombuffer(data).reshape(shape)
+    return shape[0] == shape[1] and np.array_equal(m, np.eye(shape[0]))

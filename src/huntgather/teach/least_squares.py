@@ -125,10 +125,10 @@ class RecursiveLeastSquares:
         z = np.asarray(Z, dtype=float)
         if x.ndim != 2 or z.ndim != 2 or len(x) != len(z):
             raise ValueError(f"X and Z must be (samples, inputs) and (samples, units): {x.shape}")
-        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
+        if not (np.isfinite(x).all() and np.isfinite(z).all()):
             raise ValueError("X and Z must hold finite numbers")
         weight = np.ones(len(x)) if sample_weight is None else np.asarray(sample_weight, float)
-        if weight.shape != (len(x),) or not np.all(np.isfinite(weight) & (weight > 0)):
+        if weight.shape != (len(x),) or not (np.isfinite(weight) & (weight > 0)).all():
             raise ValueError(f"sample_weight must be {len(x)} finite numbers > 0")
         if not hasattr(self, "coef_"):
             self._initialise(z.shape[1], x.shape[1])

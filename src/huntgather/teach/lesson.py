@@ -160,7 +160,7 @@ class Lesson(Learning):
             if isinstance(command, str):
                 out = targets_for(self.table, command)
             else:
-                wheels = np.clip(np.asarray(command, dtype=float), -1.0, 1.0)
+                wheels = np.minimum(np.maximum(np.asarray(command, dtype=float), -1.0), 1.0)
                 out = targets_from_wheels(self.template.motors, self.template.threshold, wheels)
                 command = "graded"
             self.taught = out

@@ -128,5 +128,5 @@ def obstacle_weights(
     """
     if not weight or not len(columns):
         return None
-    near: NDArray[np.float64] = np.max(x[:, list(columns)], axis=1)
+    near: NDArray[np.float64] = x[:, np.asarray(columns, dtype=np.intp)].max(axis=1)
     return 1.0 + weight * near
