@@ -173,6 +173,9 @@ def run(
         for seed in range(1, count + 1)
         if not (label == CORRECTING and (kind, seed) in forks)
     ]
+    # the longest first (a lesson and its correcting twin, then the window's, then the robot
+    # link's at 8 ticks a second), so that the workers finish together
+    tasks.sort(key=lambda t: (t[0] in ROBOT_LESSONS) - (t[0] == "window" and t[2:4] in forks))
     say(f"teaching: {len(tasks)} lessons of {s.seconds:g} s, {s.jobs} at a time")
     lessons = Parallel(n_jobs=s.jobs)(delayed(_task)(s, *task, forks) for task in tasks)
     taught_by = {}
