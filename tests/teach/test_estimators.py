@@ -17,12 +17,13 @@ from sklearn.preprocessing import StandardScaler
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
 from huntgather import Perceptron, WidrowHoff
+from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.rules import RULE_DEFAULTS, make_learner
 
 N_IN, N_UNITS = 4, 2
 
 
-@parametrize_with_checks([WidrowHoff(), Perceptron()])
+@parametrize_with_checks([WidrowHoff(), Perceptron(), RecursiveLeastSquares()])
 def test_scikit_learn_estimator_checks(estimator, check):
     check(estimator)
 

@@ -91,7 +91,7 @@ def test_bad_settings_are_refused(params, message):
 def test_threshold_networks_are_refused_and_nan_data_too():
     with pytest.raises(ValueError, match="linear units"):
         RecursiveLeastSquares.from_network(hg.load_controller("paper-fig4b"))
-    with pytest.raises(ValueError, match="finite"):
+    with pytest.raises(ValueError, match="NaN"):
         RecursiveLeastSquares().partial_fit(np.full((1, 4), np.nan), np.zeros((1, 2)))
 
 
@@ -141,6 +141,24 @@ def test_weights_of_one_are_the_unweighted_updates_bit_for_bit_and_bad_ones_are_
     ones = RecursiveLeastSquares().fit(x, z, sample_weight=np.ones(50))
     np.testing.assert_array_equal(plain.coef_, ones.coef_)
     np.testing.assert_array_equal(plain.p_, ones.p_)
-    for bad in (np.zeros(50), np.full(50, np.nan), np.ones(49), -np.ones(50)):
-        with pytest.raises(ValueError, match="sample_weight must be 50 finite numbers > 0"):
+    for bad in (np.full(50, np.nan), np.full(50, np.inf), np.ones(49), -np.ones(50)):
+        with pytest.raises(ValueError, match="sample_weight must be 50 finite numbers >= 0"):
             RecursiveLeastSquares().fit(x, z, sample_weight=bad)
+
+
+def test_a_sample_of_weight_zero_is_not_learned_and_of_weight_two_counts_twice():
+    rng = np.random.default_rng(5)
+    x, z = rng.uniform(0, 1, (40, 4)), rng.uniform(-1, 1, (40, 2))
+    s = rng.integers(0, 3, 40).astype(float)
+    weighted = RecursiveLeastSquares(forgetting=0.97).fit(x, z, sample_weight=s)
+    repeated = RecursiveLeastSquares(forgetting=0.97)
+    for k in range(40):  # a weight-2 sample shown twice at once is not the same with forgetting;
+        if s[k]:  # so compare with lambda = 1 below, and here only that zeros are skipped
+            repeated.partial_fit(x[k : k + 1], z[k : k + 1], sample_weight=s[k : k + 1])
+    np.testing.assert_array_equal(weighted.coef_, repeated.coef_)
+    assert len(weighted.errors_) == 40 and len(repeated.errors_) == int((s > 0).sum())
+    twice = np.repeat(np.arange(40), s.astype(int))
+    counted = RecursiveLeastSquares().fit(x, z, sample_weight=s)
+    shown = RecursiveLeastSquares().fit(x[twice], z[twice])
+    np.testing.assert_allclose(counted.coef_, shown.coef_, atol=1e-9)
+    np.testing.assert_allclose(counted.intercept_, shown.intercept_, atol=1e-9)

@@ -48,8 +48,9 @@ def rls_fit(coef, intercept, p, mask, x, z, lam, weight, errors):
 
     coef (U, I) and intercept (U,) are each unit's weights; p (U, I + 1, I + 1) its inverse
     correlation matrix over its present inputs and the bias (mask (U, I)); lam the forgetting
-    factor; weight (T,) how much each sample counts (> 0; a sample of weight s counts as s
-    samples of weight 1); errors (T, U) receives zeta - V before each update.
+    factor; weight (T,) how much each sample counts (>= 0; a sample of weight s counts as s
+    samples of weight 1, and one of weight 0 is not learned); errors (T, U) receives zeta - V
+    before each update.
     """
     n_samples, n_inputs = x.shape
     n_units = z.shape[1]
@@ -65,6 +66,8 @@ def rls_fit(coef, intercept, p, mask, x, z, lam, weight, errors):
             xu[n_inputs] = 1.0
             err = z[t, u] - act
             errors[t, u] = err
+            if weight[t] == 0.0:  # not shown: nothing learned, nothing forgotten
+                continue
             denom = lam / weight[t]
             for i in range(m):
                 s = 0.0

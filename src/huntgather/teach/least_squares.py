@@ -14,7 +14,8 @@ solution
 with x the inputs followed by a constant 1 (the bias), which the tests check against numpy.
 Samples may count unequally (`partial_fit`'s sample_weight s_k multiplies each square), as in
 a weighted least-squares fit.
-Absent connections (the mask) stay exactly 0.
+Absent connections (the mask) stay exactly 0. It is a scikit-learn regressor, as the other
+rules' learners are, and passes scikit-learn's estimator checks.
 """
 
 from __future__ import annotations
@@ -25,17 +26,19 @@ from typing import Self
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from sklearn.base import RegressorMixin
+from sklearn.utils.validation import _check_sample_weight
 
 from huntgather.kernels.learning import rls_fit
 from huntgather.sim.network import Network
-from huntgather.teach.online_layer import ErrorTrace
+from huntgather.teach.online_layer import ErrorTrace, OnlineLayer
 
 __all__ = ["RecursiveLeastSquares"]
 
 F64 = NDArray[np.float64]
 
 
-class RecursiveLeastSquares:
+class RecursiveLeastSquares(RegressorMixin, OnlineLayer):
     """Online least squares for a layer of linear units, sample by sample, in order.
 
     Args:
@@ -47,9 +50,6 @@ class RecursiveLeastSquares:
         mask: bool (units × inputs): absent connections stay 0; default the Network's mask
             (init a Network) or all present.
     """
-
-    threshold = False
-    units = "linear"
 
     def __init__(
         self,
@@ -67,19 +67,26 @@ class RecursiveLeastSquares:
         self.random_state = random_state
         self.mask = mask
 
-    @classmethod
-    def from_network(cls, net: Network, **params: object) -> Self:
-        """A learner starting from the weights, bias and mask of a network of linear units."""
-        if net.units != "linear":
-            raise ValueError(f"recursive least squares trains linear units, not {net.units}")
-        return cls(init=net, **params)  # type: ignore[arg-type]
+    def _check_settings(self) -> None:
+        """Refuse a bad forgetting factor, delta, init or init_scale, in one line.
 
-    def _check_params(self) -> None:
-        lam, delta = self.forgetting, self.delta
+        Settings checked once are not checked again until one changes (they are asked at every
+        taught sample).
+        """
+        lam, delta, scale = self.forgetting, self.delta, self.init_scale
+        checked = (lam, delta, self.init, scale)
+        seen = getattr(self, "_checked", None)
+        if seen is not None and all(a is b for a, b in zip(seen, checked, strict=True)):
+            return
         if not (isinstance(lam, numbers.Real) and 0.0 < lam <= 1.0):
             raise ValueError(f"forgetting (lambda) must be in (0, 1], got {lam!r}")
         if not (isinstance(delta, numbers.Real) and math.isfinite(delta) and delta > 0):
             raise ValueError(f"delta must be a finite number > 0, got {delta!r}")
+        if not (isinstance(self.init, Network) or self.init in ("zero", "random")):
+            raise ValueError(f"init must be 'zero', 'random' or a Network, got {self.init!r}")
+        if not (isinstance(scale, numbers.Real) and 0 <= scale < math.inf):
+            raise ValueError(f"init_scale must be a finite number >= 0, got {scale!r}")
+        self._checked = checked
 
     def _initialise(self, n_units: int, n_inputs: int) -> None:
         shape = (n_units, n_inputs)
@@ -93,11 +100,9 @@ class RecursiveLeastSquares:
             coef = rng.uniform(-self.init_scale, self.init_scale, shape)
             intercept = rng.uniform(-self.init_scale, self.init_scale, n_units)
             mask = np.ones(shape, bool) if self.mask is None else np.asarray(self.mask, bool)
-        elif self.init == "zero":
+        else:
             coef, intercept = np.zeros(shape), np.zeros(n_units)
             mask = np.ones(shape, bool) if self.mask is None else np.asarray(self.mask, bool)
-        else:
-            raise ValueError(f"init must be 'zero', 'random' or a Network, got {self.init!r}")
         if mask.shape != shape:
             raise ValueError(f"mask must be {shape} (units x inputs), got {mask.shape}")
         self.mask_ = mask
@@ -110,30 +115,46 @@ class RecursiveLeastSquares:
         self.errors_: F64 = self._trace.add(np.zeros((0, n_units)))
 
     def partial_fit(
-        self, X: ArrayLike, Z: ArrayLike, sample_weight: ArrayLike | None = None
+        self, X: ArrayLike, y: ArrayLike, sample_weight: ArrayLike | None = None
     ) -> Self:
         """Update on each (x, zeta) pair in order; weights are made on first use.
 
         Args:
-            X: (n_samples, inputs) unit inputs.
-            Z: (n_samples, units) targets zeta.
+            X: (n_samples, inputs) unit inputs. Zero samples only create the weights.
+            y: (n_samples, units) targets zeta, or (n_samples,) for one unit.
             sample_weight: (n_samples,) how much each sample counts in the squares summed,
-                finite and > 0 (scikit-learn's name); default 1 each.
+                finite and >= 0 (scikit-learn's name; a sample of weight 0 is not learned, and
+                one of weight 2 counts as that sample shown twice); default 1 each.
         """
-        self._check_params()
-        x = np.asarray(X, dtype=float)
-        z = np.asarray(Z, dtype=float)
-        if x.ndim != 2 or z.ndim != 2 or len(x) != len(z):
-            raise ValueError(f"X and Z must be (samples, inputs) and (samples, units): {x.shape}")
-        if not (np.isfinite(x).all() and np.isfinite(z).all()):
-            raise ValueError("X and Z must hold finite numbers")
-        weight = np.ones(len(x)) if sample_weight is None else np.asarray(sample_weight, float)
-        if weight.shape != (len(x),) or not (np.isfinite(weight) & (weight > 0)).all():
-            raise ValueError(f"sample_weight must be {len(x)} finite numbers > 0")
-        if not hasattr(self, "coef_"):
-            self._initialise(z.shape[1], x.shape[1])
-        if x.shape[1] != self.coef_.shape[1] or z.shape[1] != self.coef_.shape[0]:
-            raise ValueError(f"X must have {self.coef_.shape[1]} columns, Z {len(self.coef_)}")
+        x, z = self._validate(X, y, 0)
+        self._learn(x, z, self._weights(sample_weight, x))
+        return self
+
+    def fit(self, X: ArrayLike, y: ArrayLike, sample_weight: ArrayLike | None = None) -> Self:
+        """Start again from the initial weights and take one pass over the data."""
+        for attr in [a for a in self.__dict__ if a.endswith("_") and not a.startswith("__")]:
+            del self.__dict__[attr]
+        x, z = self._validate(X, y, 1)
+        self._learn(x, z, self._weights(sample_weight, x))
+        return self
+
+    @staticmethod
+    def _weights(sample_weight: ArrayLike | None, x: F64) -> F64:
+        """sample_weight checked: one finite number >= 0 per sample (default 1 each)."""
+        if sample_weight is None:
+            return np.ones(len(x))
+        if isinstance(sample_weight, numbers.Number):  # one for all, as scikit-learn takes it
+            return _check_sample_weight(
+                sample_weight, x, dtype=np.float64, ensure_non_negative=True
+            )
+        weight = np.asarray(sample_weight, dtype=float)
+        if weight.shape != (len(x),) or not (np.isfinite(weight) & (weight >= 0)).all():
+            raise ValueError(f"sample_weight must be {len(x)} finite numbers >= 0")
+        if len(x) and not weight.any():
+            raise ValueError("sample_weight is zero for every sample: nothing to learn")
+        return weight
+
+    def _learn(self, x: F64, z: F64, weight: F64 | None = None) -> None:
         errors = np.empty_like(z)
         rls_fit(
             self.coef_,
@@ -143,30 +164,12 @@ class RecursiveLeastSquares:
             x,
             z,
             float(self.forgetting),
-            weight,
+            np.ones(len(x)) if weight is None else weight,
             errors,
         )
         self.n_updates_ += len(x)
         self.errors_ = self._trace.add(errors)
-        return self
-
-    def fit(self, X: ArrayLike, Z: ArrayLike, sample_weight: ArrayLike | None = None) -> Self:
-        """Start again from the initial weights and take one pass over the data."""
-        for attr in ("coef_", "intercept_", "mask_", "p_", "n_updates_", "errors_", "_trace"):
-            self.__dict__.pop(attr, None)
-        return self.partial_fit(X, Z, sample_weight)
 
     def predict(self, X: ArrayLike) -> F64:
-        """Unit outputs V = W x + theta, (n_samples, units)."""
-        if not hasattr(self, "coef_"):
-            raise ValueError("this RecursiveLeastSquares is not fitted yet")
-        return np.asarray(X, dtype=float) @ self.coef_.T + self.intercept_
-
-    def to_network(self, template: Network, name: str | None = None) -> Network:
-        """A copy of template carrying the learned weights and bias."""
-        if not hasattr(self, "coef_"):
-            raise ValueError("this RecursiveLeastSquares is not fitted yet")
-        net = template.copy()
-        net.weights, net.bias = self.coef_.copy(), self.intercept_.copy()
-        net.name = name if name is not None else f"{template.name or 'network'}-trained"
-        return net
+        """Unit outputs V = W x + theta, (n_samples, units) (or (n_samples,) for one unit)."""
+        return self._net_input(X)

@@ -79,6 +79,10 @@ class OnlineLayer(BaseEstimator):
             )
         return cls(init=net, **params)
 
+    def _check_settings(self) -> None:
+        """Refuse a bad setting in one line (the parameters as set, and any fitted state)."""
+        check_learner_params(vars(self))
+
     def _initialise(self, n_units: int, n_inputs: int) -> None:
         shape = (n_units, n_inputs)
         if isinstance(self.init, Network):
@@ -119,7 +123,7 @@ class OnlineLayer(BaseEstimator):
             raise ValueError(
                 f"{type(self).__name__} requires y to be passed, but the target y is None"
             )
-        check_learner_params(vars(self))  # the parameters, as set (and fitted state)
+        self._check_settings()
         first = not hasattr(self, "coef_")
         if not first and self._plain(X, Y):  # a taught sample: numpy's checks suffice
             return X, Y.astype(float)
