@@ -11,14 +11,14 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from huntgather.evaluate.evaluation import run_seeds
 from huntgather.plots.demonstration import draw_demonstration
 from huntgather.plots.teaching import plot_error_trace, plot_weight_history
 from huntgather.plots.trajectory import draw_episode, save
 from huntgather.sim.episode import Episode
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
-from huntgather.sim.runner import run_batch
-from huntgather.sim.world import World, load_world
+from huntgather.sim.world import PlacementError, World, load_world
 from huntgather.teach.lesson import TeachingSession
 from huntgather.teach.online import input_names
 
@@ -37,16 +37,21 @@ def random_worlds(obstacles: int, targets: int) -> World:
 def evaluate(
     nets: Sequence[Network], world: World, robot: Robot, seconds: float, seeds: Sequence[int]
 ) -> list[dict[str, float]]:
-    """Mean metrics of each network over the same seeded worlds, all in one batch."""
-    worlds = [world] * (len(nets) * len(seeds))
-    batch = [net for net in nets for _ in seeds]
-    episodes = run_batch(worlds, robot, batch, seconds, list(seeds) * len(nets), record=False)
+    """Mean metrics of each network over the same seeded worlds, all in one batch.
+
+    Raises:
+        PlacementError: a seed's objects do not fit in the world.
+    """
+    rows = run_seeds(world, robot, nets, seconds, seeds)
+    unplaced = [r["seed"] for r in rows if r["metrics"] is None]
+    if unplaced:
+        raise PlacementError(f"the objects of seed {unplaced[0]} do not fit in the world")
     out = []
     for i in range(len(nets)):
-        eps = episodes[i * len(seeds) : (i + 1) * len(seeds)]
+        metrics = [r["metrics"] for r in rows[i * len(seeds) : (i + 1) * len(seeds)]]
         out.append(
             {
-                key: float(np.mean([e.metrics[key] for e in eps]))
+                key: float(np.mean([m[key] for m in metrics]))
                 for key in (
                     "gathered_per_minute",
                     "collisions_per_minute",
@@ -54,7 +59,7 @@ def evaluate(
                     "longest_stall",
                 )
             }
-            | {"collision_free": float(np.mean([e.metrics["collisions"] == 0 for e in eps]))}
+            | {"collision_free": float(np.mean([m["collisions"] == 0 for m in metrics]))}
         )
     return out
 
