@@ -201,3 +201,22 @@ def test_a_robot_with_noisy_sensors_is_taught_without_a_live_score():
     s = LiveSession(arena(), corgi, net, "perceptron", 0.5, score=True)
     assert s.live_score is None and s.score is None
     assert session(score=True).live_score is not None  # the paper's robot keeps its score
+
+
+def test_a_forked_live_score_keeps_the_best_so_far_and_then_goes_its_own_way():
+    results = iter([(1.0, 0.1), (0.5, 0.0), (0.2, 0.0), (0.9, 0.0)])
+
+    def rates(net):
+        return next(results)
+
+    live = LiveScore(ROBOT, hg.load_controller("paper-fig2"), every=0.0, rates=rates)
+    first = blank()
+    assert live.offer(first, 10)
+    other = live.fork()  # waits for the running evaluation
+    assert other.best == live.best and other.best_network is live.best_network
+    assert not other.busy and other.offer(blank(), 20)
+    other.wait()
+    assert other.current.gathered == 0.2 and live.current.gathered == 0.5  # apart from here
+    assert live.offer(blank(), 30)
+    live.wait()
+    assert live.best.gathered == 0.9 and other.best.gathered == 0.5

@@ -155,10 +155,9 @@ class StudyScore:
             self.live.wait()
 
     def fork(self) -> StudyScore:
-        """A copy that goes on from here on its own (no evaluation is running between frames)."""
+        """A copy that goes on from here on its own."""
         other = copy.copy(self)
-        other.live = copy.copy(self.live)
-        other.live._thread = None
+        other.live = self.live.fork()
         return other
 
 

@@ -9,6 +9,7 @@ teaching never leaks into a test. The best weights so far are kept, by `Score.me
 
 from __future__ import annotations
 
+import copy
 import threading
 import time
 from collections.abc import Callable
@@ -129,6 +130,16 @@ class LiveScore:
         """Wait for a running evaluation to finish (tests, and before saving the best)."""
         if self._thread is not None:
             self._thread.join(timeout)
+
+    def fork(self) -> LiveScore:
+        """A copy with the same scores and best weights that goes on on its own.
+
+        Waits for a running evaluation first, so that both start from its result.
+        """
+        self.wait()
+        other = copy.copy(self)
+        other._thread = None
+        return other
 
     def forget(self) -> None:
         """Drop the current and best scores; the reference stays.
