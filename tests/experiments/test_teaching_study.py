@@ -205,7 +205,7 @@ def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
 
 
 def test_a_coached_person_slows_for_a_ball_from_farther_and_is_otherwise_the_same():
-    from huntgather.experiments.people import PEOPLE
+    from huntgather.experiments.devices import PEOPLE
 
     plain, coached = PEOPLE["graded-keys"](4), PEOPLE["coached-graded-keys"](4)
     assert (plain.APPROACH, coached.APPROACH) == (0.35, 0.9)

@@ -4,7 +4,7 @@
 second), no map and no rounds (a key cannot put a real robot down somewhere else), and, unless
 told otherwise, graded input, the rule that fits the controller's units and the window's
 reaction delay counted in ticks. Here the simulated robot board (`SimulatedIO`) stands for the
-robot, and the frozen scripted people (`people.PEOPLE`) teach through that session as they teach
+robot, and the frozen scripted people (`devices.PEOPLE`) teach through that session as they teach
 in the window: each frame (60 a second) they look at the room, which they see as a person beside
 a real robot sees it, and hold keys or the stick; `DriveInput` turns that into the drive.
 """
@@ -18,14 +18,8 @@ import numpy as np
 
 from huntgather.bridge.io import SimulatedIO
 from huntgather.evaluate.evaluation import random_world
-from huntgather.experiments.people import (
-    FRAME,
-    PEOPLE,
-    GamepadPerson,
-    GradedKeysPerson,
-    Person,
-    keyboard_of,
-)
+from huntgather.experiments.devices import PEOPLE, GamepadPerson, GradedKeysPerson, keyboard_of
+from huntgather.experiments.people import FRAME, Person
 from huntgather.experiments.seat import SchemeState, view_of
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput

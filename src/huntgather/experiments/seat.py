@@ -1,6 +1,6 @@
 """A scripted person at the window: what they read off the screen, and what they hold.
 
-The teaching study's people (`people.PEOPLE`) decide from a view: the robot's pose and speed,
+The teaching study's people (`devices.PEOPLE`) decide from a view: the robot's pose and speed,
 the balls, the readings. `view_of` takes it from anything that shows a simulator and the
 readings the session last took (the window's `LiveSession`, or the room around a simulated robot
 board); `Seat` puts a person in front of a window session for a lesson, frame by frame.
@@ -12,7 +12,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from huntgather.experiments.people import PEOPLE, GamepadPerson, GradedKeysPerson, Person
+from huntgather.experiments.devices import PEOPLE, GamepadPerson, GradedKeysPerson
+from huntgather.experiments.people import Person
 from huntgather.live.graded import DriveInput
 from huntgather.live.session import LiveSession
 from huntgather.sim.simulator import Simulator

@@ -62,7 +62,7 @@ PAPER_LESSON = {
 CORRECTING = "window, then correcting"
 #: The window's lessons with every sample counting the same (`obstacle_weight` 0).
 ALIKE = "window, samples counted alike"
-#: The lessons of the coached people (`people.CoachedGradedKeysPerson`...), and theirs alike.
+#: The lessons of the coached people (`devices.CoachedGradedKeysPerson`...), and theirs alike.
 COACHED = "window, coached"
 COACHED_ALIKE = "window, coached, samples counted alike"
 #: The labels of the lessons through the robot link, with its defaults and with its old ones.

@@ -22,7 +22,8 @@ from typing import Any, Protocol
 import numpy as np
 
 from huntgather.evaluate.evaluation import random_world
-from huntgather.experiments.people import FRAME, keyboard_of
+from huntgather.experiments.devices import keyboard_of
+from huntgather.experiments.people import FRAME
 from huntgather.experiments.seat import Seat
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
