@@ -129,7 +129,8 @@ def test_every_help_ends_with_examples_of_that_command(name: str, cli) -> None:
 
 
 def test_drive_help_lists_the_default_keys_of_the_window(cli) -> None:
-    from huntgather.live.controls import default_bindings, help_lines
+    from huntgather.live.controls import default_bindings
+    from huntgather.live.help_card import help_lines
 
     assert default_key_lines() == help_lines(default_bindings())
     code, out, _ = cli(["drive", "--help"])

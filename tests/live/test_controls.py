@@ -19,11 +19,10 @@ from huntgather.live.controls import (
     JoystickBindings,
     command_from_keys,
     default_bindings,
-    help_lines,
     load_bindings,
-    teaching_tips,
 )
 from huntgather.live.graded import DriveInput, GradedKeys, stick_axes, wheels_from_axes
+from huntgather.live.help_card import help_lines, teaching_tips
 
 B = default_bindings()
 

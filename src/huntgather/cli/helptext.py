@@ -85,10 +85,11 @@ def examples_of(text: str | None) -> list[str]:
 def default_key_lines() -> list[str]:
     """The window's own default keys and their words, as its help card lists them.
 
-    ``help_lines(default_bindings())`` of :mod:`huntgather.live.controls` (the key table loads
+    ``help_lines(default_bindings())`` of :mod:`huntgather.live.help_card` (the key table loads
     neither pydantic nor numpy).
     """
-    from huntgather.live.controls import default_bindings, help_lines
+    from huntgather.live.controls import default_bindings
+    from huntgather.live.help_card import help_lines
 
     return help_lines(default_bindings())
 

@@ -24,10 +24,10 @@ if TYPE_CHECKING:
         JoystickBindings,
         command_from_keys,
         default_bindings,
-        help_lines,
         load_bindings,
     )
     from huntgather.live.graded import DriveInput, GradedKeys, wheels, wheels_from_axes
+    from huntgather.live.help_card import help_lines
     from huntgather.live.session import SPEEDS, LiveSession, default_recording_path
 
 #: Each exported name and the module that defines it, imported when the name is first read.
@@ -39,7 +39,7 @@ _EXPORTS = {
     "JoystickBindings": "huntgather.live.controls",
     "command_from_keys": "huntgather.live.controls",
     "default_bindings": "huntgather.live.controls",
-    "help_lines": "huntgather.live.controls",
+    "help_lines": "huntgather.live.help_card",
     "load_bindings": "huntgather.live.controls",
     "DriveInput": "huntgather.live.graded",
     "GradedKeys": "huntgather.live.graded",

@@ -23,8 +23,8 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
 import pygame
 
-from huntgather.live.controls import help_lines, teaching_tips
 from huntgather.live.graded import DriveInput
+from huntgather.live.help_card import help_lines, teaching_tips
 from huntgather.live.render import Renderer, rgb_array
 from huntgather.plots.video import VideoWriter
 
