@@ -8,7 +8,8 @@ import pytest
 
 import huntgather as hg
 from huntgather.config import ConfigError
-from huntgather.live.session import LiveSession, default_recording_path
+from huntgather.live.mode_switch import default_recording_path
+from huntgather.live.session import LiveSession
 from huntgather.sim.presets import FIG2_WEIGHTS
 from huntgather.teach.recording import load_recording
 

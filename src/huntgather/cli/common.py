@@ -179,7 +179,7 @@ def teaching_options(
     defaults.
     """
     from huntgather.live.controls import default_bindings, load_bindings
-    from huntgather.live.session import default_recording_path
+    from huntgather.live.mode_switch import default_recording_path
     from huntgather.teach.rules import RULE_DEFAULTS, RULES
 
     rule = _choice("--rule", rule, list(RULES))

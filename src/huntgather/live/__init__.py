@@ -1,9 +1,9 @@
 """The live teaching window: drive the robot with keys or a joystick while it learns.
 
 ``controls`` (the key and button table), ``graded`` (held keys and the stick as graded wheel
-targets) and ``session`` (the state the window shows) are pure and importable without pygame;
-the drawing and the event loop live in ``huntgather.live.render`` and ``huntgather.live.window``,
-which import pygame themselves.
+targets), ``session`` (the state the window shows) and ``mode_switch`` (what it shares with the
+real robot's session) are pure and importable without pygame; the drawing and the event loop
+live in ``huntgather.live.render`` and ``huntgather.live.window``, which import pygame themselves.
 
 The names load their modules on first use (PEP 562): the key table alone (``drive --help``
 lists it) needs no numpy.
@@ -28,7 +28,8 @@ if TYPE_CHECKING:
     )
     from huntgather.live.graded import DriveInput, GradedKeys, wheels, wheels_from_axes
     from huntgather.live.help_card import help_lines
-    from huntgather.live.session import SPEEDS, LiveSession, default_recording_path
+    from huntgather.live.mode_switch import default_recording_path
+    from huntgather.live.session import SPEEDS, LiveSession
 
 #: Each exported name and the module that defines it, imported when the name is first read.
 _EXPORTS = {
@@ -47,7 +48,7 @@ _EXPORTS = {
     "wheels_from_axes": "huntgather.live.graded",
     "SPEEDS": "huntgather.live.session",
     "LiveSession": "huntgather.live.session",
-    "default_recording_path": "huntgather.live.session",
+    "default_recording_path": "huntgather.live.mode_switch",
 }
 
 __all__ = [

@@ -38,7 +38,7 @@ from huntgather.sim.robot import Robot
 from huntgather.teach.defaults import ROBOT_RATE_HZ
 from huntgather.teach.online import Learning
 
-from .session import MAX_CATCH_UP, TAKEOVER_TAG, ModeSwitch
+from .mode_switch import MAX_CATCH_UP, TAKEOVER_TAG, ModeSwitch
 
 __all__ = ["RobotSession"]
 
