@@ -14,16 +14,9 @@ import pytest
 import huntgather as hg
 from huntgather import kernels
 from huntgather.cli import main
-from huntgather.evaluate.benchmarks import (
-    BENCH_SCHEMA_VERSION,
-    QUICK,
-    QUICK_WINDOW_SECONDS,
-    cold_start,
-    distinct_layouts,
-    layouts,
-    machine,
-    run_benchmarks,
-)
+from huntgather.evaluate.benchmarks import BENCH_SCHEMA_VERSION, machine, run_benchmarks
+from huntgather.evaluate.engine_benchmarks import QUICK, cold_start, distinct_layouts, layouts
+from huntgather.evaluate.window_benchmark import QUICK_WINDOW_SECONDS
 
 
 def _number(value: object) -> bool:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from huntgather import load_controller, load_robot, run_batch
-from huntgather.evaluate.benchmarks import layouts
+from huntgather.evaluate.engine_benchmarks import layouts
 from huntgather.sim.lazy_episodes import LazyEpisodes
 from huntgather.sim.robot import group_wedge
 from huntgather.sim.world import World
