@@ -17,8 +17,14 @@ import pytest
 
 from huntgather.cli import main
 from huntgather.live.controls import default_bindings
-from huntgather.live.palette import FOG_SHADE, NETWORK_PATH, PATH_COLOUR, TARGET_COLOUR
-from huntgather.live.render import DEFAULT_VIEW, ROBOT_COLOUR, Renderer, rgb_array
+from huntgather.live.palette import (
+    FOG_SHADE,
+    NETWORK_PATH,
+    PATH_COLOUR,
+    ROBOT_COLOUR,
+    TARGET_COLOUR,
+)
+from huntgather.live.render import DEFAULT_VIEW, Renderer, rgb_array
 from huntgather.live.session import WINDOW_LESSON, LiveSession
 from huntgather.live.window import STICK_FAULT, STICK_LOST, VIDEO_EVERY, run_window
 from huntgather.plots.video import VideoWriter
