@@ -23,7 +23,7 @@ from huntgather.bridge import (
     parse_udp_address,
     write_units,
 )
-from huntgather.bridge.links import Watchdog
+from huntgather.bridge.line_link import Watchdog
 from huntgather.bridge.protocol import (
     BAD_CHECKSUM,
     DUPLICATE,

@@ -6,7 +6,8 @@ docs/protocol.md). `drive_loop` drives any of them with a network.
 """
 
 from huntgather.bridge.io import RobotIO, SimulatedIO, drive_loop, write_units
-from huntgather.bridge.links import SerialLink, UdpLink, Watchdog, parse_udp_address
+from huntgather.bridge.line_link import Watchdog
+from huntgather.bridge.links import SerialLink, UdpLink, parse_udp_address
 from huntgather.bridge.protocol import (
     FrameTracker,
     Heartbeat,
