@@ -25,13 +25,14 @@ from huntgather.live.palette import (
     TARGET_COLOUR,
 )
 from huntgather.live.render import DEFAULT_VIEW, Renderer, rgb_array
-from huntgather.live.session import WINDOW_LESSON, LiveSession
+from huntgather.live.session import LiveSession
 from huntgather.live.window import STICK_FAULT, STICK_LOST, VIDEO_EVERY, run_window
 from huntgather.plots.video import VideoWriter
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import TARGET, load_robot
 from huntgather.sim.world import load_world
+from huntgather.teach.defaults import WINDOW_LESSON
 from huntgather.teach.recording import load_recording
 
 WORLD = {

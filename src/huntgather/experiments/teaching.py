@@ -4,7 +4,7 @@ The paper's thesis is that a robot is taught by being driven. Here the frozen sc
 (`people`) drive the window's teaching session exactly as a person at the window would: every
 frame they look at the robot's-eye view, decide, and hold keys or move the stick; the window's
 own input code (`live.graded.DriveInput`) turns that into the session's drive, and the session
-runs with the window's defaults (`live.session.WINDOW_LESSON`). Ten lessons per device (plain
+runs with the window's defaults (`teach.defaults.WINDOW_LESSON`). Ten lessons per device (plain
 keys, graded keys, gamepad), each at most five simulated minutes in a random 4 m arena of its
 own. Each taught controller (its final weights, and the best the live score kept) is then run
 against paper-fig2 on the same unseen worlds of three families (`families`), paired by world.
@@ -41,10 +41,10 @@ from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.bridge_lessons import ROBOT_LESSON, ROBOT_LESSON_BEFORE, bridge_lesson
 from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates, rates_of
 from huntgather.experiments.window_lessons import lesson_and_correcting, window_lesson
-from huntgather.live.session import WINDOW_LESSON
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
+from huntgather.teach.defaults import WINDOW_LESSON
 
 KEY = "teaching"
 COST = 240

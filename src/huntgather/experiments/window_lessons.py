@@ -28,10 +28,11 @@ from huntgather.experiments.seat import Seat
 from huntgather.live.controls import default_bindings
 from huntgather.live.graded import DriveInput
 from huntgather.live.score import LiveScore
-from huntgather.live.session import WINDOW_LESSON, LiveSession
+from huntgather.live.session import LiveSession
 from huntgather.sim.network import Network
 from huntgather.sim.presets import INPUTS, load_controller
 from huntgather.sim.robot import load_robot
+from huntgather.teach.defaults import WINDOW_LESSON
 from huntgather.teach.online import Learning
 
 __all__ = [

@@ -1,8 +1,9 @@
 """The live teaching window: drive the robot with keys or a joystick while it learns.
 
-``controls`` (the key and button table), ``graded`` (held keys and the stick as graded wheel
-targets), ``session`` (the state the window shows) and ``mode_switch`` (what it shares with the
-real robot's session) are pure and importable without pygame; the drawing and the event loop
+``controls`` (the key and button table), ``help_card`` (the help card's text from it),
+``graded`` (held keys and the stick as graded wheel targets), ``session`` (the state the window
+shows) and ``mode_switch`` (what it shares with the real robot's session) are pure and
+importable without pygame; the drawing and the event loop
 live in ``huntgather.live.render`` and ``huntgather.live.window``, which import pygame themselves.
 
 The names load their modules on first use (PEP 562): the key table alone (``drive --help``
