@@ -45,11 +45,12 @@ T = TypeVar("T")
 #: What the cold-start process runs: `short_run` (its first call), printed as JSON.
 COLD_START = """
 import json
+import huntgather
 from huntgather.evaluate.engine_benchmarks import CONTROLLER, layouts, short_run
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
 seconds, compiled = short_run(layouts(1)[0], load_robot(), load_controller(CONTROLLER))
-print(json.dumps({"seconds": seconds, "compiled": compiled}))
+print(json.dumps({"seconds": seconds, "compiled": compiled, "package": huntgather.__file__}))
 """
 
 
@@ -244,13 +245,15 @@ def bench_learning(s: BenchSettings, rng: np.random.Generator) -> dict[str, Any]
 def cold_start(timeout: float = 900.0) -> dict[str, Any]:
     """The first `run` of a fresh Python process whose kernel cache is empty, as after installing.
 
-    The cache is a temporary NUMBA_CACHE_DIR. Returns its seconds, the whole process's, and whether
+    The cache is a temporary NUMBA_CACHE_DIR; the process imports this huntgather (checked: a
+    RuntimeError if it found another). Returns its seconds, the whole process's, and whether
     it compiled.
     """
     env = dict(os.environ)
     with tempfile.TemporaryDirectory(prefix="huntgather-cold-") as cache:
         env["NUMBA_CACHE_DIR"] = cache
-        here = str(Path(__file__).resolve().parents[1])  # this huntgather, wherever it is
+        package = Path(__file__).resolve().parents[1]  # this huntgather, wherever it is
+        here = str(package.parent)  # the folder it is imported from
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [here, env.get("PYTHONPATH")]))
         start = time.perf_counter()
         done = subprocess.run(
@@ -263,6 +266,8 @@ def cold_start(timeout: float = 900.0) -> dict[str, Any]:
         )
         process = time.perf_counter() - start
     child = json.loads(done.stdout.strip().splitlines()[-1])
+    if Path(child["package"]).resolve().parent != package:
+        raise RuntimeError(f"the cold start imported another huntgather: {child['package']}")
     return {
         "run_first_call_seconds": float(child["seconds"]),
         "process_seconds": process,
