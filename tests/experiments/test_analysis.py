@@ -1,21 +1,15 @@
 """The Fig 3 failure classifier, on episodes built by hand and on simulated runs."""
 
 import numpy as np
-import pytest
 
 import huntgather as hg
 from huntgather.experiments.analysis import (
-    BALL_GAP,
     classify,
-    readings_at_a_ball,
     rest_mask,
     sight_blocked,
     wheel_speeds,
-    wheels_at_a_ball,
 )
-from huntgather.sim.presets import load_controller
-from huntgather.sim.robot import load_robot
-from huntgather.sim.simulator import REST_SPEED, Event
+from huntgather.sim.simulator import Event
 
 ROBOT = hg.load_robot()
 
@@ -121,20 +115,3 @@ def test_rest_replayed_from_poses_equals_the_engines_clock():
     ep.rest_time = None
     assert recorded.any()
     np.testing.assert_array_equal(rest_mask(ep, ROBOT), recorded)
-
-
-def test_wheels_at_a_ball_tell_a_robot_that_rests_from_one_that_drives_through():
-    """Paper §3.1: Fig 2a's linear network comes to rest at a target; Fig 4a's weights on
-    threshold units 'turn towards targets but drive on through'; Fig 4b's stop."""
-    robot = load_robot()
-    fig2 = wheels_at_a_ball(load_controller("paper-fig2"), robot)
-    assert np.all(np.abs(fig2) < REST_SPEED / robot.config.max_wheel_speed * 4)
-    np.testing.assert_array_equal(wheels_at_a_ball(load_controller("paper-fig4a"), robot), [1, 1])
-    np.testing.assert_array_equal(wheels_at_a_ball(load_controller("paper-fig4b"), robot), [0, 0])
-    # the readings: only the two target sensors, equal, and as the sensor model says
-    readings = readings_at_a_ball(robot)
-    names = robot.names
-    assert readings[names.index("obstacle_left")] == readings[names.index("obstacle_right")] == 0
-    # the target sensors sit at the front of the body with a 1 m range: 1 - gap / range
-    assert readings[names.index("target_left")] == readings[names.index("target_right")]
-    assert readings[names.index("target_left")] == pytest.approx(1.0 - BALL_GAP / 1.0)

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import huntgather as hg
-from huntgather.live.score import SEEDS, LiveScore, Score, reference_for
+from huntgather.evaluate.probes import BALL_GAP
+from huntgather.live.score import AS_GOOD, SEEDS, LiveScore, Score, advice, reference_for
 from huntgather.live.session import LiveSession
 from huntgather.teach.recording import load_recording
 
@@ -124,7 +125,9 @@ def test_the_live_score_keeps_the_best_and_scores_the_reference_once():
     net = blank()
     assert live.offer(net, 10) is True
     live.wait()
-    assert live.reference == Score(1.0, 0.1, 0, 0.0)
+    # paper-fig2 with a ball just ahead: bias 1, each target reading (1 - gap) at weight -1.05
+    assert live.reference == Score(1.0, 0.1, 0, 0.0, pytest.approx(1 - 1.05 * (1 - BALL_GAP)))
+    assert live.current is not None and live.current.at_a_ball == 0.0  # blank: wheels at 0
     assert live.current is not None and live.current.gathered == 0.5
     assert live.offer(net, 20) is False  # not 5 s yet
     clock.now = 5.0
@@ -220,3 +223,44 @@ def test_a_forked_live_score_keeps_the_best_so_far_and_then_goes_its_own_way():
     assert live.offer(blank(), 30)
     live.wait()
     assert live.best.gathered == 0.9 and other.best.gathered == 0.5
+
+
+def test_the_advice_names_the_one_thing_to_teach_next():
+    """Against the reference on the same arenas: rolling on through balls first, then bumping,
+    then gathering too little; else as good (at least 90 % of its gathering, at most its
+    collisions + 0.05)."""
+    share, slack = AS_GOOD
+    ref = Score(1.0, 0.10, 0, 0.0, 0.03)
+
+    def says(gathered: float, collisions: float, at_a_ball: float) -> str:
+        return advice(Score(gathered, collisions, 50, 0.0, at_a_ball), ref, "paper-fig2")
+
+    rolls = says(0.4, 0.9, 0.43)
+    assert rolls.startswith("It rolls on through balls (wheels at 0.43") and "slow down" in rolls
+    assert says(0.4, 0.9, 0.05).startswith("It bumps 0.90 times a minute (paper-fig2 0.10)")
+    # gathering enough, rolling or not: bumping is what is left to teach
+    assert says(0.95, 0.9, 0.43).startswith("It bumps")
+    assert says(0.4, 0.1, 0.05).startswith("It gathers 0.40 a minute (paper-fig2 1.00)")
+    assert (
+        says(share * 1.0, 0.10 + slack, 0.43) == "As good as paper-fig2 on these arenas: save it."
+    )
+    assert says(share * 1.0 - 0.01, 0.1, 0.05).startswith("It gathers")
+    assert says(1.0, 0.10 + slack + 0.01, 0.0).startswith("It bumps")
+
+
+def test_the_windows_score_gives_its_advice_once_both_are_scored():
+    def rates(net: hg.Network) -> tuple[float, float]:
+        return (1.0, 0.1) if net.name == "paper-fig2" else (0.2, 0.0)
+
+    live = LiveScore(ROBOT, hg.load_controller("paper-fig2"), every=0.0, rates=rates)
+    s = session(score=live)
+    assert s.score is not None and "advice" not in s.score
+    s.advance(0.05, "forward")
+    live.wait()
+    # taught to drive forward, it drives on with a ball just ahead (both target readings 1 - gap)
+    net = s.network
+    ahead = np.abs(net.weights @ [0, 0, 1 - BALL_GAP, 1 - BALL_GAP] + net.bias).max()
+    assert ahead > 0.1 and s.score["advice"] == (
+        f"It rolls on through balls (wheels at {ahead:.2f} of full speed with a ball just "
+        "ahead): slow down sooner as you near a ball, and stop on it."
+    )

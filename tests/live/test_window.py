@@ -24,6 +24,7 @@ from huntgather.live.palette import (
     ROBOT_COLOUR,
     TARGET_COLOUR,
 )
+from huntgather.live.panel import ADVICE_WIDTH
 from huntgather.live.render import DEFAULT_VIEW, Renderer, rgb_array
 from huntgather.live.session import LiveSession
 from huntgather.live.window import STICK_FAULT, STICK_LOST, VIDEO_EVERY, run_window
@@ -562,13 +563,18 @@ def test_the_panel_shows_the_networks_v_beside_the_teachers_targets():
     session.score = {
         "gathered": 0.4, "collisions": 1.2, "reference": "paper-fig2", "ref_gathered": 1.16,
         "ref_collisions": 0.3, "best": {"gathered": 0.6, "collisions": 0.9}, "samples": 16,
-        "age": 5.0,
+        "age": 5.0, "advice": "It bumps 1.20 times a minute (paper-fig2 0.30): turn away "
+        "sooner, as an obstacle bar first shows.",
     }  # fmt: skip
     texts = _panel_texts(session)
     joined = "\n".join(texts)
     assert "live score (per minute, 16 worlds, 5 s ago)" in joined
     assert " 0.40       1.20" in joined and " 1.16       0.30" in joined
     assert "paper-fig2" in texts and "best so far" in texts
+    # the advice, wrapped to the panel's width, after the scores
+    advice = [t for t in texts if t.startswith("It bumps")]
+    assert advice and all(len(t) <= ADVICE_WIDTH for t in advice)
+    assert " ".join(texts[texts.index(advice[0]) :][:2]).endswith("bar first shows.")
 
 
 def test_the_panel_says_who_drives_in_watch_mode():

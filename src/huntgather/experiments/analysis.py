@@ -10,11 +10,8 @@ from numpy.typing import NDArray
 from huntgather.config import DiscObstacle, PolygonObstacle, SegmentObstacle
 from huntgather.sim.episode import Episode
 from huntgather.sim.geometry import point_segment_distance
-from huntgather.sim.network import Network
 from huntgather.sim.robot import DT, TARGET, Robot
-from huntgather.sim.runner import sense
 from huntgather.sim.simulator import GATHER_DISTANCE, REST_SPEED, REST_TIME, rest_update
-from huntgather.sim.world import load_world
 
 F64 = NDArray[np.float64]
 
@@ -193,38 +190,3 @@ def _target_collision(episode: Episode, robot: Robot, sensed: F64 | None) -> Fai
                 "target-collision", e.time, f"hit an obstacle {min(near):.2f} m from a target"
             )
     return None
-
-
-#: How far (m) past the front of the body the ball of `wheels_at_a_ball` lies: well inside the
-#: gather reach, where a hunting robot must have come to rest.
-BALL_GAP = 0.08
-
-
-def readings_at_a_ball(robot: Robot, gap: float = BALL_GAP) -> F64:
-    """The robot's readings with one ball dead ahead, `gap` past the front of its body.
-
-    In an empty room (so only the target sensors read), in the robot's sensor order.
-    """
-    front = robot.config.body_offset + robot.config.body_radius
-    radius = 0.04
-    x0, y0 = 2.0, 2.0
-    world = load_world(
-        {
-            "arena": {"width": 4.0, "height": 4.0},
-            "targets": [{"x": x0 + front + gap + radius, "y": y0, "radius": radius}],
-        }
-    )
-    return sense(world, robot, (x0, y0, 0.0))
-
-
-def wheels_at_a_ball(net: Network, robot: Robot, gap: float = BALL_GAP) -> F64:
-    """The wheel commands (each in [-1, 1]) a controller gives with one ball dead ahead.
-
-    A target is gathered only if the robot rests next to it (both wheels still for
-    `REST_TIME`), so a controller whose wheels are far from 0 with a ball `gap` past its front
-    (`readings_at_a_ball`) drives on through the ball: this one number explains most of a
-    taught robot's gathering shortfall.
-    """
-    readings = readings_at_a_ball(robot, gap)
-    x = readings[[robot.names.index(name) for name in net.inputs]]
-    return np.clip(net.motor_values(net.outputs(x)), -1.0, 1.0)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from huntgather.experiments.analysis import BALL_GAP, readings_at_a_ball, wheels_at_a_ball
+from huntgather.evaluate.probes import BALL_GAP, readings_at_a_ball, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.fig5 import ROOM
 from huntgather.experiments.fig6 import Settings as Fig6Settings

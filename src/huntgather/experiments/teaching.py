@@ -36,11 +36,12 @@ from joblib import Parallel, delayed
 
 from huntgather.evaluate.evaluation import FLOOR
 from huntgather.evaluate.intervals import confidence_interval
-from huntgather.experiments.analysis import BALL_GAP, wheels_at_a_ball
+from huntgather.evaluate.probes import BALL_GAP, wheels_at_a_ball
 from huntgather.experiments.base import Progress, Section, quiet, table
 from huntgather.experiments.bridge_lessons import ROBOT_LESSON, ROBOT_LESSON_BEFORE, bridge_lesson
 from huntgather.experiments.families import FAMILIES, TEST_SEEDS, rates, rates_of
 from huntgather.experiments.window_lessons import lesson_and_correcting, window_lesson
+from huntgather.live.score import AS_GOOD
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
@@ -130,7 +131,8 @@ def _judge(r: np.ndarray, ref: np.ndarray) -> dict[str, Any]:
     ok = ~np.isnan(r[:, 0]) & ~np.isnan(ref[:, 0])
     g, c = float(r[ok, 0].mean()), float(r[ok, 1].mean())
     g2, c2 = float(ref[ok, 0].mean()), float(ref[ok, 1].mean())
-    return {"gathered": g, "collisions": c, "good": bool(g >= 0.9 * g2 and c <= c2 + 0.05)}
+    share, slack = AS_GOOD
+    return {"gathered": g, "collisions": c, "good": bool(g >= share * g2 and c <= c2 + slack)}
 
 
 def run(

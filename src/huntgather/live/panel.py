@@ -11,6 +11,7 @@ who drove is drawn without them.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from typing import Any
 
@@ -42,6 +43,8 @@ from huntgather.live.palette import (
 from huntgather.sim.robot import OBSTACLE
 from huntgather.teach.online import input_names
 
+#: Characters in a line of the live score's advice.
+ADVICE_WIDTH = 56
 #: Glyphs pygame's default font lacks, spelled out.
 _SPELLED = str.maketrans({"↑": "Up", "↓": "Down", "←": "Left", "→": "Right"})
 
@@ -283,6 +286,11 @@ class PanelDrawing:
             self._text(label[:16], (x, y), TEXT, self.small)
             self._text(f"{_rate(g)}      {_rate(c)}", (x + 110, y), TEXT, self.small)
             y += 14
+        advice = _field(score, "advice")
+        if isinstance(advice, str):
+            for line in textwrap.wrap(advice, ADVICE_WIDTH):
+                self._text(line, (x, y + 2), TEACH_COLOUR, self.small)
+                y += 14
         return y + 6
 
     def _draw_legend(self, x: int, y: int, width: int) -> None:

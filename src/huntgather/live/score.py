@@ -5,21 +5,42 @@ batched engine, in a background thread (the compiled episode loop releases the G
 window keeps drawing), beside a hand-wired reference controller on the very same arenas. The
 arenas' seeds (`SEEDS`) are kept apart from the ones any study tests on, so a score seen while
 teaching never leaks into a test. The best weights so far are kept, by `Score.merit`.
+
+Each score also probes the wheels with a ball dead ahead (`evaluate.probes`), and `advice` turns
+the score and the reference's into the one thing to teach next. A robot that drives on through
+balls needs its teacher to slow down sooner: the teaching study's coached people, who slow from
+as far as a ball shows, teach robots that gather 30-45 % more in its large arenas with the
+window's defaults (two to three times as much with every sample counting the same). One that
+bumps more than the reference needs earlier turns.
 """
 
 from __future__ import annotations
 
 import copy
+import math
 import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from huntgather.evaluate.evaluation import evaluate_controller
+from huntgather.evaluate.probes import DRIVES_ON, wheels_at_a_ball
 from huntgather.sim.network import Network
 from huntgather.sim.robot import Robot
 
-__all__ = ["ARENAS", "EVERY", "SECONDS", "SEEDS", "LiveScore", "Score", "reference_for"]
+__all__ = [
+    "ARENAS",
+    "AS_GOOD",
+    "EVERY",
+    "SECONDS",
+    "SEEDS",
+    "LiveScore",
+    "Score",
+    "advice",
+    "reference_for",
+]
 
 #: Seeds of the live score's arenas: far from the test worlds of every study (which use seeds
 #: below 200,000).
@@ -28,6 +49,9 @@ SEEDS = 900_000
 ARENAS, SECONDS, EVERY = 32, 60.0, 5.0
 #: Hand-wired controllers to compare with, by robot file name; any other robot gets paper-fig2.
 REFERENCES = {"corgi": "corgi-handwired"}
+#: As good as the reference: at least this share of its gathering, and at most its collisions
+#: plus this many a minute.
+AS_GOOD = (0.9, 0.05)
 
 
 @dataclass(frozen=True)
@@ -38,6 +62,8 @@ class Score:
     collisions: float
     samples: int
     at: float  # time.monotonic() when it finished
+    #: The faster wheel's command with a ball dead ahead (`probes.wheels_at_a_ball`).
+    at_a_ball: float = math.nan
 
     @property
     def merit(self) -> float:
@@ -48,6 +74,37 @@ class Score:
 def reference_for(robot_name: str | None) -> str:
     """The hand-wired preset the live score compares with for a robot."""
     return REFERENCES.get(robot_name or "", "paper-fig2")
+
+
+def advice(current: Score, reference: Score, name: str = "the reference") -> str:
+    """The one thing to teach next, judged against the reference on the same arenas.
+
+    In this order: a robot that gathers too little and drives on through balls; one that bumps
+    more than the reference; one that gathers too little; else it is as good (`AS_GOOD`).
+    """
+    share, slack = AS_GOOD
+    few = current.gathered < share * reference.gathered
+    if few and current.at_a_ball > DRIVES_ON:
+        return (
+            f"It rolls on through balls (wheels at {current.at_a_ball:.2f} of full speed with "
+            "a ball just ahead): "
+            "slow down sooner as you near a ball, and stop on it."
+        )
+    if current.collisions > reference.collisions + slack:
+        return (
+            f"It bumps {current.collisions:.2f} times a minute ({name} "
+            f"{reference.collisions:.2f}): turn away sooner, as an obstacle bar first shows."
+        )
+    if few:
+        return (
+            f"It gathers {current.gathered:.2f} a minute ({name} {reference.gathered:.2f}): "
+            "show it more balls, from new places (new rounds)."
+        )
+    return f"As good as {name} on these arenas: save it."
+
+
+def _at_a_ball(net: Network, robot: Robot) -> float:
+    return float(np.abs(wheels_at_a_ball(net, robot)).max())
 
 
 def _rates(net: Network, robot: Robot, arenas: int, seconds: float) -> tuple[float, float]:
@@ -116,12 +173,14 @@ class LiveScore:
         try:
             if self.reference is None:
                 g, c = self._rates(self.reference_network)
-                self.reference = Score(g, c, 0, self.clock())
+                ball = _at_a_ball(self.reference_network, self.robot)
+                self.reference = Score(g, c, 0, self.clock(), ball)
             g, c = self._rates(network)
+            ball = _at_a_ball(network, self.robot)
         except Exception as exc:  # shown in the window; the lesson goes on without a score
             self.error = f"live score stopped: {type(exc).__name__}: {exc}"
             return
-        score = Score(g, c, samples, self.clock())
+        score = Score(g, c, samples, self.clock(), ball)
         self.current = score
         if self.best is None or score.merit > self.best.merit:
             self.best, self.best_network = score, network

@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 from huntgather.config import dump_controller_config
 from huntgather.config.limits import check
 from huntgather.live.mode_switch import MAX_CATCH_UP, TAKEOVER_TAG, ModeSwitch
-from huntgather.live.score import LiveScore, reference_for
+from huntgather.live.score import LiveScore, advice, reference_for
 from huntgather.sim.network import Network
 from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import DT, Robot
@@ -163,7 +163,8 @@ class LiveSession(ModeSwitch):
         """The live score as the window's panel reads it; None without a score.
 
         The current weights' gathered and collisions per minute, the reference's (ref_*) on the same
-        unseen arenas, the best kept, the arenas scored on (samples) and how long ago (age).
+        unseen arenas, the best kept, the arenas scored on (samples) and how long ago (age), and
+        the one thing to teach next (advice, `score.advice`).
         """
         live = self.live_score
         if live is None:
@@ -182,6 +183,8 @@ class LiveSession(ModeSwitch):
         if live.reference is not None:
             out["ref_gathered"] = live.reference.gathered
             out["ref_collisions"] = live.reference.collisions
+            if live.current is not None:
+                out["advice"] = advice(live.current, live.reference, out["reference"])
         if live.best is not None:
             best = live.best
             out["best"] = {
