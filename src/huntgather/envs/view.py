@@ -22,8 +22,8 @@ except ImportError as exc:  # pragma: no cover - depends on the install
         "rendering a huntgather environment needs pygame: pip install 'huntgather[live]'"
     ) from exc
 
-from huntgather.live.palette import OBSTACLE_BEAM, PANEL, TARGET_BEAM, TEXT
-from huntgather.live.render import ARENA_WIDTH, Renderer, rgb_array
+from huntgather.live.palette import ARENA_WIDTH, OBSTACLE_BEAM, PANEL, TARGET_BEAM, TEXT
+from huntgather.live.render import Renderer, rgb_array
 
 #: Height of the strip of readings, time and score under the arena (pixels).
 STRIP = 56

@@ -87,8 +87,7 @@ def advice(current: Score, reference: Score, name: str = "the reference") -> str
     if few and current.at_a_ball > DRIVES_ON:
         return (
             f"It rolls on through balls (wheels at {current.at_a_ball:.2f} of full speed with "
-            "a ball just ahead): "
-            "slow down sooner as you near a ball, and stop on it."
+            "a ball just ahead): slow down sooner as you near a ball, and stop on it."
         )
     if current.collisions > reference.collisions + slack:
         return (
