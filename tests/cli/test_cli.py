@@ -345,3 +345,16 @@ def test_python_dash_m_huntgather_is_the_command() -> None:
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == f"huntgather {hg.__version__}"
+
+
+def test_reproduce_in_worker_processes_gives_what_one_at_a_time_gives(tmp_path, cli) -> None:
+    """`reproduce` runs experiments in spawned worker processes with --jobs 2: the sections are
+    those of running them one after the other in this process."""
+    for jobs in ("1", "2"):
+        code, _, err = cli(
+            ["reproduce", "fig1", "fig6", "--jobs", jobs, "--out", str(tmp_path / jobs)]
+        )
+        assert code == 0, err
+    one, two = (json.loads((tmp_path / j / "results.json").read_text()) for j in ("1", "2"))
+    assert list(two["sections"]) == ["fig1", "fig6"]
+    assert two["sections"] == one["sections"]

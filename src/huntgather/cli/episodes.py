@@ -137,6 +137,7 @@ def reproduce_command(
     ] = min(2, os.cpu_count() or 1),
 ) -> None:
     """Reproduce the paper's figures and write DIR/report.md and DIR/results.json."""
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
@@ -174,7 +175,12 @@ def reproduce_command(
         else:
             # The slowest experiments start first, so that the workers finish together.
             order = sorted(keys, key=lambda k: -getattr(EXPERIMENTS[k], "COST", 5.0))
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
+            # Spawned, not forked: a forked worker ends without running its exit handlers, so
+            # the temporary folder joblib registers for a study's own worker processes (the
+            # teaching study's) was reported as leaked at the end; and forking a process whose
+            # compiled kernels' threads may be running is unsafe.
+            spawn = multiprocessing.get_context("spawn")
+            with ProcessPoolExecutor(max_workers=jobs, mp_context=spawn) as pool:
                 futures = {pool.submit(_timed, key, out): key for key in order}
                 for key in order:
                     progress.start_task(tasks[key])

@@ -179,7 +179,10 @@ def run(
     # link's at 8 ticks a second), so that the workers finish together
     tasks.sort(key=lambda t: (t[0] in ROBOT_LESSONS) - (t[0] == "window" and t[2:4] in forks))
     say(f"teaching: {len(tasks)} lessons of {s.seconds:g} s, {s.jobs} at a time")
-    lessons = Parallel(n_jobs=s.jobs)(delayed(_task)(s, *task, forks) for task in tasks)
+    # the workers end a second after the last lesson, not after joblib's idle 300 s: a process
+    # that ends (`reproduce` runs each study in one) waits for them
+    pool = Parallel(n_jobs=s.jobs, idle_worker_timeout=1)
+    lessons = pool(delayed(_task)(s, *task, forks) for task in tasks)
     taught_by = {}
     for (label, _lesson, kind, seed, _after), out in zip(tasks, lessons, strict=True):
         taught_by[(label, kind, seed)] = out[0]
