@@ -36,12 +36,10 @@ from huntgather.sim.presets import load_controller as _load_network
 from huntgather.sim.robot import DT, Robot
 from huntgather.sim.runner import fusable
 from huntgather.sim.world import World
-from huntgather.teach.defaults import WINDOW_LESSON
 from huntgather.teach.lesson import Lesson
 
 __all__ = [
     "SPEEDS",
-    "WINDOW_LESSON",
     "LiveSession",
 ]
 
