@@ -24,6 +24,13 @@ from huntgather.cli.common import (
     obstacle_weight_option,
     teaching_options,
 )
+from huntgather.cli.learning_options import (
+    AverageOption,
+    LearningRateOption,
+    PocketOption,
+    PowerTOption,
+    learner_options,
+)
 from huntgather.teach.defaults import WINDOW_LESSON
 
 #: The world drive opens in without --world: a small furnished room (worlds/drive-room.yaml).
@@ -98,6 +105,10 @@ def drive_command(
     ] = None,
     delay: DelayOption = WINDOW_LESSON["delay"],
     obstacle_weight: ObstacleWeightOption = None,
+    average: AverageOption = None,
+    pocket: PocketOption = False,
+    learning_rate: LearningRateOption = "constant",
+    power_t: PowerTOption = None,
     rounds: Annotated[
         float,
         typer.Option("--rounds", help="A new round (robot put down elsewhere) every N seconds."),
@@ -130,6 +141,7 @@ def drive_command(
 
     rule, mode, eta, record, bound = teaching_options(rule, mode, eta, record, no_record, bindings)
     obstacle_weight = obstacle_weight_option(rule, obstacle_weight)
+    options = learner_options(rule, average, pocket, learning_rate, power_t)
     keys = _choice("--keys", keys, KEY_SCHEMES) if keys is not None else bound.keys
     view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
     if init is not None:
@@ -160,7 +172,7 @@ def drive_command(
         session = LiveSession(
             w, r, net, rule, eta, seed=seed, init=init, record=record, mode=mode, delay=delay,
             rounds=None if no_rounds else rounds, score=score, learn_hz=learn_hz,
-            obstacle_weight=obstacle_weight,
+            obstacle_weight=obstacle_weight, options=options,
         )  # fmt: skip
     except BaseException:
         pygame_quit()

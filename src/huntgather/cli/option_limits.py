@@ -44,6 +44,8 @@ OPTION_LIMITS: dict[str, str] = {
     "--jobs": "jobs",
     "--repeats": "repeats",
     "--eta": "eta",
+    "--power-t": "power_t",
+    "--average": "samples",
     "--samples": "samples",
     "--learn-hz": "rate",
     "--rate-hz": "rate",

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -20,6 +20,13 @@ from huntgather.cli.common import (
     app,
     obstacle_weight_option,
     teaching_options,
+)
+from huntgather.cli.learning_options import (
+    AverageOption,
+    LearningRateOption,
+    PocketOption,
+    PowerTOption,
+    learner_options,
 )
 from huntgather.teach.defaults import ROBOT_RATE_HZ, WINDOW_LESSON
 
@@ -70,6 +77,10 @@ def robot_command(
     eta: EtaOption = None,
     delay: DelayOption = WINDOW_LESSON["delay"],
     obstacle_weight: ObstacleWeightOption = None,
+    average: AverageOption = None,
+    pocket: PocketOption = False,
+    learning_rate: LearningRateOption = "constant",
+    power_t: PowerTOption = None,
     bindings: BindingsOption = None,
     record: RecordOption = None,
     no_record: NoRecordOption = False,
@@ -112,11 +123,13 @@ def robot_command(
             eta,
             delay,
             obstacle_weight,
+            {"average": average, "pocket": pocket, "learning_rate": learning_rate,
+             "power_t": power_t},
             bindings,
             record,
             no_record,
             mode,
-        )
+        )  # fmt: skip
         return
     link, where = _open_link(r.names, port, udp, baud, local_port, secret)
     try:
@@ -166,6 +179,7 @@ def _teach_robot(
     eta: float | None,
     delay: float,
     obstacle_weight: float | None,
+    given: dict[str, Any],
     bindings: Path | None,
     record: Path | None,
     no_record: bool,
@@ -174,7 +188,8 @@ def _teach_robot(
     """`robot --teach`: the live window over the link, with a RobotSession.
 
     Without --rule the rule is the one that fits the controller's units (`rule_for_units`);
-    without --obstacle-weight, the rule's (`obstacle_weight_for`).
+    without --obstacle-weight, the rule's (`obstacle_weight_for`). given holds the learner's
+    options as given (`learner_options`' arguments but the rule).
     """
     from huntgather.live.render import Renderer
     from huntgather.live.robot_session import RobotSession
@@ -188,6 +203,7 @@ def _teach_robot(
             f"--rule {rule} trains {RULES[rule][0]} units; the controller has {net.units}"
         )
     weight = obstacle_weight_option(rule, obstacle_weight)
+    options = learner_options(rule, **given)
     try:
         open_window(Renderer.DEFAULT_SIZE, title="huntgather robot")
     except NoDisplay as exc:
@@ -203,7 +219,7 @@ def _teach_robot(
                 record.parent.mkdir(parents=True, exist_ok=True)
             session = RobotSession(
                 link, r, net, rule, eta, rate_hz=rate_hz, record=record, mode=mode, delay=delay,
-                obstacle_weight=weight,
+                obstacle_weight=weight, options=options,
             )  # fmt: skip
         except BaseException:
             pygame_quit()

@@ -10,6 +10,7 @@ import typer
 from rich.table import Table
 
 from huntgather.cli.common import (
+    ObstacleWeightOption,
     RobotOption,
     WorldOption,
     _check_eta,
@@ -20,7 +21,15 @@ from huntgather.cli.common import (
     _weights_table,
     app,
     compile_notice,
+    obstacle_weight_option,
     progress_bar,
+)
+from huntgather.cli.learning_options import (
+    AverageOption,
+    LearningRateOption,
+    PocketOption,
+    PowerTOption,
+    learner_options,
 )
 from huntgather.cli.option_limits import ForceOption, fresh_output
 from huntgather.teach.scripted import ROUTE_INSET
@@ -77,6 +86,19 @@ def teach_command(
         typer.Option("--learn-hz", help="Learning samples per second; default: every step."),
     ] = None,
     seed: Annotated[int, typer.Option("--seed", help="Seed for the world, weights, teacher.")] = 0,
+    delay: Annotated[
+        float,
+        typer.Option(
+            "--delay",
+            help="The teacher's reaction time, s: each target is learned with what it saw this "
+            "long before it; default 0 (a programmed teacher answers at once).",
+        ),
+    ] = 0.0,
+    obstacle_weight: ObstacleWeightOption = None,
+    average: AverageOption = None,
+    pocket: PocketOption = False,
+    learning_rate: LearningRateOption = "constant",
+    power_t: PowerTOption = None,
     rounds: Annotated[
         float | None,
         typer.Option(
@@ -113,7 +135,13 @@ def teach_command(
         init = _choice("--init", init, INITS)
     if eta is not None:
         _check_eta(eta)
-    # --samples, --try-seconds, --learn-hz and --rounds are checked by their options' ranges.
+    # --samples, --try-seconds, --learn-hz, --rounds, --delay, --average and --power-t are
+    # checked by their options' ranges.
+    learning = {
+        "delay": delay,
+        "obstacle_weight": obstacle_weight_option(rule, obstacle_weight),
+        **learner_options(rule, average, pocket, learning_rate, power_t),
+    }
     if route is not None and teacher != "route":
         raise ValueError("--route is only for --teacher route")
     waypoints = _parse_route(route) if route is not None else None
@@ -126,7 +154,7 @@ def teach_command(
     with progress_bar("teaching", samples, show=progress) as done:
         lesson = scripted_lesson(
             world, record, out, robot, teacher, rule, eta, samples, init, controller, learn_hz,
-            seed, rounds, waypoints, try_seconds, progress=done,
+            seed, rounds, waypoints, try_seconds, progress=done, learning=learning,
         )  # fmt: skip
 
     table = Table(title=lesson.title)

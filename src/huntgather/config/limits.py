@@ -104,6 +104,7 @@ LIMITS: dict[str, Limit] = {
     # Learning.
     "weight": _real(-1e6, 1e6, "", "weights, biases, motor matrix entries and unit targets"),
     "eta": _real(0.0, 1000.0, "", "learning rate", open_low=True),
+    "power_t": _real(0.0, 100.0, "", "the exponent of a decaying learning rate (invscaling)"),
     "delay": _real(0.0, 2.0, "s", "a teacher's reaction delay"),
     "obstacle_weight": _real(
         0.0, 1000.0, "", "how much more a least-squares sample counts beside an obstacle"

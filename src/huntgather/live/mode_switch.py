@@ -13,8 +13,10 @@ from __future__ import annotations
 import os
 from abc import ABC, abstractmethod
 from collections import deque
+from collections.abc import Mapping
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -67,9 +69,11 @@ class ModeSwitch(ABC):
     eta: float
     delay: float
     obstacle_weight: float
+    #: More of the lesson's `TeachingSettings` (average, pocket, learning_rate, power_t).
+    options: Mapping[str, Any]
 
     def _settings(self, init: str, learn_hz: float | None = None) -> TeachingSettings:
-        """How the session learns: its rule, η, reaction delay and obstacle weight, from init."""
+        """How the session learns: its rule, η, reaction delay, obstacle weight and options."""
         return TeachingSettings(
             rule=self.rule,
             eta=self.eta,
@@ -77,6 +81,7 @@ class ModeSwitch(ABC):
             delay=self.delay,
             learn_hz=learn_hz,
             obstacle_weight=self.obstacle_weight,
+            **self.options,
         )
 
     def _begin(self, mode: str, record: str | os.PathLike[str] | None) -> Path | None:

@@ -23,7 +23,9 @@ from __future__ import annotations
 import math
 import os
 from collections import deque
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -69,13 +71,15 @@ class RobotSession(ModeSwitch):
         seed: int = 0,
         delay: float = 0.0,
         obstacle_weight: float = 0.0,
+        options: Mapping[str, Any] | None = None,
     ) -> None:
         check("rate", rate_hz, "rate_hz")
         record_to = self._begin(mode, record)
         self.io, self.robot, self.rule, self.eta, self.seed = io, robot, rule, eta, seed
         self.rate_hz, self.dt = float(rate_hz), 1.0 / float(rate_hz)
-        # both checked by the TeachingSettings the learning is built with
+        # all checked by the TeachingSettings the learning is built with
         self.delay, self.obstacle_weight = delay, obstacle_weight
+        self.options = dict(options or {})
         self._has_pose = hasattr(io, "pose")
         self.learning = self._new_learning(network, record_to, init)
         #: Ticks between what the person saw and what they did (their reaction time): each

@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -69,9 +71,11 @@ class LiveSession(ModeSwitch):
         delay: float = 0.0,
         learn_hz: float | None = None,
         obstacle_weight: float = 0.0,
+        options: Mapping[str, Any] | None = None,
     ) -> None:
         record_to = self._begin(mode, record)
         self.delay, self.learn_hz, self.obstacle_weight = delay, learn_hz, obstacle_weight
+        self.options = dict(options or {})
         self._world, self.robot, self.rule, self.eta, self.seed = world, robot, rule, eta, seed
         self.learning: Lesson = self._new_learning(network, record_to, init)
         if rounds is not None:

@@ -45,6 +45,8 @@ def check_learner_params(params: Mapping[str, Any]) -> None:
     Raises:
         ValueError: one line naming the setting, what it must be and what it was.
     """
+    from huntgather.config.limits import check
+
     check_eta(params["eta"])
     init = params.get("init", "zero")
     if not (isinstance(init, Network) or init in INITS):
@@ -62,6 +64,7 @@ def check_learner_params(params: Mapping[str, Any]) -> None:
     power = params.get("power_t", 0.25)
     if not (_number(power) and 0 <= power < math.inf):
         raise ValueError(f"power_t must be a finite number >= 0, got {power!r}")
+    check("power_t", power, "power_t")  # and within the limits' range
     pocket = params.get("pocket", False)
     if not isinstance(pocket, bool):
         raise ValueError(f"pocket must be True or False, got {pocket!r}")

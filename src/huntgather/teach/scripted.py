@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -105,6 +105,7 @@ def scripted_lesson(
     route: list[tuple[float, float]] | None = None,
     try_seconds: float = 60.0,
     progress: Callable[[int], None] | None = None,
+    learning: Mapping[str, Any] | None = None,
 ) -> ScriptedLesson:
     """Teach a network with a programmed teacher and write what it learned.
 
@@ -126,6 +127,8 @@ def scripted_lesson(
         route: waypoints for the route teacher (default: `default_route`).
         try_seconds: how long the trained network then drives itself, from the same start.
         progress: called with the samples taught so far after each one (`lesson.teach`).
+        learning: more of the lesson's `TeachingSettings` (delay, obstacle_weight, average,
+            pocket, learning_rate, power_t); default: none, as `TeachingSettings` has them.
 
     Raises:
         ValueError: a network that does not fit the robot, or a route outside the arena.
@@ -171,9 +174,9 @@ def scripted_lesson(
 
     out.mkdir(parents=True, exist_ok=True)
     record.parent.mkdir(parents=True, exist_ok=True)
-    learning = TeachingSettings(rule=rule, eta=eta, init=init)
+    learned_with = TeachingSettings(rule=rule, eta=eta, init=init, **(learning or {}))
     session = teach(
-        w, r, net, guide, learning, samples, seed=seed, record=record, rounds=rounds,
+        w, r, net, guide, learned_with, samples, seed=seed, record=record, rounds=rounds,
         progress=progress,
     )  # fmt: skip
     # The trained network drives itself in the same world (same random objects) from the start.
@@ -200,6 +203,9 @@ def scripted_lesson(
         "seed": seed,
         "learning_rate_hz": r.config.learning_rate_hz,
         "samples_requested": samples,
+        "delay": learned_with.delay,
+        # the rest of how it learned, as the recording's header keeps it
+        "learning": learned_with.learning,
     }
     summary = session_summary(settings, session, episode, try_seconds, files)
     files["summary"] = out / "session.json"

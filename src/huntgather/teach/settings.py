@@ -74,6 +74,13 @@ class TeachingSettings(BaseModel):
         check_rule(self.rule)
         params = self.learner_params()
         check_learner_params({**params, "init": "zero" if self.init == "network" else self.init})
+        online = {"average": False, "pocket": False, "learning_rate": "constant"}
+        for key, plain in online.items():
+            if self.rule == "least-squares" and getattr(self, key) != plain:
+                raise ValueError(
+                    f"{key} is an online rule's option; rule 'least-squares' has no learning "
+                    "rate and keeps every sample exactly"
+                )
         if self.pocket and not self.rule.startswith("perceptron"):
             raise ValueError("pocket is a Perceptron option; rule 'widrow-hoff' has none")
         if self.obstacle_weight and self.rule != "least-squares":

@@ -1,0 +1,107 @@
+"""The learner's options on the command line: ``--average``, ``--pocket``, ``--learning-rate``.
+
+``teach``, ``drive`` and ``robot --teach`` take the same four options, which become fields of
+the lesson's one settings object (`huntgather.teach.settings.TeachingSettings`): averaged
+weights (from the n-th update on), Gallant's pocket (the Perceptron rules), and a learning rate
+that decays (``invscaling``, η / t^``--power-t``) or adapts to the size of the input
+(``normalised``, η / (1 + |x|²)). :func:`learner_options` checks them together with the rule
+and names the option in its one-line message; `--average` and `--power-t` are also held to
+their ranges (`config.limits`) by `cli.option_limits`, as every numeric option is.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import typer
+
+from huntgather.cli.common import _choice
+
+__all__ = [
+    "AverageOption",
+    "LearningRateOption",
+    "PocketOption",
+    "PowerTOption",
+    "learner_options",
+]
+
+AverageOption = Annotated[
+    int | None,
+    typer.Option(
+        "--average",
+        help="Online rules: drive by the mean of the weights after each update, from the N-th "
+        "update on (1: from the first); the averaged Widrow-Hoff or Perceptron.",
+    ),
+]
+PocketOption = Annotated[
+    bool,
+    typer.Option(
+        "--pocket",
+        help="Perceptron: drive by the weights with the longest run of correct outputs so far.",
+    ),
+]
+LearningRateOption = Annotated[
+    str,
+    typer.Option(
+        "--learning-rate",
+        help="Online rules: constant (eta), invscaling (eta / t^power-t at update t) or "
+        "normalised (eta / (1 + |x|^2)).",
+    ),
+]
+PowerTOption = Annotated[
+    float | None,
+    typer.Option("--power-t", help="The exponent of --learning-rate invscaling; default 0.25."),
+]
+
+
+def learner_options(
+    rule: str, average: int | None, pocket: bool, learning_rate: str, power_t: float | None
+) -> dict[str, Any]:
+    """The learner options given, as `TeachingSettings` fields, checked against the rule.
+
+    Only what differs from the defaults is returned, so that a lesson without these options
+    is exactly the lesson it was before them (and records nothing new).
+
+    Args:
+        rule: the lesson's rule, already checked.
+        average: ``--average`` (None: not given), held to its range already.
+        pocket: ``--pocket``.
+        learning_rate: ``--learning-rate``.
+        power_t: ``--power-t`` (None: not given), held to its range already.
+
+    Raises:
+        ValueError: one line naming the option: an option the rule has not, an unknown
+            schedule, ``--pocket`` with ``--average``, or ``--power-t`` without invscaling.
+    """
+    from huntgather.teach.checks import LEARNING_RATES
+
+    learning_rate = _choice("--learning-rate", learning_rate, LEARNING_RATES)
+    given = {
+        "--average": average is not None,
+        "--pocket": pocket,
+        "--learning-rate": learning_rate != "constant",
+        "--power-t": power_t is not None,
+    }
+    if rule == "least-squares":
+        for option, on in given.items():
+            if on:
+                raise ValueError(
+                    f"{option} is an online rule's option; --rule least-squares has no learning "
+                    "rate and keeps every sample exactly"
+                )
+    if pocket and not rule.startswith("perceptron"):
+        raise ValueError(f"--pocket is a Perceptron option; --rule {rule} has none")
+    if pocket and average is not None:
+        raise ValueError("--pocket and --average are two ways to keep weights: give one")
+    if power_t is not None and learning_rate != "invscaling":
+        raise ValueError("--power-t is the exponent of --learning-rate invscaling; give both")
+    options: dict[str, Any] = {}
+    if average is not None:
+        options["average"] = average
+    if pocket:
+        options["pocket"] = True
+    if learning_rate != "constant":
+        options["learning_rate"] = learning_rate
+    if power_t is not None:
+        options["power_t"] = power_t
+    return options
