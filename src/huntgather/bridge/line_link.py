@@ -68,7 +68,7 @@ class Watchdog:
         return None
 
 
-def _check_periods(timeout: float, heartbeat: float | None) -> None:
+def check_periods(timeout: float, heartbeat: float | None) -> None:
     """The watchdog's timeout and the heartbeat's period, by the limits table's link_period."""
     check("link_period", timeout, "watchdog timeout")
     if heartbeat is not None:
@@ -94,7 +94,7 @@ class LineLink:
         heartbeat: float | None = None,
         key: bytes | None = None,
     ) -> None:
-        _check_periods(timeout, heartbeat)
+        check_periods(timeout, heartbeat)
         self.names = None if names is None else list(names)
         self.key = key
         n_readings = None if self.names is None else len(self.names)

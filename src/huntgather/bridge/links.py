@@ -12,7 +12,7 @@ import select
 import socket
 from collections.abc import Sequence
 
-from huntgather.bridge.line_link import POLL, LineLink, _check_periods
+from huntgather.bridge.line_link import POLL, LineLink, check_periods
 from huntgather.bridge.protocol import split_lines
 from huntgather.config.limits import check_int
 
@@ -39,7 +39,7 @@ class SerialLink(LineLink):
                 "the serial link needs pyserial: pip install 'huntgather[robot]'"
             ) from None
         check_int("baud", baud, "baud")
-        _check_periods(timeout, heartbeat)
+        check_periods(timeout, heartbeat)
         try:
             self.port = serial.serial_for_url(port, baudrate=baud, timeout=POLL, write_timeout=1.0)
         except (serial.SerialException, ValueError) as exc:
@@ -102,7 +102,7 @@ class UdpLink(LineLink):
     ) -> None:
         check_int("port", port, "port")
         check_int("local_port", local_port, "local_port")
-        _check_periods(timeout, heartbeat)
+        check_periods(timeout, heartbeat)
         try:
             info = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_DGRAM)
         except OSError as exc:

@@ -36,15 +36,15 @@ from huntgather.evaluate.engine_benchmarks import (
     OBSTACLES,
     QUICK,
     TARGETS,
-    _best,
-    _rate,
-    _timed,
     bench_batches,
     bench_learning,
     cold_start,
+    fastest_of,
     layouts,
+    per_second,
     place,
     short_run,
+    timed,
 )
 from huntgather.evaluate.evaluation import evaluate_controller
 from huntgather.evaluate.window_benchmark import QUICK_WINDOW_SECONDS, WINDOW_SECONDS, bench_window
@@ -123,15 +123,15 @@ def run_benchmarks(
     first, compiled = short_run(arena, robot, net)
     warm, _ = short_run(arena, robot, net)
     note("run: one robot")
-    single, ep = _best(s.repeats, lambda: run(arena, robot, net, s.single_steps * DT, 0))
+    single, ep = fastest_of(s.repeats, lambda: run(arena, robot, net, s.single_steps * DT, 0))
     single_steps = round(ep.metrics["seconds"] / DT)
     batches = [row for n in counts for row in bench_batches(s, robot, net, note, n)]
     note("learning updates")
     learning = bench_learning(s, rng)
     note(f"evaluation: {s.eval_worlds} worlds")
     seconds = s.eval_steps * DT
-    placing, _ = _timed(lambda: place(range(s.eval_worlds)))
-    evaluating, _ = _best(
+    placing, _ = timed(lambda: place(range(s.eval_worlds)))
+    evaluating, _ = fastest_of(
         s.repeats,
         lambda: evaluate_controller(net, robot, s.eval_worlds, seconds, 0, OBSTACLES, TARGETS),
     )
@@ -153,7 +153,7 @@ def run_benchmarks(
         "single": {
             "steps": single_steps,
             "seconds": single,
-            "robot_steps_per_second": _rate(single_steps, single),
+            "robot_steps_per_second": per_second(single_steps, single),
         },
         "batches": batches,
         "learning": learning,
@@ -161,7 +161,7 @@ def run_benchmarks(
             "worlds": s.eval_worlds,
             "steps": s.eval_steps,
             "seconds": evaluating,
-            "episodes_per_second": _rate(s.eval_worlds, evaluating),
+            "episodes_per_second": per_second(s.eval_worlds, evaluating),
             "threads": kernels.threads(),
             "placement_seconds": placing,
         },

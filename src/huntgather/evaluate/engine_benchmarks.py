@@ -99,7 +99,8 @@ QUICK = BenchSettings(
 )
 
 
-def _timed(fn: Callable[[], T]) -> tuple[float, T]:
+def timed(fn: Callable[[], T]) -> tuple[float, T]:
+    """The wall seconds fn takes, and its result."""
     start = time.perf_counter()
     out = fn()
     return time.perf_counter() - start, out
@@ -122,17 +123,18 @@ def place(seeds: range) -> int:
     return int(fits.sum())
 
 
-def _best(repeats: int, fn: Callable[[], T]) -> tuple[float, T]:
+def fastest_of(repeats: int, fn: Callable[[], T]) -> tuple[float, T]:
     """The shortest of repeats timed runs of fn, and its result.
 
     Other work on the machine only ever slows a run down, so the fastest is the closest to what the
     code costs.
     """
-    runs = [_timed(fn) for _ in range(max(1, repeats))]
+    runs = [timed(fn) for _ in range(max(1, repeats))]
     return min(runs, key=lambda r: r[0])
 
 
-def _rate(work: int, seconds: float) -> float:
+def per_second(work: int, seconds: float) -> float:
+    """The work done in seconds, per second (infinite when no time was measured)."""
     return work / seconds if seconds > 0 else float("inf")
 
 
@@ -163,7 +165,7 @@ def short_run(arena: World, robot: Robot, net: Network) -> tuple[float, bool]:
     Not compiled: it loaded the loop from the cache or found it loaded.
     """
     misses = _compilations(drive)
-    seconds, _ = _timed(lambda: run(arena, robot, net, 5 * DT, 0))
+    seconds, _ = timed(lambda: run(arena, robot, net, 5 * DT, 0))
     return seconds, _compilations(drive) > misses
 
 
@@ -197,7 +199,7 @@ def bench_batches(
         world, placed, seeds = distinct_layouts(size)
         with threads_in_use(threads):
             batch = functools.partial(run_layouts, world, placed, robot, net, steps * DT, seeds)
-            seconds, eps = _best(s.repeats, batch)
+            seconds, eps = fastest_of(s.repeats, batch)
         ran = sum(round(m["seconds"] / DT) for m in eps.metrics_list())
         out.append(
             {
@@ -206,7 +208,7 @@ def bench_batches(
                 "steps": steps,
                 "robot_steps": ran,
                 "seconds": seconds,
-                "robot_steps_per_second": _rate(ran, seconds),
+                "robot_steps_per_second": per_second(ran, seconds),
             }
         )
     return out
@@ -215,27 +217,27 @@ def bench_batches(
 def bench_learning(s: BenchSettings, rng: np.random.Generator) -> dict[str, Any]:
     """Updates per second: WidrowHoff.partial_fit one sample at a time, and batched (best of 3)."""
     x, z = rng.uniform(0, 1, (s.learn_single, 4)), rng.uniform(-1, 1, (s.learn_single, 2))
-    single, _ = _timed(lambda: WidrowHoff(eta=0.01).partial_fit(x, z))
+    single, _ = timed(lambda: WidrowHoff(eta=0.01).partial_fit(x, z))
     n, t = s.learn_networks, s.learn_samples
     xb, zb = rng.uniform(0, 1, (n, t, 4)), rng.uniform(-1, 1, (n, t, 2))
     w0, b0 = np.zeros((n, 2, 4)), np.zeros((n, 2))
-    first, _ = _timed(lambda: batch_partial_fit(w0[:1], b0[:1], xb[:1, :1], zb[:1, :1]))
-    warm, _ = _timed(lambda: batch_partial_fit(w0[:1], b0[:1], xb[:1, :1], zb[:1, :1]))
+    first, _ = timed(lambda: batch_partial_fit(w0[:1], b0[:1], xb[:1, :1], zb[:1, :1]))
+    warm, _ = timed(lambda: batch_partial_fit(w0[:1], b0[:1], xb[:1, :1], zb[:1, :1]))
     batched = min(
-        _timed(lambda: batch_partial_fit(w0, b0, xb, zb, "widrow-hoff", 0.01))[0] for _ in range(3)
+        timed(lambda: batch_partial_fit(w0, b0, xb, zb, "widrow-hoff", 0.01))[0] for _ in range(3)
     )
     return {
         "single": {
             "updates": s.learn_single,
             "seconds": single,
-            "updates_per_second": _rate(s.learn_single, single),
+            "updates_per_second": per_second(s.learn_single, single),
         },
         "batched": {
             "networks": n,
             "samples": t,
             "updates": n * t,
             "seconds": batched,
-            "updates_per_second": _rate(n * t, batched),
+            "updates_per_second": per_second(n * t, batched),
         },
         "first_call_seconds": first,
         "warm_call_seconds": warm,

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from huntgather.evaluate.engine_benchmarks import _rate
+from huntgather.evaluate.engine_benchmarks import per_second
 from huntgather.sim.robot import load_robot
 
 #: The window benchmark's scripted drive: the key held and for how many frames, in turn.
@@ -91,9 +91,9 @@ def bench_window(seconds: float = WINDOW_SECONDS) -> dict[str, Any]:
         "frames": len(stamps),
         "sim_seconds": stats["sim_seconds"],
         "seconds": float(times[-1] - times[0]) if len(times) > 1 else 0.0,
-        "fps": _rate(len(gaps), float(gaps.sum())) if len(gaps) else 0.0,
+        "fps": per_second(len(gaps), float(gaps.sum())) if len(gaps) else 0.0,
         "scoring_frames": int(busy.sum()),
-        "scoring_fps": _rate(int(busy.sum()), float(gaps[busy].sum())) if busy.any() else None,
+        "scoring_fps": per_second(int(busy.sum()), float(gaps[busy].sum())) if busy.any() else None,
         "samples": session.samples,
         "cap": 60,
     }
