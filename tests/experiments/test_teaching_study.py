@@ -199,9 +199,17 @@ def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
     assert alike["final"]["weights"] == unweighted.weights.tolist()
     assert alike["final"]["bias"] == unweighted.bias.tolist()
     assert alike["final"]["weights"] != entry_weights(m, "window/graded-keys")
+    # and the row keeping the rests at a ball is exactly the lesson taught with keep_rests
+    (rests,) = m[f"{teaching.RESTS}/graded-keys"]
+    assert "best" not in rests and f"| {teaching.RESTS} | graded-keys | 1 |" in section.body
+    lesson = {"options": {"keep_rests": True}}
+    kept = window_lessons.window_lesson("graded-keys", 1, s, lesson)["final"]
+    assert rests["final"]["weights"] == kept.weights.tolist()
+    assert rests["final"]["bias"] == kept.bias.tolist()
     # the coached person's lesson and its alike row
     assert entry_weights(m, f"{teaching.COACHED}/coached-gamepad")
     assert f"| {teaching.COACHED_ALIKE} | coached-gamepad | 1 |" in section.body
+    assert f"| {teaching.COACHED_RESTS} | coached-gamepad | 1 |" in section.body
 
 
 def test_a_coached_person_slows_for_a_ball_from_farther_and_is_otherwise_the_same():

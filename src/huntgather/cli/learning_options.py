@@ -1,11 +1,12 @@
 """The learner's options on the command line: ``--average``, ``--pocket``, ``--learning-rate``.
 
-``teach``, ``drive`` and ``robot --teach`` take the same four options, which become fields of
+``teach``, ``drive`` and ``robot --teach`` take the same options, which become fields of
 the lesson's one settings object (`huntgather.teach.settings.TeachingSettings`): averaged
-weights (from the n-th update on), Gallant's pocket (the Perceptron rules), and a learning rate
+weights (from the n-th update on), Gallant's pocket (the Perceptron rules), a learning rate
 that decays (``invscaling``, η / t^``--power-t``) or adapts to the size of the input
-(``normalised``, η / (1 + |x|²)). :func:`learner_options` checks them together with the rule
-and names the option in its one-line message; `--average` and `--power-t` are also held to
+(``normalised``, η / (1 + |x|²)), and least squares' ``--keep-rests``.
+:func:`learner_options` checks them together with the rule and names the option in its
+one-line message; `--average` and `--power-t` are also held to
 their ranges (`config.limits`) by `cli.option_limits`, as every numeric option is.
 """
 
@@ -19,6 +20,7 @@ from huntgather.cli.common import _choice
 
 __all__ = [
     "AverageOption",
+    "KeepRestsOption",
     "LearningRateOption",
     "PocketOption",
     "PowerTOption",
@@ -48,6 +50,14 @@ LearningRateOption = Annotated[
         "normalised (eta / (1 + |x|^2)).",
     ),
 ]
+KeepRestsOption = Annotated[
+    bool,
+    typer.Option(
+        "--keep-rests",
+        help="Least squares: where you stood still beside a ball, the robot's mean output is "
+        "exactly yours, so that it stops where you stopped.",
+    ),
+]
 PowerTOption = Annotated[
     float | None,
     typer.Option("--power-t", help="The exponent of --learning-rate invscaling; default 0.25."),
@@ -55,7 +65,12 @@ PowerTOption = Annotated[
 
 
 def learner_options(
-    rule: str, average: int | None, pocket: bool, learning_rate: str, power_t: float | None
+    rule: str,
+    average: int | None,
+    pocket: bool,
+    learning_rate: str,
+    power_t: float | None,
+    keep_rests: bool = False,
 ) -> dict[str, Any]:
     """The learner options given, as `TeachingSettings` fields, checked against the rule.
 
@@ -68,6 +83,7 @@ def learner_options(
         pocket: ``--pocket``.
         learning_rate: ``--learning-rate``.
         power_t: ``--power-t`` (None: not given), held to its range already.
+        keep_rests: ``--keep-rests``.
 
     Raises:
         ValueError: one line naming the option: an option the rule has not, an unknown
@@ -89,6 +105,8 @@ def learner_options(
                     f"{option} is an online rule's option; --rule least-squares has no learning "
                     "rate and keeps every sample exactly"
                 )
+    if keep_rests and rule != "least-squares":
+        raise ValueError(f"--keep-rests is a least-squares option; --rule {rule} has none")
     if pocket and not rule.startswith("perceptron"):
         raise ValueError(f"--pocket is a Perceptron option; --rule {rule} has none")
     if pocket and average is not None:
@@ -104,4 +122,6 @@ def learner_options(
         options["learning_rate"] = learning_rate
     if power_t is not None:
         options["power_t"] = power_t
+    if keep_rests:
+        options["keep_rests"] = True
     return options

@@ -26,6 +26,7 @@ from huntgather.cli.common import (
 )
 from huntgather.cli.learning_options import (
     AverageOption,
+    KeepRestsOption,
     LearningRateOption,
     PocketOption,
     PowerTOption,
@@ -109,6 +110,7 @@ def drive_command(
     pocket: PocketOption = False,
     learning_rate: LearningRateOption = "constant",
     power_t: PowerTOption = None,
+    keep_rests: KeepRestsOption = False,
     rounds: Annotated[
         float,
         typer.Option("--rounds", help="A new round (robot put down elsewhere) every N seconds."),
@@ -141,7 +143,7 @@ def drive_command(
 
     rule, mode, eta, record, bound = teaching_options(rule, mode, eta, record, no_record, bindings)
     obstacle_weight = obstacle_weight_option(rule, obstacle_weight)
-    options = learner_options(rule, average, pocket, learning_rate, power_t)
+    options = learner_options(rule, average, pocket, learning_rate, power_t, keep_rests)
     keys = _choice("--keys", keys, KEY_SCHEMES) if keys is not None else bound.keys
     view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
     if init is not None:

@@ -23,6 +23,7 @@ from huntgather.cli.common import (
 )
 from huntgather.cli.learning_options import (
     AverageOption,
+    KeepRestsOption,
     LearningRateOption,
     PocketOption,
     PowerTOption,
@@ -81,6 +82,7 @@ def robot_command(
     pocket: PocketOption = False,
     learning_rate: LearningRateOption = "constant",
     power_t: PowerTOption = None,
+    keep_rests: KeepRestsOption = False,
     bindings: BindingsOption = None,
     record: RecordOption = None,
     no_record: NoRecordOption = False,
@@ -124,7 +126,7 @@ def robot_command(
             delay,
             obstacle_weight,
             {"average": average, "pocket": pocket, "learning_rate": learning_rate,
-             "power_t": power_t},
+             "power_t": power_t, "keep_rests": keep_rests},
             bindings,
             record,
             no_record,

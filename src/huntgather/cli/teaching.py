@@ -26,6 +26,7 @@ from huntgather.cli.common import (
 )
 from huntgather.cli.learning_options import (
     AverageOption,
+    KeepRestsOption,
     LearningRateOption,
     PocketOption,
     PowerTOption,
@@ -99,6 +100,7 @@ def teach_command(
     pocket: PocketOption = False,
     learning_rate: LearningRateOption = "constant",
     power_t: PowerTOption = None,
+    keep_rests: KeepRestsOption = False,
     rounds: Annotated[
         float | None,
         typer.Option(
@@ -140,7 +142,7 @@ def teach_command(
     learning = {
         "delay": delay,
         "obstacle_weight": obstacle_weight_option(rule, obstacle_weight),
-        **learner_options(rule, average, pocket, learning_rate, power_t),
+        **learner_options(rule, average, pocket, learning_rate, power_t, keep_rests),
     }
     if route is not None and teacher != "route":
         raise ValueError("--route is only for --teacher route")

@@ -63,9 +63,13 @@ PAPER_LESSON = {
 CORRECTING = "window, then correcting"
 #: The window's lessons with every sample counting the same (`obstacle_weight` 0).
 ALIKE = "window, samples counted alike"
-#: The lessons of the coached people (`devices.CoachedGradedKeysPerson`...), and theirs alike.
+#: The window's lessons keeping the person's rests at a ball (`keep_rests`).
+RESTS = "window, rests at a ball kept"
+#: The lessons of the coached people (`devices.CoachedGradedKeysPerson`...), theirs alike,
+#: and theirs keeping their rests at a ball.
 COACHED = "window, coached"
 COACHED_ALIKE = "window, coached, samples counted alike"
+COACHED_RESTS = "window, coached, rests at a ball kept"
 #: The labels of the lessons through the robot link, with its defaults and with its old ones.
 ROBOT = "robot --teach"
 ROBOT_BEFORE = "robot --teach, before graded input"
@@ -189,16 +193,19 @@ def run(
         if len(out) > 1:
             taught_by[(CORRECTING, kind, seed)] = out[1]
     # the demonstrations again, every sample counting the same (each row after its own)
-    for label, alike, count, people in [
-        ("window", ALIKE, s.lessons, s.people),
-        (COACHED, COACHED_ALIKE, s.coached_lessons, s.coached_people),
+    # and keeping the person's rests at a ball
+    for label, again, field, count, people in [
+        ("window", RESTS, "rests", s.lessons, s.people),
+        ("window", ALIKE, "alike", s.lessons, s.people),
+        (COACHED, COACHED_RESTS, "rests", s.coached_lessons, s.coached_people),
+        (COACHED, COACHED_ALIKE, "alike", s.coached_lessons, s.coached_people),
     ]:
         for kind in people:
             for seed in range(1, count + 1):
                 taught = taught_by[(label, kind, seed)]
-                taught_by[(alike, kind, seed)] = {**taught, "final": taught["alike"], "best": None}
+                taught_by[(again, kind, seed)] = {**taught, "final": taught[field], "best": None}
         at = [plan[0] for plan in plans].index(label) + 1
-        plans.insert(at, (alike, None, count, people, None))
+        plans.insert(at, (again, None, count, people, None))
     # every taught network (final, and the best the live score kept) on the test worlds at once
     tested = [
         (label, kind, seed, which)
@@ -302,6 +309,9 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             f"highest obstacle reading; '{ALIKE}': the window's lessons with every sample "
             "counting the same (their samples re-learned unweighted, which is exactly those "
             "lessons at obstacle weight 0, since the robot moves as the person drives). "
+            f"'{RESTS}': the same samples re-learned with `--keep-rests`: where the person "
+            "stood still with a ball within the gather distance, the robot's mean output is "
+            "exactly theirs (one linear condition per unit on the least-squares fit). "
             f"'{COACHED}': the graded-keys and gamepad people following the how-to-teach "
             "card, slowing for a ball from 1 m away (0.9 m before they rest) instead of from "
             "0.45 m, and otherwise the same people with the same seeds. "
@@ -320,7 +330,8 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             f"still: paper-fig2 gives {fig2_ball:.2f}. A taught robot that is still moving there "
             "drives on through the ball; the people rest at every ball, but a single layer of "
             "linear units fitted to how they slow down (a ramp in the last 0.35 m, full speed "
-            "before it) cannot be still at the ball and fast far from it at once.",
+            "before it) cannot be still at the ball and fast far from it at once. Keeping "
+            "their rests at a ball makes it still there, at the cost of the fit elsewhere.",
         ]
     )
 

@@ -41,6 +41,7 @@ __all__ = [
     "drive_lesson",
     "lesson_and_correcting",
     "new_session",
+    "rests_kept",
     "window_lesson",
 ]
 
@@ -172,6 +173,10 @@ def _result(driving: Driving, score: StudyScore, alike: bool) -> dict[str, Any]:
         "final": session.network,
         "best": score.live.best_network or session.network,
         "alike": counted_alike(session.learning) if alike else None,
+        # (a least-squares option: the window's lessons have it, the paper's do not)
+        "rests": rests_kept(session.learning)
+        if alike and session.rule == "least-squares"
+        else None,
         "samples": session.samples,
         # how the person drove while teaching, for the table
         "person": {
@@ -191,8 +196,9 @@ def window_lesson(
     """One lesson of s.seconds by person `kind` of seed, with the window's defaults and lesson.
 
     Returns the final network, the best the live score kept, the samples re-learned counting
-    alike (`counted_alike`; None for a lesson that corrects), the number of samples and how the
-    person drove while teaching (gathered and collisions a minute).
+    alike (`counted_alike`; None for a lesson that corrects) and keeping the person's rests at
+    a ball (`rests_kept`; None too for a lesson not taught by least squares), the number of
+    samples and how the person drove while teaching (gathered and collisions a minute).
     """
     score = StudyScore(s)
     driving = Driving.start(new_session(seed, lesson, score=False), kind, seed, correct_after)
@@ -226,8 +232,18 @@ def counted_alike(learning: Learning) -> Network:
     """
     if not learning.settings.obstacle_weight:  # already so: nothing to learn again
         return learning.network
-    settings = learning.settings.model_copy(update={"obstacle_weight": 0.0})
-    learner = settings.learner(learning.template)
-    if len(learning):
-        learner.partial_fit(np.array(learning.log["x"]), np.array(learning.log["zeta"]))
-    return learner.to_network(learning.template, name=f"{learning.template.name}-alike")
+    net = learning.relearned(obstacle_weight=0.0)
+    net.name = f"{learning.template.name}-alike"
+    return net
+
+
+def rests_kept(learning: Learning) -> Network:
+    """The network the lesson gives keeping the person's rests at a ball (keep_rests).
+
+    Exactly that lesson with keep_rests, for the reason `counted_alike` gives.
+    """
+    if learning.settings.keep_rests:
+        return learning.network
+    net = learning.relearned(keep_rests=True)
+    net.name = f"{learning.template.name}-rests"
+    return net

@@ -14,6 +14,19 @@ solution
 with x the inputs followed by a constant 1 (the bias), which the tests check against numpy.
 Samples may count unequally (`partial_fit`'s sample_weight s_k multiplies each square), as in
 a weighted least-squares fit.
+
+Samples may also be marked as kept (`partial_fit`'s ``kept``): then ``coef_`` and
+``intercept_`` are the fit above under one condition per unit, that its mean output over the
+kept samples so far equals their mean target, c^T theta = d with c the kept samples' mean
+[x, 1] and d their mean zeta. With P the unit's inverse correlation matrix (the inverse of the
+objective's curvature) the condition costs one projection, exactly:
+
+    theta_kept = theta - P c (c^T theta - d) / (c^T P c).
+
+Teaching uses it for where the person stood still beside a ball (`teach.settings.at_rest`):
+a single layer fitted to how a person slows for a ball does not quite stop there otherwise,
+and a robot that does not stop does not gather. The learning itself (the error zeta - V before
+each update, ``errors_``) runs on the weights without the condition.
 Absent connections (the mask) stay exactly 0. It is a scikit-learn regressor, as the other
 rules' learners are, and passes scikit-learn's estimator checks.
 """
@@ -106,16 +119,24 @@ class RecursiveLeastSquares(RegressorMixin, OnlineLayer):
         if mask.shape != shape:
             raise ValueError(f"mask must be {shape} (units x inputs), got {mask.shape}")
         self.mask_ = mask
-        self.coef_ = np.where(mask, coef, 0.0)
-        self.intercept_ = np.asarray(intercept, dtype=float)
+        # The least-squares weights; coef_ and intercept_ are these until a sample is kept.
+        self._w, self._b = np.where(mask, coef, 0.0), np.asarray(intercept, dtype=float)
+        self.coef_, self.intercept_ = self._w, self._b
         # One P per unit, over its inputs and the bias; absent inputs are never seen by it.
         self.p_ = np.repeat(np.eye(n_inputs + 1)[None] * float(self.delta), n_units, axis=0)
+        # The kept samples' sums of [x, 1] and of zeta, and how many there were.
+        self._kept_x, self._kept_z = np.zeros(n_inputs + 1), np.zeros(n_units)
+        self.n_kept_ = 0
         self.n_updates_ = 0
         self._trace = ErrorTrace(n_units)
         self.errors_: F64 = self._trace.add(np.zeros((0, n_units)))
 
     def partial_fit(
-        self, X: ArrayLike, y: ArrayLike, sample_weight: ArrayLike | None = None
+        self,
+        X: ArrayLike,
+        y: ArrayLike,
+        sample_weight: ArrayLike | None = None,
+        kept: ArrayLike | None = None,
     ) -> Self:
         """Update on each (x, zeta) pair in order; weights are made on first use.
 
@@ -125,10 +146,36 @@ class RecursiveLeastSquares(RegressorMixin, OnlineLayer):
             sample_weight: (n_samples,) how much each sample counts in the squares summed,
                 finite and >= 0 (scikit-learn's name; a sample of weight 0 is not learned, and
                 one of weight 2 counts as that sample shown twice); default 1 each.
+            kept: (n_samples,) bool: the samples whose mean target the fit must give exactly
+                (see the module's docstring); default none.
         """
         x, z = self._validate(X, y, 0)
         self._learn(x, z, self._weights(sample_weight, x))
+        if kept is not None or self.n_kept_:  # the condition holds after every update
+            self._keep(x, z, np.zeros(len(x), bool) if kept is None else kept)
         return self
+
+    def _keep(self, x: F64, z: F64, kept: ArrayLike) -> None:
+        """Count the kept samples in, and make coef_ and intercept_ the fit that keeps them."""
+        keep = np.asarray(kept)
+        if keep.shape != (len(x),) or keep.dtype != np.bool_:
+            raise ValueError(f"kept must be {len(x)} booleans, one per sample")
+        if keep.any():
+            self._kept_x[:-1] += x[keep].sum(axis=0)
+            self._kept_x[-1] += keep.sum()
+            self._kept_z += z[keep].sum(axis=0)
+            self.n_kept_ += int(keep.sum())
+        if not self.n_kept_:
+            return
+        c, d = self._kept_x / self.n_kept_, self._kept_z / self.n_kept_
+        coef, intercept = self._w.copy(), self._b.copy()
+        for u in range(len(intercept)):
+            cu = c * np.append(self.mask_[u], True)  # absent inputs take no part
+            theta = np.append(self._w[u], self._b[u])
+            pc = self.p_[u] @ cu
+            theta -= pc * ((cu @ theta - d[u]) / (cu @ pc))
+            coef[u], intercept[u] = theta[:-1], theta[-1]
+        self.coef_, self.intercept_ = coef, intercept
 
     def fit(self, X: ArrayLike, y: ArrayLike, sample_weight: ArrayLike | None = None) -> Self:
         """Start again from the initial weights and take one pass over the data."""
@@ -157,8 +204,8 @@ class RecursiveLeastSquares(RegressorMixin, OnlineLayer):
     def _learn(self, x: F64, z: F64, weight: F64 | None = None) -> None:
         errors = np.empty_like(z)
         rls_fit(
-            self.coef_,
-            self.intercept_,
+            self._w,
+            self._b,
             self.p_,
             self.mask_,
             x,

@@ -9,7 +9,7 @@ recording as it happens.
 from __future__ import annotations
 
 import os
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -19,7 +19,13 @@ from huntgather.sim.robot import Robot
 from huntgather.teach.commands import command_table
 from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.recording import RecordingWriter, make_header
-from huntgather.teach.settings import TeachingSettings, obstacle_columns, obstacle_weights
+from huntgather.teach.settings import (
+    TeachingSettings,
+    at_rest,
+    obstacle_columns,
+    obstacle_weights,
+    target_columns,
+)
 
 F64 = NDArray[np.float64]
 INITS = ("zero", "random", "network")  # where the weights start: see TeachingSettings.init
@@ -60,6 +66,11 @@ class Learning:
         #: The input columns whose readings make a sample count more (`obstacle_weight`).
         self.obstacles = obstacle_columns(kinds, input_names(network))
         self._weighted = bool(settings.obstacle_weight and self.obstacles)
+        #: The target columns and their readings at the gather distance (`keep_rests`).
+        self.targets, self._near = target_columns(
+            {sensor.name: (sensor.kind, sensor.range) for sensor in robot.config.sensors},
+            input_names(network),
+        )
         self.initial = self.learner.to_network(network, name=network.name)
         self.log: dict[str, list] = {k: [] for k in ("t", "pose", "x", "cmd", "zeta", "v")}
         self.weights, self.bias = [self.initial.weights.copy()], [self.initial.bias.copy()]
@@ -143,11 +154,27 @@ class Learning:
 
     def _fit(self, x: F64, zeta: F64) -> None:
         """Show the learner samples in order, each counting as the settings say."""
-        if self._weighted:  # a least-squares option (TeachingSettings checks)
+        if self._weighted or self.settings.keep_rests:  # least-squares options (settings check)
             weight = obstacle_weights(self.settings.obstacle_weight, x, self.obstacles)
-            cast(RecursiveLeastSquares, self.learner).partial_fit(x, zeta, sample_weight=weight)
+            kept = at_rest(x, zeta, self.targets, self._near) if self.settings.keep_rests else None
+            cast(RecursiveLeastSquares, self.learner).partial_fit(
+                x, zeta, sample_weight=weight, kept=kept
+            )
         else:
             self.learner.partial_fit(x, zeta)
+
+    def relearned(self, **changes: Any) -> Network:
+        """The network this learning's samples give with other settings (e.g. keep_rests).
+
+        The samples are what they were: for a lesson the person drove throughout, where the
+        weights never moved the robot, that is exactly the lesson with those settings.
+        """
+        settings = TeachingSettings(**{**self.settings.model_dump(), **changes, "init": "network"})
+        # from the same start (init "network" draws nothing from the generator)
+        other = Learning(self.robot, self.initial, settings, np.random.default_rng(0))
+        if len(self):
+            other._fit(np.array(self.log["x"]), np.array(self.log["zeta"]))
+        return other.learner.to_network(self.template, name=self.template.name)
 
     def undo(self, to: int, t: float) -> int:
         """Drop the samples from index ``to`` on and put the weights back to before them.

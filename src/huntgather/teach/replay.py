@@ -19,7 +19,13 @@ from huntgather.sim.network import Network
 from huntgather.teach.least_squares import RecursiveLeastSquares
 from huntgather.teach.recording import Recording
 from huntgather.teach.rules import RULES, check_eta, check_rule, make_learner
-from huntgather.teach.settings import OPTIONS, obstacle_columns, obstacle_weights
+from huntgather.teach.settings import (
+    OPTIONS,
+    at_rest,
+    obstacle_columns,
+    obstacle_weights,
+    target_columns,
+)
 
 __all__ = ["Replay", "check_alike", "replay", "template"]
 
@@ -142,10 +148,14 @@ def replay(
     z = np.concatenate([rec.zeta for rec in recordings]) if len(recordings) > 1 else recording.zeta
     xs, zs = np.tile(x, (passes, 1)), np.tile(z, (passes, 1))
     counts = _sample_weights(recording, rule, recorded, xs)
+    kept = _kept(recording, rule, recorded, xs, zs)
     for k, (x, z) in enumerate(zip(xs, zs, strict=True)):
-        if counts is not None:  # least squares only (_sample_weights)
+        if counts is not None or kept is not None:  # least squares only (_sample_weights)
             cast(RecursiveLeastSquares, learner).partial_fit(
-                x[None], z[None], sample_weight=counts[k : k + 1]
+                x[None],
+                z[None],
+                sample_weight=None if counts is None else counts[k : k + 1],
+                kept=None if kept is None else kept[k : k + 1],
             )
         else:
             learner.partial_fit(x[None], z[None])
@@ -159,6 +169,31 @@ def replay(
     )
 
 
+def _sensors(recording: Recording) -> list[dict]:
+    robot = recording.header.get("robot") or {}
+    return [s for s in robot.get("sensors") or [] if isinstance(s, dict)]
+
+
+def _kept(
+    recording: Recording, rule: str, recorded: dict, x: F64, z: F64
+) -> NDArray[np.bool_] | None:
+    """Which samples re-learning keeps (the recorded keep_rests: the person's rests at a ball).
+
+    Least squares only; None when the recording kept none.
+    """
+    if rule != "least-squares" or recorded.get("keep_rests") is not True:
+        return None
+    sensors = {
+        str(s.get("name")): (
+            str(s.get("kind")),
+            check("sensor_range", s.get("range", 1.0), "header.robot.sensors.range"),
+        )
+        for s in _sensors(recording)
+    }
+    columns, near = target_columns(sensors, recording.header["inputs"])
+    return at_rest(x, z, columns, near)
+
+
 def _sample_weights(recording: Recording, rule: str, recorded: dict, x: F64) -> F64 | None:
     """How much each sample counts in re-learning: the recorded obstacle_weight.
 
@@ -167,7 +202,5 @@ def _sample_weights(recording: Recording, rule: str, recorded: dict, x: F64) -> 
     if rule != "least-squares" or not recorded.get("obstacle_weight"):
         return None
     weight = check("obstacle_weight", recorded["obstacle_weight"], "notes.learning.obstacle_weight")
-    robot = recording.header.get("robot") or {}
-    sensors = [s for s in robot.get("sensors") or [] if isinstance(s, dict)]
-    kinds = {str(s.get("name")): str(s.get("kind")) for s in sensors}
+    kinds = {str(s.get("name")): str(s.get("kind")) for s in _sensors(recording)}
     return obstacle_weights(weight, x, obstacle_columns(kinds, recording.header["inputs"]))

@@ -17,6 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from huntgather.config.limits import LIMITS
 from huntgather.sim.network import Network
+from huntgather.sim.simulator import GATHER_DISTANCE
 from huntgather.teach.checks import LEARNING_RATES, check_learner_params
 from huntgather.teach.estimators import Perceptron, WidrowHoff
 from huntgather.teach.least_squares import RecursiveLeastSquares
@@ -28,6 +29,8 @@ MAX_DELAY = LIMITS["delay"].high
 MAX_OBSTACLE_WEIGHT = LIMITS["obstacle_weight"].high
 #: Where the weights start: zero, small random (from the session's seed) or the network's.
 Init = Literal["zero", "random", "network"]
+#: How near 0 every unit target is where a person stands still (`at_rest`).
+STILL = 0.05
 #: The options a recording's header keeps (under notes["learning"]) besides rule and eta.
 OPTIONS = ("init_scale", "average", "pocket", "learning_rate", "power_t")
 
@@ -53,6 +56,9 @@ class TeachingSettings(BaseModel):
             highest obstacle reading it was learned with (0: all count the same). What a person
             does beside an obstacle decides whether the robot bumps; in the open almost any
             drive will do, so those samples count less (`obstacle_weights`).
+        keep_rests: least squares only: where the person stood still beside a ball (`at_rest`),
+            the robot's mean output is exactly theirs (`RecursiveLeastSquares`' kept samples),
+            so that it stops where they stopped.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
@@ -68,6 +74,7 @@ class TeachingSettings(BaseModel):
     learn_hz: float | None = Field(default=None, allow_inf_nan=False, gt=0)
     delay: float = Field(default=0.0, allow_inf_nan=False, ge=0.0, le=MAX_DELAY)
     obstacle_weight: float = Field(default=0.0, allow_inf_nan=False, ge=0.0, le=MAX_OBSTACLE_WEIGHT)
+    keep_rests: bool = Field(default=False, strict=True)
 
     @model_validator(mode="after")
     def _check(self) -> Self:
@@ -83,6 +90,8 @@ class TeachingSettings(BaseModel):
                 )
         if self.pocket and not self.rule.startswith("perceptron"):
             raise ValueError("pocket is a Perceptron option; rule 'widrow-hoff' has none")
+        if self.keep_rests and self.rule != "least-squares":
+            raise ValueError(f"keep_rests is a least-squares option; rule {self.rule!r} has none")
         if self.obstacle_weight and self.rule != "least-squares":
             raise ValueError(
                 f"obstacle_weight is a least-squares option; rule {self.rule!r} has none"
@@ -98,7 +107,9 @@ class TeachingSettings(BaseModel):
         """The estimator parameters these settings give (init "network" stays a name)."""
         if self.rule == "least-squares":
             return {"eta": self.eta, "init": self.init, "init_scale": self.init_scale}
-        params = self.model_dump(exclude={"rule", "learn_hz", "delay", "obstacle_weight"})
+        params = self.model_dump(
+            exclude={"rule", "learn_hz", "delay", "obstacle_weight", "keep_rests"}
+        )
         if not self.rule.startswith("perceptron"):
             params.pop("pocket")
         return params
@@ -107,7 +118,8 @@ class TeachingSettings(BaseModel):
     def learning(self) -> dict[str, Any]:
         """What a recording keeps of the options besides rule, η and the initial weights."""
         kept = {key: getattr(self, key) for key in OPTIONS} | {"init": self.init}
-        return kept | ({"obstacle_weight": self.obstacle_weight} if self.obstacle_weight else {})
+        kept |= {"obstacle_weight": self.obstacle_weight} if self.obstacle_weight else {}
+        return kept | ({"keep_rests": True} if self.keep_rests else {})
 
     def learner(
         self, network: Network, rng: np.random.Generator | None = None
@@ -137,3 +149,39 @@ def obstacle_weights(
         return None
     near: NDArray[np.float64] = x[:, np.asarray(columns, dtype=np.intp)].max(axis=1)
     return 1.0 + weight * near
+
+
+def target_columns(
+    sensors: Mapping[str, tuple[str, float]], inputs: Sequence[str]
+) -> tuple[list[int], NDArray[np.float64]]:
+    """Which input columns are target readings, and each one's reading at the gather distance.
+
+    A target is gathered when the robot rests with the front of its body within
+    GATHER_DISTANCE of it; a target sensor, mounted at the front, then reads at least
+    1 - GATHER_DISTANCE / its range.
+
+    Args:
+        sensors: each sensor's kind ("obstacle" or "target") and range (m), by its name.
+        inputs: the columns' names (sensors, then a recurrent layer's previous outputs).
+    """
+    columns = [i for i, name in enumerate(inputs) if sensors.get(name, ("", 0.0))[0] == "target"]
+    near = np.array([1.0 - GATHER_DISTANCE / sensors[inputs[i]][1] for i in columns])
+    return columns, near
+
+
+def at_rest(
+    x: NDArray[np.float64],
+    zeta: NDArray[np.float64],
+    columns: Sequence[int],
+    near: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """Which samples show the person standing still beside a ball, close enough to gather it.
+
+    Every unit target is within STILL of 0, and a target reading (columns) is at least its
+    reading at the gather distance (near, from `target_columns`).
+    """
+    if not len(columns):
+        return np.zeros(len(x), bool)
+    still: NDArray[np.bool_] = np.abs(zeta).max(axis=1) < STILL
+    beside = (x[:, np.asarray(columns, dtype=np.intp)] >= near).any(axis=1)
+    return still & beside
