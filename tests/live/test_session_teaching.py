@@ -237,6 +237,9 @@ def test_the_advice_names_the_one_thing_to_teach_next():
 
     rolls = says(0.4, 0.9, 0.43)
     assert rolls.startswith("It rolls on through balls (wheels at 0.43") and "slow down" in rolls
+    assert rolls.endswith("stop on it.")
+    hinted = advice(Score(0.4, 0.9, 50, 0.0, 0.43), ref, "paper-fig2", keep_rests=True)
+    assert hinted == rolls[:-1] + "; or teach with --keep-rests."
     assert says(0.4, 0.9, 0.05).startswith("It bumps 0.90 times a minute (paper-fig2 0.10)")
     # gathering enough, rolling or not: bumping is what is left to teach
     assert says(0.95, 0.9, 0.43).startswith("It bumps")
@@ -260,7 +263,16 @@ def test_the_windows_score_gives_its_advice_once_both_are_scored():
     # taught to drive forward, it drives on with a ball just ahead (both target readings 1 - gap)
     net = s.network
     ahead = np.abs(net.weights @ [0, 0, 1 - BALL_GAP, 1 - BALL_GAP] + net.bias).max()
-    assert ahead > 0.1 and s.score["advice"] == (
+    said = (
         f"It rolls on through balls (wheels at {ahead:.2f} of full speed with a ball just "
-        "ahead): slow down sooner as you near a ball, and stop on it."
+        "ahead): slow down sooner as you near a ball, and stop on it"
     )
+    assert ahead > 0.1 and s.score["advice"] == said + "."  # widrow-hoff: no --keep-rests
+    # a least-squares lesson is told of --keep-rests, unless it keeps the rests already
+    for options, ending in [({}, "; or teach with --keep-rests."), ({"keep_rests": True}, ".")]:
+        ls = LiveSession(arena(), ROBOT, blank(), "least-squares", 1.0, options=options,
+                         score=LiveScore(ROBOT, hg.load_controller("paper-fig2"), every=0.0,
+                                         rates=rates))  # fmt: skip
+        ls.advance(0.05, "forward")
+        ls.live_score.wait()
+        assert ls.score["advice"].startswith("It rolls on") and ls.score["advice"].endswith(ending)

@@ -186,7 +186,9 @@ class LiveSession(ModeSwitch):
             out["ref_gathered"] = live.reference.gathered
             out["ref_collisions"] = live.reference.collisions
             if live.current is not None:
-                out["advice"] = advice(live.current, live.reference, out["reference"])
+                # the option that keeps the rests at a ball, where it applies and is off
+                hint = self.rule == "least-squares" and not self.options.get("keep_rests")
+                out["advice"] = advice(live.current, live.reference, out["reference"], hint)
         if live.best is not None:
             best = live.best
             out["best"] = {
