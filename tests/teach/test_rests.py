@@ -71,7 +71,7 @@ def test_no_kept_sample_is_plain_least_squares_and_bad_masks_are_refused() -> No
 
 def test_at_rest_is_standing_still_within_the_gather_distance() -> None:
     robot = hg.load_robot()
-    sensors = {s.name: (s.kind, s.range) for s in robot.config.sensors}
+    sensors = {s.name: (s.kind, s.range, s.output) for s in robot.config.sensors}
     inputs = ["obstacle_left", "obstacle_right", "target_left", "target_right"]
     columns, near = target_columns(sensors, inputs)
     assert columns == [2, 3]
@@ -80,6 +80,21 @@ def test_at_rest_is_standing_still_within_the_gather_distance() -> None:
     x = np.array([[0, 0, gate, 0], [0, 0, 0, gate - 1e-9], [0.9, 0, 0.99, 0.2], [0, 0, 0.99, 0.99]])
     z = np.array([[0, 0], [0, 0], [STILL - 1e-9, -(STILL - 1e-9)], [STILL, 0]])
     np.testing.assert_array_equal(at_rest(x, z, columns, near), [True, False, True, False])
+
+
+def test_keep_rests_needs_target_sensors_that_read_distance() -> None:
+    """CORGI's vision reports presence only: its readings say nothing of a ball's distance."""
+    corgi = hg.load_robot("robots/corgi.yaml")
+    sensors = {s.name: (s.kind, s.range, s.output) for s in corgi.config.sensors}
+    assert target_columns(sensors, list(sensors))[0] == []
+    net = hg.load_controller("corgi-fig7")
+    settings = TeachingSettings(rule="least-squares", eta=1.0, keep_rests=True)
+    from huntgather.teach.online import Learning
+
+    linear = hg.Network("linear", net.inputs, np.zeros(net.weights.shape), np.zeros(4),
+                        motors=net.motors)  # fmt: skip
+    with pytest.raises(ValueError, match="keep_rests needs a target sensor that reads distance"):
+        Learning(corgi, linear, settings, np.random.default_rng(0))
 
 
 def test_keep_rests_is_a_least_squares_option() -> None:

@@ -27,6 +27,7 @@ Teaching uses it for where the person stood still beside a ball (`teach.settings
 a single layer fitted to how a person slows for a ball does not quite stop there otherwise,
 and a robot that does not stop does not gather. The learning itself (the error zeta - V before
 each update, ``errors_``) runs on the weights without the condition.
+
 Absent connections (the mask) stay exactly 0. It is a scikit-learn regressor, as the other
 rules' learners are, and passes scikit-learn's estimator checks.
 """

@@ -68,9 +68,14 @@ class Learning:
         self._weighted = bool(settings.obstacle_weight and self.obstacles)
         #: The target columns and their readings at the gather distance (`keep_rests`).
         self.targets, self._near = target_columns(
-            {sensor.name: (sensor.kind, sensor.range) for sensor in robot.config.sensors},
+            {s.name: (s.kind, s.range, s.output) for s in robot.config.sensors},
             input_names(network),
         )
+        if settings.keep_rests and not self.targets:
+            raise ValueError(
+                "keep_rests needs a target sensor that reads distance (output: proximity); "
+                f"robot {robot.config.name!r} has none among the network's inputs"
+            )
         self.initial = self.learner.to_network(network, name=network.name)
         self.log: dict[str, list] = {k: [] for k in ("t", "pose", "x", "cmd", "zeta", "v")}
         self.weights, self.bias = [self.initial.weights.copy()], [self.initial.bias.copy()]

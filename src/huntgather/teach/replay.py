@@ -187,6 +187,7 @@ def _kept(
         str(s.get("name")): (
             str(s.get("kind")),
             check("sensor_range", s.get("range", 1.0), "header.robot.sensors.range"),
+            str(s.get("output", "proximity")),
         )
         for s in _sensors(recording)
     }

@@ -152,19 +152,26 @@ def obstacle_weights(
 
 
 def target_columns(
-    sensors: Mapping[str, tuple[str, float]], inputs: Sequence[str]
+    sensors: Mapping[str, tuple[str, float, str]], inputs: Sequence[str]
 ) -> tuple[list[int], NDArray[np.float64]]:
-    """Which input columns are target readings, and each one's reading at the gather distance.
+    """Which input columns are target distances, and each one's reading at the gather distance.
 
     A target is gathered when the robot rests with the front of its body within
     GATHER_DISTANCE of it; a target sensor, mounted at the front, then reads at least
-    1 - GATHER_DISTANCE / its range.
+    1 - GATHER_DISTANCE / its range. A sensor that reports presence only (1 when anything is
+    in sight) says nothing of the distance, and is left out.
 
     Args:
-        sensors: each sensor's kind ("obstacle" or "target") and range (m), by its name.
+        sensors: each sensor's kind ("obstacle" or "target"), range (m) and output
+            ("proximity" or "presence"), by its name.
         inputs: the columns' names (sensors, then a recurrent layer's previous outputs).
     """
-    columns = [i for i, name in enumerate(inputs) if sensors.get(name, ("", 0.0))[0] == "target"]
+    distance = {
+        name
+        for name, (kind, _, output) in sensors.items()
+        if (kind, output) == ("target", "proximity")
+    }
+    columns = [i for i, name in enumerate(inputs) if name in distance]
     near = np.array([1.0 - GATHER_DISTANCE / sensors[inputs[i]][1] for i in columns])
     return columns, near
 
