@@ -12,23 +12,6 @@ import huntgather as hg
 from huntgather.cli import main
 from huntgather.teach.recording import load_recording
 
-WORLD = """\
-name: small
-arena: {width: 3.0, height: 3.0}
-obstacles:
-  - {shape: disc, x: 1.5, y: 1.6, radius: 0.2}
-targets:
-  - {x: 2.3, y: 0.7}
-start: {x: 0.6, y: 0.6, heading_deg: 0}
-"""
-
-
-@pytest.fixture(scope="module")
-def world_file(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("world") / "small.yaml"
-    path.write_text(WORLD)
-    return path
-
 
 def _teach(world: Path, out: Path, *extra: str) -> list[str]:
     return [

@@ -12,6 +12,9 @@ their ranges (`config.limits`) by `cli.option_limits`, as every numeric option i
 
 from __future__ import annotations
 
+import functools
+import inspect
+from collections.abc import Callable
 from typing import Annotated, Any
 
 import typer
@@ -25,6 +28,7 @@ __all__ = [
     "PocketOption",
     "PowerTOption",
     "learner_options",
+    "with_learner_options",
 ]
 
 AverageOption = Annotated[
@@ -62,6 +66,42 @@ PowerTOption = Annotated[
     float | None,
     typer.Option("--power-t", help="The exponent of --learning-rate invscaling; default 0.25."),
 ]
+
+
+#: The options `with_learner_options` gives a command: their types and defaults, by name.
+OPTIONS: dict[str, tuple[Any, Any]] = {
+    "average": (AverageOption, None),
+    "pocket": (PocketOption, False),
+    "learning_rate": (LearningRateOption, "constant"),
+    "power_t": (PowerTOption, None),
+    "keep_rests": (KeepRestsOption, False),
+}
+
+
+def with_learner_options(command: Callable[..., None]) -> Callable[..., None]:
+    """A command that also takes the learner's options, handed to it as one mapping, learner.
+
+    The options are declared once, here: each command that teaches (``teach``, ``drive``,
+    ``robot``) takes a ``learner`` parameter instead, the values given by option name
+    (`learner_options`' arguments but the rule), and the command line shows the options
+    after the command's own.
+    """
+    signature = inspect.signature(command)
+    own = [p for p in signature.parameters.values() if p.name != "learner"]
+    added = [
+        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default, annotation=kind)
+        for name, (kind, default) in OPTIONS.items()
+    ]
+
+    @functools.wraps(command)
+    def with_options(*args: Any, **kwargs: Any) -> None:
+        learner = {name: kwargs.pop(name) for name in OPTIONS}
+        command(*args, learner=learner, **kwargs)
+
+    with_options.__signature__ = signature.replace(parameters=[*own, *added])  # type: ignore[attr-defined]
+    annotations = {k: v for k, v in command.__annotations__.items() if k != "learner"}
+    with_options.__annotations__ = annotations | {n: kind for n, (kind, _) in OPTIONS.items()}
+    return with_options
 
 
 def learner_options(

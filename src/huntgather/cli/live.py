@@ -24,14 +24,7 @@ from huntgather.cli.common import (
     obstacle_weight_option,
     teaching_options,
 )
-from huntgather.cli.learning_options import (
-    AverageOption,
-    KeepRestsOption,
-    LearningRateOption,
-    PocketOption,
-    PowerTOption,
-    learner_options,
-)
+from huntgather.cli.learning_options import learner_options, with_learner_options
 from huntgather.teach.defaults import WINDOW_LESSON
 
 #: The world drive opens in without --world: a small furnished room (worlds/drive-room.yaml).
@@ -39,6 +32,7 @@ DRIVE_ROOM = "drive-room"
 
 
 @app.command("drive")
+@with_learner_options
 def drive_command(
     world: Annotated[
         Path | None,
@@ -106,11 +100,6 @@ def drive_command(
     ] = None,
     delay: DelayOption = WINDOW_LESSON["delay"],
     obstacle_weight: ObstacleWeightOption = None,
-    average: AverageOption = None,
-    pocket: PocketOption = False,
-    learning_rate: LearningRateOption = "constant",
-    power_t: PowerTOption = None,
-    keep_rests: KeepRestsOption = False,
     rounds: Annotated[
         float,
         typer.Option("--rounds", help="A new round (robot put down elsewhere) every N seconds."),
@@ -128,6 +117,7 @@ def drive_command(
     force: Annotated[
         bool, typer.Option("--force", help="Replace an existing --video file.")
     ] = False,
+    learner: dict | None = None,
 ) -> None:
     """Open the live window: drive the robot with keys or a joystick while the network learns."""
     from huntgather.live.controls import KEY_SCHEMES
@@ -143,7 +133,7 @@ def drive_command(
 
     rule, mode, eta, record, bound = teaching_options(rule, mode, eta, record, no_record, bindings)
     obstacle_weight = obstacle_weight_option(rule, obstacle_weight)
-    options = learner_options(rule, average, pocket, learning_rate, power_t, keep_rests)
+    options = learner_options(rule, **(learner or {}))
     keys = _choice("--keys", keys, KEY_SCHEMES) if keys is not None else bound.keys
     view = "auto" if view is None else _choice("--view", view, VIEWS[:2])
     if init is not None:

@@ -21,14 +21,7 @@ from huntgather.cli.common import (
     obstacle_weight_option,
     teaching_options,
 )
-from huntgather.cli.learning_options import (
-    AverageOption,
-    KeepRestsOption,
-    LearningRateOption,
-    PocketOption,
-    PowerTOption,
-    learner_options,
-)
+from huntgather.cli.learning_options import learner_options, with_learner_options
 from huntgather.teach.defaults import ROBOT_RATE_HZ, WINDOW_LESSON
 
 if TYPE_CHECKING:
@@ -37,6 +30,7 @@ if TYPE_CHECKING:
 
 
 @app.command("robot")
+@with_learner_options
 def robot_command(
     port: Annotated[
         str | None,
@@ -78,11 +72,6 @@ def robot_command(
     eta: EtaOption = None,
     delay: DelayOption = WINDOW_LESSON["delay"],
     obstacle_weight: ObstacleWeightOption = None,
-    average: AverageOption = None,
-    pocket: PocketOption = False,
-    learning_rate: LearningRateOption = "constant",
-    power_t: PowerTOption = None,
-    keep_rests: KeepRestsOption = False,
     bindings: BindingsOption = None,
     record: RecordOption = None,
     no_record: NoRecordOption = False,
@@ -92,6 +81,7 @@ def robot_command(
             "--mode", help="With --teach: start in teach (you drive) or watch (it drives)."
         ),
     ] = "teach",
+    learner: dict | None = None,
 ) -> None:
     """Drive a real robot with a network over the line protocol (docs/protocol.md).
 
@@ -125,8 +115,7 @@ def robot_command(
             eta,
             delay,
             obstacle_weight,
-            {"average": average, "pocket": pocket, "learning_rate": learning_rate,
-             "power_t": power_t, "keep_rests": keep_rests},
+            learner or {},
             bindings,
             record,
             no_record,

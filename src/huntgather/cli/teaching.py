@@ -24,19 +24,13 @@ from huntgather.cli.common import (
     obstacle_weight_option,
     progress_bar,
 )
-from huntgather.cli.learning_options import (
-    AverageOption,
-    KeepRestsOption,
-    LearningRateOption,
-    PocketOption,
-    PowerTOption,
-    learner_options,
-)
+from huntgather.cli.learning_options import learner_options, with_learner_options
 from huntgather.cli.option_limits import ForceOption, fresh_output
 from huntgather.teach.scripted import ROUTE_INSET
 
 
 @app.command("teach")
+@with_learner_options
 def teach_command(
     world: WorldOption,
     robot: RobotOption = None,
@@ -96,11 +90,6 @@ def teach_command(
         ),
     ] = 0.0,
     obstacle_weight: ObstacleWeightOption = None,
-    average: AverageOption = None,
-    pocket: PocketOption = False,
-    learning_rate: LearningRateOption = "constant",
-    power_t: PowerTOption = None,
-    keep_rests: KeepRestsOption = False,
     rounds: Annotated[
         float | None,
         typer.Option(
@@ -125,6 +114,7 @@ def teach_command(
             help="A progress bar of the samples taught, on stderr; default: at a terminal.",
         ),
     ] = None,
+    learner: dict | None = None,
 ) -> None:
     """Teach a network by driving it; write DIR/controller.yaml, teaching.png, session.json."""
     from huntgather.teach.online import INITS
@@ -142,7 +132,7 @@ def teach_command(
     learning = {
         "delay": delay,
         "obstacle_weight": obstacle_weight_option(rule, obstacle_weight),
-        **learner_options(rule, average, pocket, learning_rate, power_t, keep_rests),
+        **learner_options(rule, **(learner or {})),
     }
     if route is not None and teacher != "route":
         raise ValueError("--route is only for --teacher route")
