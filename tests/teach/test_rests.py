@@ -80,6 +80,14 @@ def test_at_rest_is_standing_still_within_the_gather_distance() -> None:
     x = np.array([[0, 0, gate, 0], [0, 0, 0, gate - 1e-9], [0.9, 0, 0.99, 0.2], [0, 0, 0.99, 0.99]])
     z = np.array([[0, 0], [0, 0], [STILL - 1e-9, -(STILL - 1e-9)], [STILL, 0]])
     np.testing.assert_array_equal(at_rest(x, z, columns, near), [True, False, True, False])
+    # a sensor that does not see as far as the gather distance: anything it sees is that near
+    short = {"target_left": ("target", 0.1, "proximity")}
+    cols, near_short = target_columns(short, ["target_left"])
+    assert near_short.tolist() == [0.0]
+    still = np.zeros((3, 2))
+    np.testing.assert_array_equal(
+        at_rest(np.array([[0.0], [0.01], [1.0]]), still, cols, near_short), [False, True, True]
+    )
 
 
 def test_keep_rests_needs_target_sensors_that_read_distance() -> None:

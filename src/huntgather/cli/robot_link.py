@@ -120,7 +120,7 @@ def robot_command(
             record,
             no_record,
             mode,
-        )  # fmt: skip
+        )
         return
     link, where = _open_link(r.names, port, udp, baud, local_port, secret)
     try:

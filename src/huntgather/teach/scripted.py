@@ -127,8 +127,9 @@ def scripted_lesson(
         route: waypoints for the route teacher (default: `default_route`).
         try_seconds: how long the trained network then drives itself, from the same start.
         progress: called with the samples taught so far after each one (`lesson.teach`).
-        learning: more of the lesson's `TeachingSettings` (delay, obstacle_weight, average,
-            pocket, learning_rate, power_t); default: none, as `TeachingSettings` has them.
+        learning: more of the lesson's `TeachingSettings` (delay, obstacle_weight, keep_rests,
+            average, pocket, learning_rate, power_t); default: none, as `TeachingSettings` has
+            them.
 
     Raises:
         ValueError: a network that does not fit the robot, or a route outside the arena.

@@ -158,8 +158,9 @@ def target_columns(
 
     A target is gathered when the robot rests with the front of its body within
     GATHER_DISTANCE of it; a target sensor, mounted at the front, then reads at least
-    1 - GATHER_DISTANCE / its range. A sensor that reports presence only (1 when anything is
-    in sight) says nothing of the distance, and is left out.
+    1 - GATHER_DISTANCE / its range (0 for a sensor that does not see that far: then anything
+    it sees is that near). A sensor that reports presence only (1 when anything is in sight)
+    says nothing of the distance, and is left out.
 
     Args:
         sensors: each sensor's kind ("obstacle" or "target"), range (m) and output
@@ -172,7 +173,7 @@ def target_columns(
         if (kind, output) == ("target", "proximity")
     }
     columns = [i for i, name in enumerate(inputs) if name in distance]
-    near = np.array([1.0 - GATHER_DISTANCE / sensors[inputs[i]][1] for i in columns])
+    near = np.array([max(0.0, 1.0 - GATHER_DISTANCE / sensors[inputs[i]][1]) for i in columns])
     return columns, near
 
 
@@ -184,11 +185,12 @@ def at_rest(
 ) -> NDArray[np.bool_]:
     """Which samples show the person standing still beside a ball, close enough to gather it.
 
-    Every unit target is within STILL of 0, and a target reading (columns) is at least its
-    reading at the gather distance (near, from `target_columns`).
+    Every unit target is within STILL of 0, and a target reading (columns) sees a ball (above
+    0) at least as near as the gather distance (near, from `target_columns`).
     """
     if not len(columns):
         return np.zeros(len(x), bool)
     still: NDArray[np.bool_] = np.abs(zeta).max(axis=1) < STILL
-    beside = (x[:, np.asarray(columns, dtype=np.intp)] >= near).any(axis=1)
+    seen = x[:, np.asarray(columns, dtype=np.intp)]
+    beside = ((seen >= near) & (seen > 0.0)).any(axis=1)
     return still & beside
