@@ -177,3 +177,76 @@ def test_the_sessions_learn_with_their_options() -> None:
         assert {k: params[k] for k in options} == options
     plain = LiveSession(world, robot, blank_network("linear"), "widrow-hoff", 0.05)
     assert plain.learning.learner.get_params()["average"] is False
+
+
+def test_replay_relearns_a_recording_with_other_options(world_file, tmp_path, cli) -> None:
+    """The demonstrator drives as it would whatever the weights, so replaying its lesson with
+    --keep-rests gives exactly the controller that teaching with --keep-rests gives."""
+    argv = _teach(world_file, tmp_path / "plain", "--samples", "1500")
+    argv[argv.index("route")] = "demonstrator"
+    argv[argv.index("widrow-hoff")] = "least-squares"
+    del argv[argv.index("--eta") : argv.index("--eta") + 2]
+    del argv[argv.index("--samples") : argv.index("--samples") + 2]  # the first, 200
+    code, _, err = cli(argv)
+    assert code == 0, err
+    code, _, err = cli([*[a if a != str(tmp_path / "plain") else str(tmp_path / "kept")
+                          for a in argv], "--keep-rests"])  # fmt: skip
+    assert code == 0, err
+    (plain,) = (tmp_path / "plain").glob("teaching-*.jsonl")
+    assert load_recording(plain).header["notes"]["learning"].get("keep_rests") is None
+    code, out, err = cli(["replay", str(plain), "--keep-rests", "--out", str(tmp_path / "re")])
+    assert code == 0, err
+    assert "keep_rests True" in out and "no exactness check" in out
+    replayed = hg.load_controller(tmp_path / "re" / "controller.yaml")
+    taught = hg.load_controller(tmp_path / "kept" / "controller.yaml")
+    np.testing.assert_array_equal(replayed.weights, taught.weights)
+    np.testing.assert_array_equal(replayed.bias, taught.bias)
+    assert not np.array_equal(
+        replayed.bias, hg.load_controller(tmp_path / "plain" / "controller.yaml").bias
+    )
+    # and a recording taught with it replays exactly, with no option given
+    (kept,) = (tmp_path / "kept").glob("teaching-*.jsonl")
+    code, out, _ = cli(["replay", str(kept)])
+    assert code == 0 and "equal the recorded final weights exactly" in out
+
+
+@pytest.mark.parametrize(
+    ("extra", "expected"),
+    [
+        (["--pocket"], "--pocket is an online rule's option"),
+        (["--average", "3"], "--average is an online rule's option"),
+        (["--rule", "widrow-hoff", "--pocket"], "--pocket is a Perceptron option"),
+        (["--rule", "widrow-hoff", "--keep-rests"], "--keep-rests is a least-squares option"),
+        (["--rule", "widrow-hoff", "--obstacle-weight", "3"], "--obstacle-weight is a"),
+    ],
+)
+def test_replay_refuses_options_that_do_not_fit_in_one_line(
+    extra, expected, world_file, tmp_path, cli
+):
+    argv = _teach(world_file, tmp_path / "ls")
+    argv[argv.index("widrow-hoff")] = "least-squares"
+    del argv[argv.index("--eta") : argv.index("--eta") + 2]
+    assert cli(argv)[0] == 0
+    (path,) = (tmp_path / "ls").glob("teaching-*.jsonl")
+    code, out, err = cli(["replay", str(path), *extra])
+    assert code == 2
+    (line,) = err.strip().splitlines()
+    assert line.startswith("error: ") and expected in line and "Traceback" not in out
+
+
+def test_replays_changes_are_checked_against_the_rule(world_file, tmp_path, cli) -> None:
+    from huntgather.teach.replay import replay
+
+    assert cli(_teach(world_file, tmp_path / "wh"))[0] == 0
+    (path,) = (tmp_path / "wh").glob("teaching-*.jsonl")
+    rec = load_recording(path)
+    averaged = replay(rec, changes={"average": 1}).network
+    coef, _ = _sgd(rec.x, rec.zeta, learning_rate="constant", average=True)
+    np.testing.assert_allclose(averaged.weights, coef, atol=1e-9)
+    for changes, message in [
+        ({"pocket": True}, "pocket is a Perceptron option"),
+        ({"keep_rests": True}, "keep_rests is a least-squares option"),
+        ({"forgetting": 0.9}, "replay changes no 'forgetting'"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            replay(rec, changes=changes)

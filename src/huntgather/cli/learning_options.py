@@ -78,50 +78,60 @@ OPTIONS: dict[str, tuple[Any, Any]] = {
 }
 
 
-def with_learner_options(command: Callable[..., None]) -> Callable[..., None]:
+def with_learner_options(
+    command: Callable[..., None] | None = None, *, learning_rate: str | None = "constant"
+) -> Any:
     """A command that also takes the learner's options, handed to it as one mapping, learner.
 
     The options are declared once, here: each command that teaches (``teach``, ``drive``,
-    ``robot``) takes a ``learner`` parameter instead, the values given by option name
-    (`learner_options`' arguments but the rule), and the command line shows the options
-    after the command's own.
+    ``robot``) or re-learns (``replay``) takes a ``learner`` parameter instead, the values
+    given by option name (`learner_options`' arguments but the rule), and the command line
+    shows the options after the command's own. Used bare (``@with_learner_options``) or with
+    the default of ``--learning-rate`` (``replay``'s is None: the recorded one).
     """
-    signature = inspect.signature(command)
-    own = [p for p in signature.parameters.values() if p.name != "learner"]
-    added = [
-        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default, annotation=kind)
-        for name, (kind, default) in OPTIONS.items()
-    ]
 
-    @functools.wraps(command)
-    def with_options(*args: Any, **kwargs: Any) -> None:
-        learner = {name: kwargs.pop(name) for name in OPTIONS}
-        command(*args, learner=learner, **kwargs)
+    def wrap(command: Callable[..., None]) -> Callable[..., None]:
+        defaults = {name: default for name, (_, default) in OPTIONS.items()}
+        defaults["learning_rate"] = learning_rate
+        signature = inspect.signature(command)
+        own = [p for p in signature.parameters.values() if p.name != "learner"]
+        added = [
+            inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=defaults[name],
+                              annotation=kind)
+            for name, (kind, _) in OPTIONS.items()
+        ]  # fmt: skip
 
-    with_options.__signature__ = signature.replace(parameters=[*own, *added])  # type: ignore[attr-defined]
-    annotations = {k: v for k, v in command.__annotations__.items() if k != "learner"}
-    with_options.__annotations__ = annotations | {n: kind for n, (kind, _) in OPTIONS.items()}
-    return with_options
+        @functools.wraps(command)
+        def with_options(*args: Any, **kwargs: Any) -> None:
+            learner = {name: kwargs.pop(name) for name in OPTIONS}
+            command(*args, learner=learner, **kwargs)
+
+        with_options.__signature__ = signature.replace(parameters=[*own, *added])  # type: ignore[attr-defined]
+        annotations = {k: v for k, v in command.__annotations__.items() if k != "learner"}
+        with_options.__annotations__ = annotations | {n: kind for n, (kind, _) in OPTIONS.items()}
+        return with_options
+
+    return wrap if command is None else wrap(command)
 
 
 def learner_options(
     rule: str,
     average: int | None,
     pocket: bool,
-    learning_rate: str,
+    learning_rate: str | None,
     power_t: float | None,
     keep_rests: bool = False,
 ) -> dict[str, Any]:
     """The learner options given, as `TeachingSettings` fields, checked against the rule.
 
-    Only what differs from the defaults is returned, so that a lesson without these options
-    is exactly the lesson it was before them (and records nothing new).
+    Only the options given are returned (``--learning-rate`` always but in `replay`), so that
+    a lesson without them is exactly the lesson it was before them.
 
     Args:
         rule: the lesson's rule, already checked.
         average: ``--average`` (None: not given), held to its range already.
         pocket: ``--pocket``.
-        learning_rate: ``--learning-rate``.
+        learning_rate: ``--learning-rate`` (None: not given, as `replay` has it).
         power_t: ``--power-t`` (None: not given), held to its range already.
         keep_rests: ``--keep-rests``.
 
@@ -131,11 +141,12 @@ def learner_options(
     """
     from huntgather.teach.checks import LEARNING_RATES
 
-    learning_rate = _choice("--learning-rate", learning_rate, LEARNING_RATES)
+    if learning_rate is not None:
+        learning_rate = _choice("--learning-rate", learning_rate, LEARNING_RATES)
     given = {
         "--average": average is not None,
         "--pocket": pocket,
-        "--learning-rate": learning_rate != "constant",
+        "--learning-rate": learning_rate not in (None, "constant"),
         "--power-t": power_t is not None,
     }
     if rule == "least-squares":
@@ -158,7 +169,7 @@ def learner_options(
         options["average"] = average
     if pocket:
         options["pocket"] = True
-    if learning_rate != "constant":
+    if learning_rate is not None:
         options["learning_rate"] = learning_rate
     if power_t is not None:
         options["power_t"] = power_t

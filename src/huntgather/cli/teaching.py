@@ -165,6 +165,7 @@ def teach_command(
 
 
 @app.command("replay")
+@with_learner_options(learning_rate=None)
 def replay_command(
     recordings: Annotated[
         list[Path],
@@ -188,12 +189,23 @@ def replay_command(
         typer.Option("--out", help="Write DIR/controller.yaml and DIR/learning.png here."),
     ] = None,
     force: ForceOption = False,
+    obstacle_weight: Annotated[
+        float | None,
+        typer.Option(
+            "--obstacle-weight",
+            help="Least squares: each sample counts 1 + this x its highest obstacle reading; "
+            "default: the recorded one.",
+        ),
+    ] = None,
+    learner: dict | None = None,
 ) -> None:
     """Re-learn recorded sessions; one with its recorded rule and eta: check the weights match.
 
     Several recordings are learned one after another, from the first's initial weights; they
     must share their rule, units and inputs. Exit status 1 if one recording's rule and eta, in
-    one pass, do not reproduce its recorded weights exactly.
+    one pass, do not reproduce its recorded weights exactly. The learner's options given
+    (--average, --pocket, --learning-rate, --power-t, --keep-rests, --obstacle-weight) replace
+    the recorded ones: what the same samples teach with them.
     """
     import numpy as np
 
@@ -216,7 +228,12 @@ def replay_command(
     check_alike(recs, [str(path) for path in recordings])
     rec = recs[0]
     recorded_rule, recorded_eta = rec.header["rule"], float(rec.header["eta"])
-    result = replay(recs, rule, eta, passes)
+    changes = learner_options(recorded_rule if rule is None else rule, **(learner or {}))
+    if obstacle_weight is not None:
+        changes["obstacle_weight"] = obstacle_weight_option(
+            recorded_rule if rule is None else rule, obstacle_weight
+        )
+    result = replay(recs, rule, eta, passes, changes)
     rule = recorded_rule if rule is None else rule
     eta = recorded_eta if eta is None else eta
     net = result.network
@@ -225,14 +242,15 @@ def replay_command(
     for path, each in zip(recordings, recs, strict=True):
         note = "" if each.complete else " (its last line was cut off and dropped)"
         console.print(f"{path}: {len(each)} samples{note}")
-    console.print(f"replayed with {rule}, eta {eta:g}{times}")
+    changed = "".join(f", {key} {value}" for key, value in changes.items())
+    console.print(f"replayed with {rule}, eta {eta:g}{times}{changed}")
     console.print(_weights_table(net, "replayed weights"))
     mismatch = False
     if len(recs) > 1:
         console.print(
             f"({len(recs)} recordings one after another: no exactness check; that is for one)"
         )
-    elif rule == recorded_rule and eta == recorded_eta and passes == 1:
+    elif rule == recorded_rule and eta == recorded_eta and passes == 1 and not changes:
         w_rec, b_rec = rec.weights_at(len(rec))
         same = np.array_equal(net.weights, w_rec) and np.array_equal(net.bias, b_rec)
         if same:
@@ -249,7 +267,8 @@ def replay_command(
             mismatch = True
     else:
         console.print(
-            f"(recorded with {recorded_rule}, eta {recorded_eta:g}, one pass: no exactness check)"
+            f"(recorded with {recorded_rule}, eta {recorded_eta:g}, one pass and its own options: "
+            "no exactness check)"
         )
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)

@@ -7,9 +7,9 @@ pass, gives the same weights).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import cast
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -113,6 +113,7 @@ def replay(
     rule: str | None = None,
     eta: float | None = None,
     passes: int = 1,
+    changes: Mapping[str, Any] | None = None,
 ) -> Replay:
     """Apply a rule online to recordings' samples, in order, from the first's initial weights.
 
@@ -123,10 +124,14 @@ def replay(
         eta: learning rate (> 0); default: the (first) recorded one.
         passes: how many times to go through all the samples (epochs), in the same order each
             time; the session itself made one.
+        changes: learning options to use instead of the recorded ones (average, pocket,
+            learning_rate, power_t; for least squares obstacle_weight and keep_rests), to see
+            what the same samples teach with them.
 
     The (first) recording's learning options (average, pocket, learning_rate, power_t; its
     notes["learning"]) are used too, so that the recorded rule and η give the recorded weights;
-    so is its obstacle_weight when the rule is least squares (the one rule that has it).
+    so are its obstacle_weight and keep_rests when the rule is least squares (the one rule that
+    has them).
     """
     recordings = [recording] if isinstance(recording, Recording) else list(recording)
     check_alike(recordings)
@@ -139,6 +144,7 @@ def replay(
         raise ValueError(f"passes must be a whole number >= 1, got {passes!r}")
     start = template(recording, rule)
     recorded = (recording.header.get("notes") or {}).get("learning") or {}
+    recorded = {**recorded, **_changes(rule, changes or {})}
     options = {k: v for k, v in recorded.items() if k in OPTIONS}
     if not rule.startswith("perceptron"):
         options.pop("pocket", None)
@@ -167,6 +173,29 @@ def replay(
         weights=np.array(weights),
         bias=np.array(bias),
     )
+
+
+#: What `replay`'s changes may set: the learners' options and least squares' two.
+CHANGES = (*OPTIONS, "obstacle_weight", "keep_rests")
+
+
+def _changes(rule: str, changes: Mapping[str, Any]) -> dict[str, Any]:
+    """The changes to the recorded options, checked against the rule (the values by the learner)."""
+    unknown = sorted(set(changes) - set(CHANGES))
+    if unknown:
+        raise ValueError(f"replay changes no {unknown[0]!r}; it changes {', '.join(CHANGES)}")
+    plain = {"average": False, "pocket": False, "learning_rate": "constant"}
+    for key, off in plain.items():
+        if rule == "least-squares" and changes.get(key, off) != off:
+            raise ValueError(f"{key} is an online rule's option; rule 'least-squares' has none")
+    if changes.get("pocket") and not rule.startswith("perceptron"):
+        raise ValueError(f"pocket is a Perceptron option; rule {rule!r} has none")
+    for key in ("obstacle_weight", "keep_rests"):
+        if changes.get(key) and rule != "least-squares":
+            raise ValueError(f"{key} is a least-squares option; rule {rule!r} has none")
+    if "keep_rests" in changes and not isinstance(changes["keep_rests"], bool):
+        raise ValueError(f"keep_rests must be True or False, got {changes['keep_rests']!r}")
+    return dict(changes)
 
 
 def _sensors(recording: Recording) -> list[dict]:
