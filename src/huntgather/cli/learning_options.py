@@ -22,6 +22,7 @@ import typer
 from huntgather.cli.common import _choice
 
 __all__ = [
+    "LEARNER_OPTIONS",
     "AverageOption",
     "KeepRestsOption",
     "LearningRateOption",
@@ -69,7 +70,7 @@ PowerTOption = Annotated[
 
 
 #: The options `with_learner_options` gives a command: their types and defaults, by name.
-OPTIONS: dict[str, tuple[Any, Any]] = {
+LEARNER_OPTIONS: dict[str, tuple[Any, Any]] = {
     "average": (AverageOption, None),
     "pocket": (PocketOption, False),
     "learning_rate": (LearningRateOption, "constant"),
@@ -91,24 +92,25 @@ def with_learner_options(
     """
 
     def wrap(command: Callable[..., None]) -> Callable[..., None]:
-        defaults = {name: default for name, (_, default) in OPTIONS.items()}
+        defaults = {name: default for name, (_, default) in LEARNER_OPTIONS.items()}
         defaults["learning_rate"] = learning_rate
         signature = inspect.signature(command)
         own = [p for p in signature.parameters.values() if p.name != "learner"]
         added = [
             inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=defaults[name],
                               annotation=kind)
-            for name, (kind, _) in OPTIONS.items()
+            for name, (kind, _) in LEARNER_OPTIONS.items()
         ]  # fmt: skip
 
         @functools.wraps(command)
         def with_options(*args: Any, **kwargs: Any) -> None:
-            learner = {name: kwargs.pop(name) for name in OPTIONS}
+            learner = {name: kwargs.pop(name) for name in LEARNER_OPTIONS}
             command(*args, learner=learner, **kwargs)
 
         with_options.__signature__ = signature.replace(parameters=[*own, *added])  # type: ignore[attr-defined]
         annotations = {k: v for k, v in command.__annotations__.items() if k != "learner"}
-        with_options.__annotations__ = annotations | {n: kind for n, (kind, _) in OPTIONS.items()}
+        added_kinds = {name: kind for name, (kind, _) in LEARNER_OPTIONS.items()}
+        with_options.__annotations__ = annotations | added_kinds
         return with_options
 
     return wrap if command is None else wrap(command)
