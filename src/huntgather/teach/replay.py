@@ -21,6 +21,7 @@ from huntgather.teach.recording import Recording
 from huntgather.teach.rules import RULES, check_eta, check_rule, make_learner
 from huntgather.teach.settings import (
     OPTIONS,
+    TeachingSettings,
     at_rest,
     obstacle_columns,
     obstacle_weights,
@@ -144,7 +145,7 @@ def replay(
         raise ValueError(f"passes must be a whole number >= 1, got {passes!r}")
     start = template(recording, rule)
     recorded = (recording.header.get("notes") or {}).get("learning") or {}
-    recorded = {**recorded, **_changes(rule, changes or {})}
+    recorded = {**recorded, **_changes(rule, eta, changes or {})}
     options = {k: v for k, v in recorded.items() if k in OPTIONS}
     if not rule.startswith("perceptron"):
         options.pop("pocket", None)
@@ -179,22 +180,16 @@ def replay(
 CHANGES = (*OPTIONS, "obstacle_weight", "keep_rests")
 
 
-def _changes(rule: str, changes: Mapping[str, Any]) -> dict[str, Any]:
-    """The changes to the recorded options, checked against the rule (the values by the learner)."""
+def _changes(rule: str, eta: float, changes: Mapping[str, Any]) -> dict[str, Any]:
+    """The changes to the recorded options, checked against the rule by `TeachingSettings`.
+
+    The settings object is the one place that judges which options a rule has and what values
+    they take; replay only limits the changes to what re-learning can change.
+    """
     unknown = sorted(set(changes) - set(CHANGES))
     if unknown:
         raise ValueError(f"replay changes no {unknown[0]!r}; it changes {', '.join(CHANGES)}")
-    plain = {"average": False, "pocket": False, "learning_rate": "constant"}
-    for key, off in plain.items():
-        if rule == "least-squares" and changes.get(key, off) != off:
-            raise ValueError(f"{key} is an online rule's option; rule 'least-squares' has none")
-    if changes.get("pocket") and not rule.startswith("perceptron"):
-        raise ValueError(f"pocket is a Perceptron option; rule {rule!r} has none")
-    for key in ("obstacle_weight", "keep_rests"):
-        if changes.get(key) and rule != "least-squares":
-            raise ValueError(f"{key} is a least-squares option; rule {rule!r} has none")
-    if "keep_rests" in changes and not isinstance(changes["keep_rests"], bool):
-        raise ValueError(f"keep_rests must be True or False, got {changes['keep_rests']!r}")
+    TeachingSettings(rule=rule, eta=float(eta), **changes)
     return dict(changes)
 
 
