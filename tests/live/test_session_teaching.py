@@ -238,7 +238,7 @@ def test_the_advice_names_the_one_thing_to_teach_next():
     rolls = says(0.4, 0.9, 0.43)
     assert rolls.startswith("It rolls on through balls (wheels at 0.43") and "slow down" in rolls
     assert rolls.endswith("stop on it.")
-    hinted = advice(Score(0.4, 0.9, 50, 0.0, 0.43), ref, "paper-fig2", keep_rests=True)
+    hinted = advice(Score(0.4, 0.9, 50, 0.0, 0.43), ref, "paper-fig2", suggest_keep_rests=True)
     assert hinted == rolls[:-1] + "; or teach with --keep-rests."
     assert says(0.4, 0.9, 0.05).startswith("It bumps 0.90 times a minute (paper-fig2 0.10)")
     # gathering enough, rolling or not: bumping is what is left to teach

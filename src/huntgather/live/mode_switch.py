@@ -69,7 +69,8 @@ class ModeSwitch(ABC):
     eta: float
     delay: float
     obstacle_weight: float
-    #: More of the lesson's `TeachingSettings` (average, pocket, learning_rate, power_t).
+    #: More of the lesson's `TeachingSettings` (average, pocket, learning_rate, power_t,
+    #: keep_rests).
     options: Mapping[str, Any]
 
     def _settings(self, init: str, learn_hz: float | None = None) -> TeachingSettings:

@@ -77,14 +77,14 @@ def reference_for(robot_name: str | None) -> str:
 
 
 def advice(
-    current: Score, reference: Score, name: str = "the reference", keep_rests: bool = False
+    current: Score, reference: Score, name: str = "the reference", suggest_keep_rests: bool = False
 ) -> str:
     """The one thing to teach next, judged against the reference on the same arenas.
 
     In this order: a robot that gathers too little and drives on through balls; one that bumps
     more than the reference; one that gathers too little; else it is as good (`AS_GOOD`).
-    With keep_rests (a least-squares lesson that does not keep the person's rests at a ball)
-    the first also names the option that makes a robot stop where the person stopped.
+    With suggest_keep_rests (for a least-squares lesson that does not keep the person's rests at
+    a ball) the first also names the option that makes a robot stop where the person stopped.
     """
     share, slack = AS_GOOD
     few = current.gathered < share * reference.gathered
@@ -92,7 +92,7 @@ def advice(
         return (
             f"It rolls on through balls (wheels at {current.at_a_ball:.2f} of full speed with "
             "a ball just ahead): slow down sooner as you near a ball, and stop on it"
-            + ("; or teach with --keep-rests." if keep_rests else ".")
+            + ("; or teach with --keep-rests." if suggest_keep_rests else ".")
         )
     if current.collisions > reference.collisions + slack:
         return (
