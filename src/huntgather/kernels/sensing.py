@@ -219,20 +219,34 @@ def world_row(
     )  # fmt: skip
 
 
+def sensor_terms(
+    sens: np.ndarray, as_readings: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """What `sense_rows` takes of a sensor table besides the table: cuts, leads, inverse, presence.
+
+    Each is (S,): the cutoffs (the ranges for readings, else inf), `group_leads` of them, and
+    `reading_terms`' 1 / range and presence. They depend on the table alone, so a caller that
+    senses step after step can make them once and pass them to `sense_batch`. (Plain numpy.)
+    """
+    ranges, inverse, presence = reading_terms(sens)
+    cuts = ranges if as_readings else np.full(sens.shape[0], np.inf)
+    return cuts, group_leads(sens, cuts), inverse, presence
+
+
 def sense_batch(
     w: WorldArrays, disc_r: np.ndarray, target_r: np.ndarray, sens: np.ndarray, frame: np.ndarray,
     dx: np.ndarray, dy: np.ndarray, tx: np.ndarray, ty: np.ndarray, present: np.ndarray,
     as_readings: bool,
+    terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:  # fmt: skip
     """`sense_robot` for every robot, (B, S).
 
     frame (B, 4): x, y and the heading's cosine and sine. as_readings: readings (searches cut off
     at the sensors' ranges); else distances at any range (inf where nothing is in sight).
+    terms: `sensor_terms(sens, as_readings)`, made here when not given.
     """
     out = np.empty((frame.shape[0], sens.shape[0]))
-    ranges, inverse, presence = reading_terms(sens)
-    cuts = ranges if as_readings else np.full(sens.shape[0], np.inf)
-    leads = group_leads(sens, cuts)
+    cuts, leads, inverse, presence = terms or sensor_terms(sens, as_readings)
     lists = near_lists(sens.shape[0], max(dx.shape[1], tx.shape[1]), w.seg.shape[1], 0.0, 0.0)
     sense_rows(
         w, disc_r, target_r, sens, frame, dx, dy, tx, ty, present, cuts, leads, out, lists,

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from huntgather.config import RobotConfig, SensorConfig, load_robot_config
 from huntgather.files import by_name
 from huntgather.kernels import constants as k
-from huntgather.kernels import kinematics
+from huntgather.kernels import kinematics, sensing
 from huntgather.kernels.constants import (
     B_ALPHA,
     B_IDEAL,
@@ -106,6 +106,17 @@ class Robot:
         return np.array(
             [PRESENCE if s.output == "presence" else PROXIMITY for s in self.config.sensors]
         )
+
+    @cached_property
+    def _sensor_terms(self) -> dict[bool, tuple[F64, NDArray[np.bool_], F64, NDArray[np.bool_]]]:
+        table = self.sensor_table
+        return {flag: sensing.sensor_terms(table, flag) for flag in (True, False)}
+
+    def sensor_terms(
+        self, as_readings: bool
+    ) -> tuple[F64, NDArray[np.bool_], F64, NDArray[np.bool_]]:
+        """`kernels.sensing.sensor_terms` of the sensor table, made once per robot."""
+        return self._sensor_terms[bool(as_readings)]
 
     @cached_property
     def reliability(self) -> F64:

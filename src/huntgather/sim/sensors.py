@@ -54,6 +54,7 @@ def sense_scene(
         np.ascontiguousarray(ty),
         np.ascontiguousarray(present, dtype=bool),
         as_readings,
+        robot.sensor_terms(as_readings),
     )
 
 

@@ -132,6 +132,11 @@ class Simulator:
         self.events: list[list[Event]] = [[] for _ in range(scene.size)]
         self._body = robot.body_table(dt)
         self._rates = [sc.rate_hz for sc in robot.config.sensors]
+        # made once: every sensor sampled every step, and none with noise, is the common case
+        self._every_step = all(r is None for r in self._rates)
+        self._reliability = robot.reliability
+        self._noiseless = bool(np.all(self._reliability >= 1.0))
+        self._frame_columns = np.array([k.X, k.Y, k.COS, k.SIN])
         step.cover_batch(scene.arrays, self._body, self.state)
 
     # ------------------------------------------------------------- state views
@@ -227,20 +232,31 @@ class Simulator:
     # ------------------------------------------------------------------ steps
     def sense(self) -> F64:
         """Sensor readings (B, S) at the current time, sampled and held at each sensor's rate."""
-        due_now = np.array([due(self.step_index, r, self.dt) for r in self._rates])
-        if due_now.any():
-            where = self.state.sf[:, [k.X, k.Y, k.COS, k.SIN]]
-            fresh = sense_scene(
-                self.scene, self.robot, where, self.time, self.targets, self.present, True
+        if self._every_step:
+            due_now = None  # every sensor is due at every step
+        else:
+            due_now = np.array([due(self.step_index, r, self.dt) for r in self._rates])
+            if not due_now.any():
+                return self.readings
+        where = self.state.sf[:, self._frame_columns]
+        fresh = sense_scene(
+            self.scene, self.robot, where, self.time, self.targets, self.present, True
+        )
+        if not self._noiseless:
+            rows = (self.state.si[:, k.DONE] == 0).nonzero()[0]
+            due_rel = (
+                self._reliability if due_now is None else np.where(due_now, self._reliability, 1.0)
             )
-            rows = np.flatnonzero(~self.done)
-            fresh = noisy(fresh, np.where(due_now, self.robot.reliability, 1.0), self.rngs, rows)
-            self.readings = np.where(due_now, fresh, self.readings)
+            fresh = noisy(fresh, due_rel, self.rngs, rows)
+        self.readings = fresh if due_now is None else np.where(due_now, fresh, self.readings)
         return self.readings
 
     def step(self, motors: F64) -> None:
         """Drive every robot with motor commands (B, 2) for one step, then check events."""
-        motors = np.array(np.broadcast_to(motors, (self.scene.size, 2)), dtype=float)
+        motors = np.asarray(motors, dtype=float)
+        if motors.shape != (self.scene.size, 2):
+            motors = np.broadcast_to(motors, (self.scene.size, 2))
+        motors = np.array(motors)  # the kernels' own copy
         live = step.move_batch(self.state, motors, self._body, self.dt)
         self.step_index += 1
         ev = step.settle_batch(
@@ -253,10 +269,14 @@ class Simulator:
             self.step_index,
             self.dt,
         )
-        for b in np.flatnonzero((ev[:, 0] != 0) | (ev[:, 1] != 0) | (ev[:, 2] >= 0)):
-            self._log(int(b), ev[b])
-        for b in np.flatnonzero(ev[:, 3] != 0):
-            self._event(int(b), "end:all-gathered")
+        # each world's events: contact, end by collision, target gathered (or -1), all gathered
+        rows = ev.tolist()
+        for b, (contact, crashed, gathered, _) in enumerate(rows):
+            if contact or crashed or gathered >= 0:
+                self._log(b, ev[b])
+        for b, (_, _, _, all_gathered) in enumerate(rows):
+            if all_gathered:
+                self._event(b, "end:all-gathered")
 
     # ----------------------------------------------------------------- events
     def _log(self, b: int, ev: NDArray[np.int64]) -> None:
