@@ -654,3 +654,34 @@ def test_a_session_taking_only_commands_gets_plain_keys(tmp_path):
         joystick=FakeStick({js.forward_axis: 1.0}))  # fmt: skip
     assert session.sim.pose[0, 0] > x0 + 0.05  # the plain forward command, not the stick
     assert renderer.drive.scheme == "plain" and "plain commands only" in renderer.message
+
+
+def test_quitting_a_least_squares_lesson_names_both_ways_to_re_learn_it(tmp_path):
+    from huntgather.cli.live import _save_on_quit
+
+    def lesson(name: str, options: dict | None = None, **settings) -> list[str]:
+        net = Network("linear", list(INPUTS), [[0.0] * 4] * 2, [0.0, 0.0])
+        record = tmp_path / f"{name}.jsonl"
+        session = LiveSession(
+            load_world(WORLD),
+            load_robot(),
+            net,
+            record=record,
+            options=options or {},
+            **{**WINDOW_LESSON, **settings},
+        )
+        for _ in range(60):  # longer than the reaction delay
+            session.step(np.array([0.5, 0.5]))
+        session.close()
+        assert session.samples
+        lines = _save_on_quit(session)
+        assert lines[0].startswith("controller: ") and Path(lines[0].split(": ")[1]).exists()
+        assert f"re-learn it: huntgather replay {record} --passes 5" in lines
+        return lines
+
+    hint = "or keep your rests at a ball: huntgather replay {} --keep-rests"
+    assert hint.format(tmp_path / "plain.jsonl") in lesson("plain")
+    # taught with the option, or by an online rule, there is nothing more to suggest
+    assert not any("--keep-rests" in line for line in lesson("kept", {"keep_rests": True}))
+    online = lesson("online", rule="widrow-hoff", eta=0.01, obstacle_weight=0.0)
+    assert not any("--keep-rests" in line for line in online)

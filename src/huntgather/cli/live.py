@@ -208,6 +208,11 @@ def _save_on_quit(session) -> list[str]:
             lines.append(f"best scored: {best}")
         if session.recording is not None:
             lines.append(f"re-learn it: huntgather replay {session.recording} --passes 5")
+            if session.could_keep_rests:  # the option the live score's advice names
+                lines.append(
+                    "or keep your rests at a ball: "
+                    f"huntgather replay {session.recording} --keep-rests"
+                )
     return lines
 
 

@@ -140,6 +140,19 @@ class LiveSession(ModeSwitch):
         return self.lesson.round
 
     @property
+    def could_keep_rests(self) -> bool:
+        """Whether re-learning this lesson with keep_rests would change it.
+
+        A least-squares lesson taught without the option, by a robot with a target sensor that
+        reads distance (the option needs one).
+        """
+        return (
+            self.rule == "least-squares"
+            and not self.options.get("keep_rests")
+            and bool(self.lesson.targets)
+        )
+
+    @property
     def network_outputs(self) -> F64:
         """What the network itself outputs for the current readings, (units,).
 
@@ -186,9 +199,9 @@ class LiveSession(ModeSwitch):
             out["ref_gathered"] = live.reference.gathered
             out["ref_collisions"] = live.reference.collisions
             if live.current is not None:
-                # the option that keeps the rests at a ball, where it applies and is off
-                hint = self.rule == "least-squares" and not self.options.get("keep_rests")
-                out["advice"] = advice(live.current, live.reference, out["reference"], hint)
+                out["advice"] = advice(
+                    live.current, live.reference, out["reference"], self.could_keep_rests
+                )
         if live.best is not None:
             best = live.best
             out["best"] = {
