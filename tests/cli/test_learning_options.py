@@ -208,6 +208,46 @@ def test_replay_relearns_a_recording_with_other_options(world_file, tmp_path, cl
     (kept,) = (tmp_path / "kept").glob("teaching-*.jsonl")
     code, out, _ = cli(["replay", str(kept)])
     assert code == 0 and "equal the recorded final weights exactly" in out
+    # --no-keep-rests turns the recorded option off: the plain lesson's controller, exactly
+    code, out, err = cli(["replay", str(kept), "--no-keep-rests", "--out", str(tmp_path / "off")])
+    assert code == 0 and "keep_rests False" in out, err
+    off = hg.load_controller(tmp_path / "off" / "controller.yaml")
+    plain_taught = hg.load_controller(tmp_path / "plain" / "controller.yaml")
+    np.testing.assert_array_equal(off.weights, plain_taught.weights)
+    np.testing.assert_array_equal(off.bias, plain_taught.bias)
+
+
+def test_replay_turns_off_the_recorded_average_and_pocket(world_file, tmp_path, cli) -> None:
+    """A lesson taught with --average or --pocket, replayed with --no-average or --no-pocket,
+    gives what the same samples teach without it (`replay`'s changes, checked against
+    SGDRegressor for the plain Widrow-Hoff)."""
+    from huntgather.teach.replay import replay
+
+    assert cli(_teach(world_file, tmp_path / "avg", "--average", "1"))[0] == 0
+    (path,) = (tmp_path / "avg").glob("teaching-*.jsonl")
+    code, out, err = cli(["replay", str(path), "--no-average", "--out", str(tmp_path / "re")])
+    assert code == 0 and "average False" in out, err
+    rec = load_recording(path)
+    coef, intercept = _sgd(rec.x, rec.zeta, learning_rate="constant")
+    replayed = hg.load_controller(tmp_path / "re" / "controller.yaml")
+    np.testing.assert_allclose(replayed.weights, coef, atol=1e-9)
+    np.testing.assert_allclose(replayed.bias, intercept, atol=1e-9)
+    argv = _teach(world_file, tmp_path / "pocket", "--pocket", "--samples", "1500")
+    argv[argv.index("widrow-hoff")] = "perceptron"
+    argv[argv.index("route")] = "demonstrator"
+    argv[argv.index("--eta") + 1] = "0.5"
+    del argv[argv.index("--samples") : argv.index("--samples") + 2]  # the first, 200
+    code, _, err = cli(argv)
+    assert code == 0, err
+    (path,) = (tmp_path / "pocket").glob("teaching-*.jsonl")
+    code, out, err = cli(["replay", str(path), "--no-pocket", "--out", str(tmp_path / "rp")])
+    assert code == 0 and "pocket False" in out, err
+    without = replay(load_recording(path), changes={"pocket": False}).network
+    replayed = hg.load_controller(tmp_path / "rp" / "controller.yaml")
+    np.testing.assert_array_equal(replayed.weights, without.weights)
+    assert not np.array_equal(without.weights, replay(load_recording(path)).network.weights)
+    code, _, err = cli(["replay", str(path), "--average", "2", "--no-average"])
+    assert code == 2 and err.strip() == "error: --average and --no-average: give one"
 
 
 @pytest.mark.parametrize(

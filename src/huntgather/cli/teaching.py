@@ -165,7 +165,7 @@ def teach_command(
 
 
 @app.command("replay")
-@with_learner_options(learning_rate=None)
+@with_learner_options(recorded=True)
 def replay_command(
     recordings: Annotated[
         list[Path],
@@ -205,7 +205,8 @@ def replay_command(
     must share their rule, units and inputs. Exit status 1 if one recording's rule and eta, in
     one pass, do not reproduce its recorded weights exactly. The learner's options given
     (--average, --pocket, --learning-rate, --power-t, --keep-rests, --obstacle-weight) replace
-    the recorded ones: what the same samples teach with them.
+    the recorded ones: what the same samples teach with them; --no-average, --no-pocket and
+    --no-keep-rests turn off one the recording was taught with.
     """
     import numpy as np
 
