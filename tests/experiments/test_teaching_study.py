@@ -16,6 +16,8 @@ from huntgather.live.graded import DriveInput
 from huntgather.live.window import run_window
 from huntgather.sim.presets import load_controller
 from huntgather.sim.robot import load_robot
+from huntgather.teach.recording import load_recording
+from huntgather.teach.replay import replay
 
 
 class FrameClock:
@@ -206,6 +208,16 @@ def test_the_study_reports_every_lesson_against_paper_fig2(tmp_path):
     kept = window_lessons.window_lesson("graded-keys", 1, s, lesson)["final"]
     assert rests["final"]["weights"] == kept.weights.tolist()
     assert rests["final"]["bias"] == kept.bias.tolist()
+    # the correcting lesson's samples re-learned keeping the rests: what replay gives of its
+    # recording with --keep-rests
+    (corrected,) = m[f"{teaching.CORRECTING_RESTS}/gamepad"]
+    assert f"| {teaching.CORRECTING_RESTS} | gamepad | 1 |" in section.body
+    session = window_lessons.new_session(1, score=False, record=tmp_path / "corr.jsonl")
+    window_lessons.drive_lesson(session, "gamepad", 1, s.seconds, correct_after=s.correct_after)
+    session.close()
+    replayed = replay(load_recording(tmp_path / "corr.jsonl"), changes={"keep_rests": True})
+    assert corrected["final"]["weights"] == replayed.network.weights.tolist()
+    assert corrected["final"]["bias"] == replayed.network.bias.tolist()
     # the coached person's lesson and its alike row
     assert entry_weights(m, f"{teaching.COACHED}/coached-gamepad")
     assert f"| {teaching.COACHED_ALIKE} | coached-gamepad | 1 |" in section.body

@@ -59,8 +59,10 @@ PAPER = (
 PAPER_LESSON = {
     "rule": "widrow-hoff", "eta": 0.01, "init": "random", "delay": 0.0, "obstacle_weight": 0.0,
 }  # fmt: skip
-#: The label of the lessons that demonstrate, then correct.
+#: The label of the lessons that demonstrate, then correct, and of their samples re-learned
+#: keeping the rests at a ball (what ``replay --keep-rests`` of their recordings gives).
 CORRECTING = "window, then correcting"
+CORRECTING_RESTS = "window, then correcting, replayed with rests kept"
 #: The window's lessons with every sample counting the same (`obstacle_weight` 0).
 ALIKE = "window, samples counted alike"
 #: The window's lessons keeping the person's rests at a ball (`keep_rests`).
@@ -199,6 +201,7 @@ def run(
         ("window", ALIKE, "alike", s.lessons, s.people),
         (COACHED, COACHED_RESTS, "rests", s.coached_lessons, s.coached_people),
         (COACHED, COACHED_ALIKE, "alike", s.coached_lessons, s.coached_people),
+        (CORRECTING, CORRECTING_RESTS, "rests", s.correct_lessons, s.correcting_people),
     ]:
         for kind in people:
             for seed in range(1, count + 1):
@@ -312,6 +315,10 @@ def _body(s: Settings, rows: list[list[str]], results: dict[str, Any]) -> str:
             f"'{RESTS}': the same samples re-learned with `--keep-rests`: where the person "
             "stood still with a ball within the gather distance, the robot's mean output is "
             "exactly theirs (one linear condition per unit on the least-squares fit). "
+            f"'{CORRECTING_RESTS}': the correcting lessons' samples re-learned with "
+            "`--keep-rests`, as `huntgather replay REC --keep-rests` re-learns a recording (the "
+            "network drove between the take-overs, so this is not the lesson the option would "
+            "have taught live). "
             f"'{COACHED}': the graded-keys and gamepad people following the how-to-teach "
             "card, slowing for a ball from 1 m away (0.9 m before they rest) instead of from "
             "0.45 m, and otherwise the same people with the same seeds. "

@@ -174,9 +174,7 @@ def _result(driving: Driving, score: StudyScore, alike: bool) -> dict[str, Any]:
         "best": score.live.best_network or session.network,
         "alike": counted_alike(session.learning) if alike else None,
         # (a least-squares option: the window's lessons have it, the paper's do not)
-        "rests": rests_kept(session.learning)
-        if alike and session.rule == "least-squares"
-        else None,
+        "rests": rests_kept(session.learning) if session.rule == "least-squares" else None,
         "samples": session.samples,
         # how the person drove while teaching, for the table
         "person": {
@@ -197,7 +195,7 @@ def window_lesson(
 
     Returns the final network, the best the live score kept, the samples re-learned counting
     alike (`counted_alike`; None for a lesson that corrects) and keeping the person's rests at
-    a ball (`rests_kept`; None too for a lesson not taught by least squares), the number of
+    a ball (`rests_kept`; None for a lesson not taught by least squares), the number of
     samples and how the person drove while teaching (gathered and collisions a minute).
     """
     score = StudyScore(s)
@@ -238,9 +236,12 @@ def counted_alike(learning: Learning) -> Network:
 
 
 def rests_kept(learning: Learning) -> Network:
-    """The network the lesson gives keeping the person's rests at a ball (keep_rests).
+    """The network the lesson's samples give keeping the person's rests at a ball (keep_rests).
 
-    Exactly that lesson with keep_rests, for the reason `counted_alike` gives.
+    For a lesson the person drove throughout, exactly that lesson with keep_rests, for the
+    reason `counted_alike` gives. For a lesson that corrects, where the network drove between
+    the take-overs, it is what ``replay --keep-rests`` of its recording gives: the same samples
+    re-learned, not the lesson the option would have taught live.
     """
     if learning.settings.keep_rests:
         return learning.network
