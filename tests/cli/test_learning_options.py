@@ -208,6 +208,11 @@ def test_replay_relearns_a_recording_with_other_options(world_file, tmp_path, cl
     (kept,) = (tmp_path / "kept").glob("teaching-*.jsonl")
     code, out, _ = cli(["replay", str(kept)])
     assert code == 0 and "equal the recorded final weights exactly" in out
+    # given as recorded, an option changes nothing: the exactness check is made
+    code, out, _ = cli(["replay", str(plain), "--no-keep-rests"])
+    assert code == 0 and "equal the recorded final weights exactly" in out
+    code, out, _ = cli(["replay", str(kept), "--keep-rests"])
+    assert code == 0 and "equal the recorded final weights exactly" in out
     # --no-keep-rests turns the recorded option off: the plain lesson's controller, exactly
     code, out, err = cli(["replay", str(kept), "--no-keep-rests", "--out", str(tmp_path / "off")])
     assert code == 0 and "keep_rests False" in out, err

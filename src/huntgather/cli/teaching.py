@@ -215,7 +215,7 @@ def replay_command(
     from huntgather.plots.trajectory import save
     from huntgather.teach.online import input_names
     from huntgather.teach.recording import load_recording
-    from huntgather.teach.replay import check_alike, replay
+    from huntgather.teach.replay import check_alike, new_changes, replay
     from huntgather.teach.rules import RULES
 
     if rule is not None:
@@ -234,6 +234,7 @@ def replay_command(
         changes["obstacle_weight"] = obstacle_weight_option(
             recorded_rule if rule is None else rule, obstacle_weight
         )
+    changes = new_changes(rec, changes)  # an option given as recorded changes nothing
     result = replay(recs, rule, eta, passes, changes)
     rule = recorded_rule if rule is None else rule
     eta = recorded_eta if eta is None else eta

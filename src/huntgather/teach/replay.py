@@ -28,7 +28,7 @@ from huntgather.teach.settings import (
     target_columns,
 )
 
-__all__ = ["Replay", "check_alike", "replay", "template"]
+__all__ = ["Replay", "check_alike", "new_changes", "replay", "template"]
 
 F64 = NDArray[np.float64]
 
@@ -174,6 +174,22 @@ def replay(
         weights=np.array(weights),
         bias=np.array(bias),
     )
+
+
+def new_changes(recording: Recording, changes: Mapping[str, Any]) -> dict[str, Any]:
+    """The changes that differ from what the recording was taught with.
+
+    An option the recording does not name was taught at `TeachingSettings`' default; a change
+    to the same value (``--no-keep-rests`` of a lesson taught without it) changes nothing, and
+    leaves `replay` able to check the recorded weights exactly.
+    """
+    recorded = (recording.header.get("notes") or {}).get("learning") or {}
+    fields = TeachingSettings.model_fields
+    return {
+        key: value
+        for key, value in changes.items()
+        if recorded.get(key, fields[key].default if key in fields else None) != value
+    }
 
 
 #: What `replay`'s changes may set: the learners' options and least squares' two.
