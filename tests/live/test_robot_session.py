@@ -481,3 +481,30 @@ def test_the_default_rule_fits_the_controllers_units():
         assert RULES[rule_for_units(units)][0] == units  # the rule trains those units
     with pytest.raises(ValueError, match="unknown unit type 'binary'"):
         rule_for_units("binary")
+
+
+@pytest.mark.parametrize(
+    "options",
+    [
+        ("--rule", "perceptron"),
+        ("--eta", "0.1"),
+        ("--delay", "0"),
+        ("--obstacle-weight", "5"),
+        ("--record", "lesson.jsonl"),
+        ("--no-record",),
+        ("--mode", "watch"),
+        ("--average", "3"),
+        ("--pocket",),
+        ("--learning-rate", "invscaling"),
+        ("--keep-rests",),
+    ],
+)
+def test_robot_without_teach_refuses_a_lessons_options_in_one_line(options, capsys):
+    """Without --teach nothing learns: a lesson's option is refused, not silently ignored."""
+    with pytest.raises(SystemExit) as exit_:
+        main(["robot", "--udp", "127.0.0.1:9", *options])
+    err = capsys.readouterr().err.strip()
+    assert exit_.value.code == 2
+    assert (
+        err == f"error: {options[0]} is an option of --teach; without it the controller only drives"
+    )

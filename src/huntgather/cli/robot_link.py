@@ -96,6 +96,27 @@ def robot_command(
 
     if (port is None) == (udp is None):
         raise ValueError("give exactly one of --port DEV and --udp HOST:PORT")
+    if not teach:
+        # the options of a lesson: without --teach the robot only drives, and nothing learns
+        lesson = {
+            "--rule": rule is not None,
+            "--eta": eta is not None,
+            "--delay": delay != WINDOW_LESSON["delay"],
+            "--obstacle-weight": obstacle_weight is not None,
+            "--bindings": bindings is not None,
+            "--record": record is not None,
+            "--no-record": no_record,
+            "--mode": mode != "teach",
+            **{
+                "--" + name.replace("_", "-"): value not in (None, False, "constant")
+                for name, value in (learner or {}).items()
+            },
+        }
+        given = [option for option, on in lesson.items() if on]
+        if given:
+            raise ValueError(
+                f"{given[0]} is an option of --teach; without it the controller only drives"
+            )
     from huntgather.bridge.protocol import load_key
 
     secret = None if key is None else load_key(key)
